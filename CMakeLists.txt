@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.22)
+project(aerobpm VERSION 0.1.0 LANGUAGES C CXX)  # C: FindHDF5 probes with a C compiler
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(AEROBPM_TESTS "Build the Catch2 test suite" ON)
+option(AEROBPM_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(AEROBPM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(AEROBPM_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
+
+find_package(Eigen3 3.4 REQUIRED CONFIG)
+find_package(OpenMP REQUIRED)
+find_package(NLopt REQUIRED CONFIG)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(tomlplusplus REQUIRED CONFIG)
+find_package(CLI11 REQUIRED CONFIG)
+find_package(spdlog REQUIRED CONFIG)
+find_package(fmt REQUIRED CONFIG)
+
+# Warnings and optimisation flags shared by every target of the project.
+add_library(aerobpm_flags INTERFACE)
+target_compile_options(aerobpm_flags INTERFACE -Wall -Wextra -Wpedantic)
+if(AEROBPM_NATIVE AND NOT AEROBPM_SANITIZE)
+  target_compile_options(aerobpm_flags INTERFACE $<$<CONFIG:Release>:-march=native>)
+endif()
+if(AEROBPM_SANITIZE)
+  target_compile_options(aerobpm_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                  -fno-sanitize-recover=undefined)
+  target_link_options(aerobpm_flags INTERFACE -fsanitize=address,undefined)
+endif()
+target_include_directories(aerobpm_flags INTERFACE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(aerobpm_flags INTERFACE AEROBPM_VERSION="${PROJECT_VERSION}"
+                                                   AEROBPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_subdirectory(kernel)
+add_subdirectory(experiments)
+add_subdirectory(calibrate)
+
+if(AEROBPM_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(AEROBPM_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

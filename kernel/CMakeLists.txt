@@ -1,0 +1,17 @@
+add_library(aerobpm_kernel
+  bond_forces.cpp
+  bond_law.cpp
+  bonds.cpp
+  cell_grid.cpp
+  energy.cpp
+  hertz_mindlin.cpp
+  neighbor_list.cpp
+  params.cpp
+  particles.cpp
+  simulation.cpp
+  time_step.cpp
+  walls.cpp
+  io/config.cpp
+)
+target_link_libraries(aerobpm_kernel PUBLIC aerobpm_flags Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt
+                      PRIVATE tomlplusplus::tomlplusplus)

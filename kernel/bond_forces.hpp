@@ -1,0 +1,134 @@
+#pragma once
+// Phase 1 for bonds: every bond computes its force and moments into its own slot (no atomics). The normal force
+// follows the bond law `Law`; tangential force, bending and torsion are the incremental elastic beam of
+// MODEL.md section 3, their stored vectors turned with the bond axis every step.
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "kernel/bond_law.hpp"
+#include "kernel/bonds.hpp"
+#include "kernel/particles.hpp"
+
+namespace aerobpm {
+
+// Stiffnesses derived from E, nu, r_b, L0: k_n = E A / L0, k_t = G A / L0, k_b = E I / L0, k_tw = G J / L0.
+struct BondStiffness {
+  std::vector<double> area, normal, shear, bending, torsion;
+  void compute(const Bonds& bonds);
+};
+
+// Per-bond results: force on `second` (`first` gets -force) and the moment on each end.
+struct BondSlots {
+  std::vector<Vec3> force, moment_first, moment_second;
+  void resize(std::size_t n) {
+    force.assign(n, Vec3::Zero());
+    moment_first.assign(n, Vec3::Zero());
+    moment_second.assign(n, Vec3::Zero());
+  }
+};
+
+struct BondPassResult {
+  std::uint32_t status_changes = 0;
+  double max_axial_eigenvalue = 0.0;  // largest axial element eigenvalue among bonds that changed state
+};
+
+namespace detail {
+// Rotates v (perpendicular to a) by the smallest rotation taking unit a onto unit b.
+inline Vec3 turn_with_axis(const Vec3& v, const Vec3& a, const Vec3& b) {
+  const Vec3 k = a.cross(b);
+  const double c = a.dot(b);
+  return c * v + k.cross(v) + (k.dot(v) / (1.0 + c)) * k;
+}
+// Rotates v (perpendicular to unit n) about n by the Cayley rotation of angle ~theta (exactly orthogonal).
+inline Vec3 spin_about_axis(const Vec3& v, const Vec3& n, double theta) {
+  const double t = 0.5 * theta;
+  return ((1.0 - t * t) * v + (2.0 * t) * n.cross(v)) / (1.0 + t * t);
+}
+}  // namespace detail
+
+// `velocity` and `angular_velocity` are the half-step values, so velocity * dt is the displacement of this step
+// (dt = 0 evaluates the current state without increments). axial_weight[b] = deg_i/m_i + deg_j/m_j (time step).
+template <class Law, bool Breakage>
+BondPassResult compute_bond_forces(const typename Law::Coeffs& law, Bonds& bonds, const BondStiffness& k,
+                                   const Particles& p, double dt, double break_strain,
+                                   const double* axial_weight, BondSlots& out) {
+  const std::size_t nb = bonds.size();
+  const Vec3* x = p.position.data();
+  const Vec3* v = p.velocity.data();
+  const Vec3* w = p.angular_velocity.data();
+  std::uint32_t changes = 0;
+  double max_eig = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : changes) reduction(max : max_eig)
+  for (std::size_t b = 0; b < nb; ++b) {
+    BondStatus status = bonds.status[b];
+    if (status == BondStatus::broken) {
+      out.force[b].setZero(), out.moment_first[b].setZero(), out.moment_second[b].setZero();
+      continue;
+    }
+    const std::uint32_t i = bonds.first[b], j = bonds.second[b];
+    const Vec3 d = x[j] - x[i];
+    const double len = d.norm();
+    const Vec3 n = d / len;
+    const Vec3 wsum = w[i] + w[j];
+
+    // Turn the stored beam vectors with the bond: the axis at the start of the step is recovered from this
+    // step's displacement, then the mean spin of the two ends about the axis is applied.
+    const Vec3 n_old = (d - (v[j] - v[i]) * dt).normalized();
+    Vec3 ft = detail::turn_with_axis(bonds.tangential_force[b], n_old, n);
+    Vec3 mb = detail::turn_with_axis(bonds.bending_moment[b], n_old, n);
+    const double spin = 0.5 * wsum.dot(n) * dt;
+    ft = detail::spin_about_axis(ft, n, spin);
+    mb = detail::spin_about_axis(mb, n, spin);
+    ft -= ft.dot(n) * n;  // remove round-off drift out of the plane
+    mb -= mb.dot(n) * n;
+
+    // Normal force from the law; compressive strain c = -eps.
+    const double l0 = bonds.length0[b];
+    const double c = (l0 - len) / l0;
+    const BondStatus before = status;
+    double c_max = bonds.max_compression[b];
+    const double sigma = Law::stress(law, c, bonds.youngs_modulus[b], status, c_max);
+    if constexpr (Breakage) {
+      if (-c > break_strain) status = BondStatus::broken;
+    }
+    if (status != before) {
+      ++changes;
+      if (axial_weight)
+        max_eig = std::max(max_eig, Law::stiffness_ratio(law, status) * k.normal[b] * axial_weight[b]);
+      if (status == BondStatus::broken) {
+        bonds.status[b] = status;
+        bonds.tangential_force[b].setZero(), bonds.bending_moment[b].setZero(), bonds.torsion_moment[b] = 0.0;
+        out.force[b].setZero(), out.moment_first[b].setZero(), out.moment_second[b].setZero();
+        continue;
+      }
+    }
+
+    // Elastic beam increments. The shear displacement at the bond centre is the rotation of the axis over the
+    // step minus the mean rotation of the two ends, times the length: with the axis rotation taken exactly
+    // (asin series of |n_old x n|) a rigid rotation of the pair leaves no spurious shear.
+    const Vec3 axis_turn = n_old.cross(n);
+    const double s2 = axis_turn.squaredNorm();
+    const Vec3 phi = (1.0 + s2 * (1.0 / 6.0 + s2 * (3.0 / 40.0))) * axis_turn;
+    ft -= (k.shear[b] * len) * (phi - (0.5 * dt) * wsum).cross(n);
+    const Vec3 w_rel = w[j] - w[i];
+    const double w_n = w_rel.dot(n);
+    mb -= (k.bending[b] * dt) * (w_rel - w_n * n);
+    const double mt = bonds.torsion_moment[b] - k.torsion[b] * dt * w_n;
+
+    bonds.status[b] = status;
+    bonds.max_compression[b] = c_max;
+    bonds.tangential_force[b] = ft;
+    bonds.bending_moment[b] = mb;
+    bonds.torsion_moment[b] = mt;
+
+    const Vec3 lever = (-0.5 * d).cross(ft);  // moment of the shear force about either centre
+    const Vec3 m_pair = mb + mt * n;
+    out.force[b] = (sigma * k.area[b]) * n + ft;
+    out.moment_second[b] = m_pair + lever;
+    out.moment_first[b] = lever - m_pair;
+  }
+  return {changes, max_eig};
+}
+
+}  // namespace aerobpm

@@ -1,0 +1,67 @@
+#pragma once
+// Strict reading of TOML configs: every value is checked (type, range) and every key must be known. Errors name
+// the file, the key with its table path, the line, the value and what was expected.
+#include <memory>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "kernel/params.hpp"
+
+namespace toml {
+inline namespace v3 {
+class table;
+class node;
+}  // namespace v3
+}  // namespace toml
+
+namespace aerobpm {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class ConfigTable {
+ public:
+  // Parses a file; syntax errors are reported with their line and column.
+  static ConfigTable load(const std::string& path);
+  static ConfigTable parse(std::string_view text, const std::string& source_name);
+
+  bool has(std::string_view key) const;
+  double number(std::string_view key) const;  // required
+  double number(std::string_view key, double fallback) const;
+  long integer(std::string_view key) const;
+  long integer(std::string_view key, long fallback) const;
+  bool boolean(std::string_view key, bool fallback) const;
+  std::string string(std::string_view key) const;
+  std::string string(std::string_view key, std::string_view fallback) const;
+  std::vector<double> numbers(std::string_view key) const;
+  // A declared parameter: range-checked in config units, returned in SI.
+  double param(const ParamSpec& spec) const;
+  ParamValues params(std::span<const ParamSpec> specs) const;
+  // A sub-table; an absent one reads as empty (all defaults).
+  ConfigTable table(std::string_view key) const;
+  std::vector<ConfigTable> tables(std::string_view key) const;  // an array of tables
+  // Throws if a key of this table (or of a sub-table read through it) was never read.
+  void finish() const;
+
+  const std::string& source() const;
+  std::string where(std::string_view key) const;  // "file: [table] key (line n)"
+  [[noreturn]] void fail(std::string_view key, const std::string& message) const;
+  // The whole document as TOML text (to record the config in outputs).
+  std::string text() const;
+
+ private:
+  struct State;
+  ConfigTable(std::shared_ptr<State> state, const toml::table* t, std::string path);
+  const toml::node* get(std::string_view key) const;
+  std::shared_ptr<State> state_;
+  const toml::table* table_;
+  std::string path_;
+};
+
+}  // namespace aerobpm

@@ -1,0 +1,92 @@
+#pragma once
+// The time-step loop. Velocity Verlet (kick-drift-kick) for translation and rotation of spheres; forces in two
+// phases without atomics: (1) every bond, contact and wall contact writes its own slot, (2) every particle sums
+// its slots in a fixed order. The result is bitwise independent of the number of OpenMP threads.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "kernel/bond_forces.hpp"
+#include "kernel/contact_forces.hpp"
+#include "kernel/energy.hpp"
+#include "kernel/neighbor_list.hpp"
+#include "kernel/scene.hpp"
+#include "kernel/time_step.hpp"
+
+namespace aerobpm {
+
+// A run that became unstable or was given an inconsistent scene. what() names the step, the time and the
+// particle or bond.
+class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(Scene scene);
+
+  void step();
+  void advance(std::uint64_t steps);
+
+  const Scene& scene() const { return scene_; }
+  // Mutable access between steps: wall velocities, prescribed particle velocities.
+  Wall& wall(std::size_t k) { return scene_.walls.at(k); }
+  Particles& particles() { return scene_.particles; }
+  const Particles& particles() const { return scene_.particles; }
+  const Bonds& bonds() const { return scene_.bonds; }
+
+  double time() const { return time_; }
+  double time_step() const { return dt_; }
+  std::uint64_t step_count() const { return steps_; }
+  const TimeStepEstimate& time_step_estimate() const { return estimate_; }
+  std::uint64_t neighbor_builds() const { return neighbor_builds_; }
+  const PairList& pairs() const { return pairs_; }
+  std::size_t count_bonds(BondStatus s) const;
+  std::size_t active_contacts() const;
+
+  Energy energy() const;
+  // Recomputes the time step from the current state (done automatically every solver.time_step_interval steps).
+  void update_time_step();
+  // After changing bond or particle material in place: refresh derived stiffnesses and the time step.
+  void refresh_materials();
+  Bonds& mutable_bonds() { return scene_.bonds; }
+
+ private:
+  void validate() const;
+  void build_bond_incidence();
+  void rebuild_neighbors();
+  void kick_and_drift();
+  BondPassResult compute_forces(double dt);
+  void gather();
+  void kick();
+  [[noreturn]] void report_instability(std::uint32_t particle) const;
+  std::array<double, 3> status_ratios() const;
+  void apply_time_step(const TimeStepEstimate& e);
+
+  Scene scene_;
+  BondStiffness stiffness_;
+  BondSlots bond_slots_;
+  std::vector<std::uint32_t> bond_start_, bond_entries_;  // per particle: (bond << 1) | is_second, ascending
+
+  CellGrid grid_;
+  PairList pairs_;
+  std::vector<Vec3> pair_springs_;
+  ContactSlots pair_slots_;
+  WallPairList wall_pairs_;
+  std::vector<Vec3> wall_springs_;
+  ContactSlots wall_slots_;
+  std::vector<Vec3> reference_positions_, reference_wall_points_;
+  double skin_ = 0.0;
+  double max_drift2_ = 0.0;  // largest squared displacement since the last neighbour build (particles, walls)
+
+  TimeStepEstimate estimate_;
+  double eig_max_ = 0.0;
+  double dt_ = 0.0;
+  double time_ = 0.0;
+  std::uint64_t steps_ = 0;
+  std::uint64_t neighbor_builds_ = 0;
+};
+
+}  // namespace aerobpm

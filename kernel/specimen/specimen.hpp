@@ -1,0 +1,60 @@
+#pragma once
+// A specimen: the bonded-particle structure of a cylindrical sample (MODEL.md section 2), with the parameters
+// and seed that generated it and its statistics. Material values are filled from SpecimenMaterial.
+#include <cstdint>
+#include <string>
+
+#include "kernel/bonds.hpp"
+#include "kernel/particles.hpp"
+
+namespace aerobpm {
+
+// Cylinder the specimen fills. Axis along z (vertical, compression) or x (horizontal, bending); the base centre
+// is the origin: z in [0, length] (vertical) or x in [0, length] (horizontal).
+struct CylinderShape {
+  double radius = 6.1e-3;   // m
+  double length = 27.8e-3;  // m
+  bool horizontal = false;
+};
+
+struct SpecimenMaterial {
+  double particle_density = 147.0;     // kg/m^3: aerogel density / packing fraction of the spheres
+  double particle_youngs = 100e6;      // Pa
+  double particle_poisson = 0.2;
+  double bond_youngs = 100e6;          // Pa
+  double bond_poisson = 0.2;
+};
+
+struct GeneratorSpec {
+  CylinderShape shape;
+  double particle_radius = 152.5e-6;   // m, final radius after the shrink
+  double bond_radius = 122.5e-6;       // m (a bond gets min(r_b, r_i, r_j))
+  double bond_distance = 0.0;          // m, centre-distance threshold for a bond
+  double packing_fraction = 0.0;       // final (after the shrink); sets the particle count
+  double packing_fraction_initial = 0.0;  // during the force-biased stage (sets the inflated radius)
+  double overlap_tolerance = 0.0;      // largest relative overlap (of the inflated radius) left after packing
+  int max_iterations = 0;
+  double coarse_graining = 1.0;        // s: radii and distances multiplied by s relative to full scale
+  std::uint64_t seed = 1;
+  SpecimenMaterial material;
+};
+
+struct SpecimenStats {
+  std::size_t particles = 0, bonds = 0, unbonded_particles = 0;
+  double bonds_per_particle = 0.0;
+  double bond_length_mean = 0.0, bond_length_min = 0.0, bond_length_max = 0.0;  // m
+  double packing_fraction_initial = 0.0, packing_fraction_final = 0.0;
+  double max_residual_overlap = 0.0;  // relative to the inflated diameter, at the end of packing
+  int iterations = 0;
+  double seconds = 0.0;
+};
+
+struct Specimen {
+  GeneratorSpec spec;
+  SpecimenStats stats;
+  std::string version;  // aerobpm version that generated it
+  Particles particles;
+  Bonds bonds;
+};
+
+}  // namespace aerobpm

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs the Debian packages aerobpm needs (idempotent, non-interactive) and builds it in Release.
+# Usage: scripts/setup.sh [build-dir]   (default: build)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${1:-"$root/build"}
+
+packages=(
+  build-essential cmake pkg-config
+  libeigen3-dev libnlopt-dev libhdf5-dev hdf5-tools catch2
+  libtomlplusplus-dev libcli11-dev libspdlog-dev libfmt-dev libbenchmark-dev
+  python3-matplotlib python3-numpy python3-h5py
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  sudo_cmd=()
+  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -qq
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release ${AEROBPM_CMAKE_ARGS:-}
+cmake --build "$build" -j"$(nproc)"
