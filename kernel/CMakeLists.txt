@@ -1,3 +1,5 @@
+include(specimen/sources.cmake)
+
 add_library(aerobpm_kernel
   bond_forces.cpp
   bond_law.cpp
@@ -12,6 +14,7 @@ add_library(aerobpm_kernel
   time_step.cpp
   walls.cpp
   io/config.cpp
+  ${AEROBPM_SPECIMEN_SOURCES}
 )
 target_link_libraries(aerobpm_kernel PUBLIC aerobpm_flags Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt
-                      PRIVATE tomlplusplus::tomlplusplus)
+                      PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5_cpp hdf5::hdf5)

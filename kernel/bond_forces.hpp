@@ -8,6 +8,7 @@
 
 #include "kernel/bond_law.hpp"
 #include "kernel/bonds.hpp"
+#include "kernel/parallel.hpp"
 #include "kernel/particles.hpp"
 
 namespace aerobpm {
@@ -40,11 +41,22 @@ inline Vec3 turn_with_axis(const Vec3& v, const Vec3& a, const Vec3& b) {
   const double c = a.dot(b);
   return c * v + k.cross(v) + (k.dot(v) / (1.0 + c)) * k;
 }
-// Rotates v (perpendicular to unit n) about n by the Cayley rotation of angle ~theta (exactly orthogonal).
-inline Vec3 spin_about_axis(const Vec3& v, const Vec3& n, double theta) {
-  const double t = 0.5 * theta;
-  return ((1.0 - t * t) * v + (2.0 * t) * n.cross(v)) / (1.0 + t * t);
-}
+// The rotation by rotation vector psi (Rodrigues), with sin(t)/t and (1 - cos t)/t^2 as series: exact to
+// ~t^8 for the small rotations of one step, and no trigonometric calls in the inner loop.
+struct SmallRotation {
+  Vec3 psi;
+  double a, b;
+  explicit SmallRotation(const Vec3& p) : psi(p) {
+    const double t2 = p.squaredNorm();
+    a = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0));
+    b = 0.5 - t2 / 24.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0));
+  }
+  Vec3 minus_identity(const Vec3& v) const {  // (R - I) v
+    const Vec3 c = psi.cross(v);
+    return a * c + b * psi.cross(c);
+  }
+  Vec3 apply(const Vec3& v) const { return v + minus_identity(v); }
+};
 }  // namespace detail
 
 // `velocity` and `angular_velocity` are the half-step values, so velocity * dt is the displacement of this step
@@ -59,7 +71,7 @@ BondPassResult compute_bond_forces(const typename Law::Coeffs& law, Bonds& bonds
   const Vec3* w = p.angular_velocity.data();
   std::uint32_t changes = 0;
   double max_eig = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : changes) reduction(max : max_eig)
+#pragma omp parallel for schedule(static) if (nb > kParallelThreshold) reduction(+ : changes) reduction(max : max_eig)
   for (std::size_t b = 0; b < nb; ++b) {
     BondStatus status = bonds.status[b];
     if (status == BondStatus::broken) {
@@ -72,14 +84,16 @@ BondPassResult compute_bond_forces(const typename Law::Coeffs& law, Bonds& bonds
     const Vec3 n = d / len;
     const Vec3 wsum = w[i] + w[j];
 
-    // Turn the stored beam vectors with the bond: the axis at the start of the step is recovered from this
-    // step's displacement, then the mean spin of the two ends about the axis is applied.
-    const Vec3 n_old = (d - (v[j] - v[i]) * dt).normalized();
-    Vec3 ft = detail::turn_with_axis(bonds.tangential_force[b], n_old, n);
-    Vec3 mb = detail::turn_with_axis(bonds.bending_moment[b], n_old, n);
-    const double spin = 0.5 * wsum.dot(n) * dt;
-    ft = detail::spin_about_axis(ft, n, spin);
-    mb = detail::spin_about_axis(mb, n, spin);
+    // Kinematics of the step. The bond vector changed by dd; a rigid motion with the mean rotation psi of the
+    // two ends would have changed it by (R - I) d_old. What is left, du, deforms the bond at its centre. The
+    // stored beam vectors follow the mean rotation and then the rest of the turn of the axis. Both are exact
+    // for a rigid rotation of the pair about any axis, so such a rotation produces no spurious load.
+    const Vec3 dd = (v[j] - v[i]) * dt;
+    const detail::SmallRotation rot((0.5 * dt) * wsum);
+    const Vec3 du = dd - rot.minus_identity(d - dd);
+    const Vec3 n_rigid = (d - du).normalized();  // = R n_old
+    Vec3 ft = detail::turn_with_axis(rot.apply(bonds.tangential_force[b]), n_rigid, n);
+    Vec3 mb = detail::turn_with_axis(rot.apply(bonds.bending_moment[b]), n_rigid, n);
     ft -= ft.dot(n) * n;  // remove round-off drift out of the plane
     mb -= mb.dot(n) * n;
 
@@ -104,13 +118,9 @@ BondPassResult compute_bond_forces(const typename Law::Coeffs& law, Bonds& bonds
       }
     }
 
-    // Elastic beam increments. The shear displacement at the bond centre is the rotation of the axis over the
-    // step minus the mean rotation of the two ends, times the length: with the axis rotation taken exactly
-    // (asin series of |n_old x n|) a rigid rotation of the pair leaves no spurious shear.
-    const Vec3 axis_turn = n_old.cross(n);
-    const double s2 = axis_turn.squaredNorm();
-    const Vec3 phi = (1.0 + s2 * (1.0 / 6.0 + s2 * (3.0 / 40.0))) * axis_turn;
-    ft -= (k.shear[b] * len) * (phi - (0.5 * dt) * wsum).cross(n);
+    // Elastic beam increments: shear from the tangential part of du, bending and torsion from the relative
+    // rotation of the ends.
+    ft -= k.shear[b] * (du - du.dot(n) * n);
     const Vec3 w_rel = w[j] - w[i];
     const double w_n = w_rel.dot(n);
     mb -= (k.bending[b] * dt) * (w_rel - w_n * n);

@@ -6,6 +6,7 @@
 
 #include "kernel/hertz_mindlin.hpp"
 #include "kernel/neighbor_list.hpp"
+#include "kernel/parallel.hpp"
 #include "kernel/particles.hpp"
 #include "kernel/walls.hpp"
 
@@ -32,7 +33,7 @@ void compute_pair_forces(const ContactLaw& law, const PairList& pairs, const Par
   const Vec3* v = p.velocity.data();
   const Vec3* w = p.angular_velocity.data();
   const double* r = p.radius.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (np > kParallelThreshold)
   for (std::size_t k = 0; k < np; ++k) {
     const std::uint32_t i = pairs.first[k], j = pairs.second[k];
     const Vec3 d = x[j] - x[i];
@@ -74,7 +75,7 @@ template <bool Rolling>
 void compute_wall_forces(const ContactLaw& law, const WallPairList& pairs, const std::vector<Wall>& walls,
                          const Particles& p, double dt, std::vector<Vec3>& spring, ContactSlots& out) {
   const std::size_t np = pairs.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (np > kParallelThreshold)
   for (std::size_t k = 0; k < np; ++k) {
     const std::uint32_t i = pairs.particle[k];
     const Wall& wall = walls[pairs.wall[k]];

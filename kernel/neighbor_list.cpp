@@ -1,5 +1,7 @@
 #include "kernel/neighbor_list.hpp"
 
+#include "kernel/parallel.hpp"
+
 #include <algorithm>
 
 namespace aerobpm {
@@ -33,7 +35,7 @@ void build_pair_list(std::span<const Vec3> x, std::span<const double> r, double 
       if ((x[j] - x[i]).squaredNorm() < cut * cut) emit(j);
     });
   };
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (n > kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t c = 0;
     visit(i, [&](std::uint32_t) { ++c; });
@@ -43,7 +45,7 @@ void build_pair_list(std::span<const Vec3> x, std::span<const double> r, double 
   for (std::size_t i = 0; i < n; ++i) out.start[i + 1] = out.start[i] + count[i + 1];
   out.first.resize(out.start[n]);
   out.second.resize(out.start[n]);
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (n > kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t k = out.start[i];
     visit(i, [&](std::uint32_t j) { out.second[k++] = j; });

@@ -29,7 +29,7 @@ struct SolverSettings {
   double time_step_safety = 0.8;
   // Steps between full time-step estimates (bond state changes update it at once; contacts at these checks).
   int time_step_interval = 100;
-  // With particle contacts on, also dt <= rayleigh_fraction * Rayleigh time (common DEM practice).
+  // While contacts are active, also dt <= rayleigh_fraction * Rayleigh time (common DEM practice).
   double rayleigh_fraction = 0.3;
   // Upper limit on the time step (s), for protocols that need a finer sampling; infinite by default.
   double max_time_step = std::numeric_limits<double>::infinity();

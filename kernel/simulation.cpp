@@ -1,5 +1,7 @@
 #include "kernel/simulation.hpp"
 
+#include "kernel/parallel.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -137,7 +139,7 @@ void Simulation::kick_and_drift() {
   const double limit = scene_.solver.max_step_displacement_ratio;
   double drift2 = 0.0;
   std::uint32_t bad = std::numeric_limits<std::uint32_t>::max();
-#pragma omp parallel for schedule(static) reduction(max : drift2) reduction(min : bad)
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold) reduction(max : drift2) reduction(min : bad)
   for (std::size_t i = 0; i < n; ++i) {
     if (!p.prescribed[i]) {
       p.velocity[i] += (h / p.mass[i]) * p.force[i];
@@ -196,7 +198,7 @@ void Simulation::gather() {
   const bool contacts = fx.particle_contacts, walls = fx.wall_contacts && !scene_.walls.empty();
   const Vec3 g = scene_.gravity;
   const double lambda = scene_.solver.local_damping;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 f = Vec3::Zero(), m = Vec3::Zero();
     for (std::uint32_t e = bond_start_[i]; e < bond_start_[i + 1]; ++e) {
@@ -244,7 +246,7 @@ void Simulation::kick() {
   Particles& p = scene_.particles;
   const std::size_t n = p.size();
   const double h = 0.5 * dt_;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.prescribed[i]) continue;
     p.velocity[i] += (h / p.mass[i]) * p.force[i];

@@ -43,6 +43,7 @@ class Simulation {
   const TimeStepEstimate& time_step_estimate() const { return estimate_; }
   std::uint64_t neighbor_builds() const { return neighbor_builds_; }
   const PairList& pairs() const { return pairs_; }
+  const BondSlots& bond_slots() const { return bond_slots_; }  // per-bond force and moments of the last step
   std::size_t count_bonds(BondStatus s) const;
   std::size_t active_contacts() const;
 

@@ -33,6 +33,16 @@ std::vector<double> interaction_counts(const Scene& s, const ContactState& c) {
   return deg;
 }
 
+bool any_contact(const ContactState& c) {
+  if (c.pairs)
+    for (double k : c.pair_slots->stiffness)
+      if (k > 0.0) return true;
+  if (c.wall_pairs)
+    for (double k : c.wall_slots->stiffness)
+      if (k > 0.0) return true;
+  return false;
+}
+
 struct Worst {
   double eig = 0.0;
   std::string what;
@@ -93,7 +103,10 @@ TimeStepEstimate estimate_time_step(const Scene& s, const BondStiffness& k, cons
   est.bound = worst.eig > 0.0 ? 2.0 / std::sqrt(worst.eig) : std::numeric_limits<double>::infinity();
   est.dt = s.solver.time_step_safety * est.bound;
   est.limited_by = worst.what;
-  if (s.effects.particle_contacts || s.effects.wall_contacts) {
+  // The Rayleigh bound applies while contacts exist: a scene whose particles do not touch runs with the same step
+  // whether contacts are switched on or off.
+  const bool contacts_on = s.effects.particle_contacts || (s.effects.wall_contacts && !s.walls.empty());
+  if (any_contact(c) || (contacts_on && !std::isfinite(est.dt))) {
     double tr = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < p.size(); ++i)
       tr = std::min(tr, rayleigh_time(p.radius[i], p.mass[i], p.youngs_modulus[i], p.poisson[i]));

@@ -8,7 +8,7 @@
 //   shear+bend k_t (1/m_i' + 1/m_j' + (L/2)^2 (1/I_i' + 1/I_j')) + k_b (1/I_i' + 1/I_j')
 //   torsion    k_tw (1/I_i' + 1/I_j')
 // and for a contact its current Hertz stiffness k_n = 2 E* a and Mindlin k_t = 8 G* a (levers = radii).
-// dt = safety * 2 / sqrt(max eigenvalue), and with contacts also <= rayleigh_fraction * Rayleigh time.
+// dt = safety * 2 / sqrt(max eigenvalue), and while contacts are active also <= rayleigh_fraction * Rayleigh time.
 #include <array>
 #include <string>
 #include <vector>

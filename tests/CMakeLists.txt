@@ -1,1 +1,25 @@
-# populated later
+find_package(Catch2 2 REQUIRED CONFIG)
+include(Catch)
+
+# One test program per library; tests tagged [slow] get the CTest label "slow" and stay out of the default run.
+function(aerobpm_test_program name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain aerobpm_kernel)
+  catch_discover_tests(${name} TEST_SPEC "~[slow]" PROPERTIES TIMEOUT 900)
+  catch_discover_tests(${name} TEST_SPEC "[slow]" TEST_SUFFIX " (slow)" PROPERTIES LABELS slow TIMEOUT 7200)
+endfunction()
+
+aerobpm_test_program(kernel_tests
+  kernel/test_bond_law.cpp
+  kernel/test_beam_bond.cpp
+  kernel/test_determinism.cpp
+  kernel/test_energy.cpp
+  kernel/test_hard_cases.cpp
+  kernel/test_hertz_mindlin.cpp
+  kernel/test_neighbor_list.cpp
+)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kernel/test_specimen.cpp)  # TEMP until the generator lands
+aerobpm_test_program(specimen_tests
+  kernel/test_specimen.cpp
+)
+endif()

@@ -1,6 +1,7 @@
 #pragma once
 // A specimen: the bonded-particle structure of a cylindrical sample (MODEL.md section 2), with the parameters
 // and seed that generated it and its statistics. Material values are filled from SpecimenMaterial.
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -25,15 +26,19 @@ struct SpecimenMaterial {
   double bond_poisson = 0.2;
 };
 
+// All lengths are the effective ones (already coarse-grained, see coarse_grain() in generator.hpp).
+// The defaults are the full-scale compression specimen of the paper's Table 1.
 struct GeneratorSpec {
   CylinderShape shape;
   double particle_radius = 152.5e-6;   // m, final radius after the shrink
   double bond_radius = 122.5e-6;       // m (a bond gets min(r_b, r_i, r_j))
-  double bond_distance = 0.0;          // m, centre-distance threshold for a bond
-  double packing_fraction = 0.0;       // final (after the shrink); sets the particle count
-  double packing_fraction_initial = 0.0;  // during the force-biased stage (sets the inflated radius)
-  double overlap_tolerance = 0.0;      // largest relative overlap (of the inflated radius) left after packing
-  int max_iterations = 0;
+  double bond_distance = 405e-6;       // m, centre-distance threshold for a bond
+  double packing_fraction = 0.4525;    // final (after the shrink); sets the particle count
+  std::size_t particle_count = 0;      // if > 0 it overrides packing_fraction
+  double packing_fraction_initial = 0.6;  // during the force-biased stage (sets the inflated radius)
+  double overlap_tolerance = 1e-3;     // largest relative overlap (of the inflated radius) left after packing
+  int max_iterations = 20000;
+  double relaxation = 0.5;             // fraction of the summed overlap shifts applied per iteration
   double coarse_graining = 1.0;        // s: radii and distances multiplied by s relative to full scale
   std::uint64_t seed = 1;
   SpecimenMaterial material;
@@ -41,18 +46,22 @@ struct GeneratorSpec {
 
 struct SpecimenStats {
   std::size_t particles = 0, bonds = 0, unbonded_particles = 0;
-  double bonds_per_particle = 0.0;
+  double bonds_per_particle = 0.0;     // coordination number 2 * bonds / particles
   double bond_length_mean = 0.0, bond_length_min = 0.0, bond_length_max = 0.0;  // m
   double packing_fraction_initial = 0.0, packing_fraction_final = 0.0;
-  double max_residual_overlap = 0.0;  // relative to the inflated diameter, at the end of packing
+  double inflated_radius = 0.0;        // m, radius during the force-biased stage
+  double max_residual_overlap = 0.0;   // relative to the inflated radius, at the end of packing
+  double min_gap = 0.0;                // m, smallest surface gap between final spheres (> 0: no contacts)
+  double boundary_fraction = 0.0;      // particles whose centre is closer than bond_distance to the surface
   int iterations = 0;
-  double seconds = 0.0;
+  double seconds = 0.0;                // wall-clock time of generate()
 };
 
 struct Specimen {
   GeneratorSpec spec;
   SpecimenStats stats;
-  std::string version;  // aerobpm version that generated it
+  std::string version;      // aerobpm version that generated it
+  std::string config_text;  // the TOML it was generated from (empty when built in code)
   Particles particles;
   Bonds bonds;
 };

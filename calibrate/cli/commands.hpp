@@ -1,0 +1,9 @@
+#pragma once
+// The subcommands of the `aerobpm` driver, one file each (cmd_<name>.cpp).
+namespace CLI {
+class App;
+}
+
+namespace aerobpm::cli {
+void add_generate_command(CLI::App& app);
+}  // namespace aerobpm::cli

@@ -1,0 +1,25 @@
+// aerobpm: command-line driver. Each subcommand lives in its own file and registers itself in commands.hpp.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <exception>
+
+#include "calibrate/cli/commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"aerobpm " AEROBPM_VERSION
+               ": bonded-particle model of biopolymer aerogels - generate specimens, run virtual experiments, "
+               "calibrate and predict"};
+  app.set_version_flag("--version", std::string(AEROBPM_VERSION));
+  app.require_subcommand(1);
+  aerobpm::cli::add_generate_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,45 @@
+#pragma once
+// Force-biased packing of equal spheres in a cylinder (first stage of MODEL.md section 2): random placement, then
+// every sphere is shifted along the sum of its overlap "forces" until the largest overlap is below a tolerance.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "kernel/specimen/specimen.hpp"
+#include "kernel/vec3.hpp"
+
+namespace aerobpm {
+
+class CellGrid;
+
+struct PackingProblem {
+  CylinderShape container;   // the spheres of radius wall_radius must lie inside it
+  std::size_t count = 0;
+  double radius = 0.0;       // m, (inflated) radius of the pair overlaps
+  double wall_radius = 0.0;  // m, radius the wall acts on: the final radius, so the shrunk spheres touch it
+  double overlap_tolerance = 1e-3;  // stop when every pair overlap is below this fraction of radius
+  int max_iterations = 20000;
+  double relaxation = 0.5;   // fraction of the summed half-overlaps a sphere moves per iteration
+  std::uint64_t seed = 1;
+};
+
+struct PackingResult {
+  std::vector<Vec3> position;
+  int iterations = 0;          // overlap evaluations done
+  double max_overlap = 0.0;    // largest pair overlap of the returned positions, relative to radius
+  bool converged = false;
+};
+
+// Deterministic for a given problem, whatever the number of OpenMP threads.
+PackingResult pack_spheres(const PackingProblem& problem);
+
+// Uniformly random centres in the domain of spheres of radius wall_radius inside the container
+// (std::mt19937_64 with our own conversion to doubles, so the stream does not depend on the standard library).
+std::vector<Vec3> random_centres(const CylinderShape& container, double wall_radius, std::size_t count,
+                                 std::uint64_t seed);
+
+// Largest pair overlap 2r - d over all pairs (0 if none), absolute; grid is scratch space.
+double largest_overlap(std::span<const Vec3> x, double radius, CellGrid& grid);
+
+}  // namespace aerobpm

@@ -1,0 +1,3 @@
+# Sources of the specimen generator (part of aerobpm_kernel).
+set(AEROBPM_SPECIMEN_SOURCES
+)

@@ -1,0 +1,76 @@
+// The Verlet list against a brute-force pair search, on its own and inside a running simulation.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <random>
+#include <set>
+
+#include "kernel/simulation.hpp"
+#include "tests/kernel/scenes.hpp"
+
+using namespace aerobpm;
+
+namespace {
+Scene random_gas(std::size_t n, double box, std::uint64_t seed, double speed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, box), rr(100e-6, 200e-6), uv(-1.0, 1.0);
+  Scene s;
+  while (s.particles.size() < n) {  // random sequential addition: no overlaps at the start
+    const Vec3 x(u(rng), u(rng), u(rng));
+    const double r = rr(rng);
+    bool free = true;
+    for (std::size_t j = 0; j < s.particles.size() && free; ++j)
+      free = (s.particles.position[j] - x).norm() > r + s.particles.radius[j];
+    if (!free) continue;
+    s.particles.add(x, r, 147.0, 100e6, 0.2);
+    s.particles.velocity.back() = speed * Vec3(uv(rng), uv(rng), uv(rng));
+  }
+  s.effects.wall_contacts = false;
+  return s;
+}
+}  // namespace
+
+TEST_CASE("Verlet pair list equals a brute-force search on random packings", "[neighbors]") {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const Scene s = random_gas(1500, 6e-3, seed, 0.0);
+    const auto& x = s.particles.position;
+    const auto& r = s.particles.radius;
+    for (double skin : {0.0, 20e-6, 150e-6}) {
+      CellGrid grid;
+      PairList list;
+      build_pair_list(x, r, skin, grid, list);
+      const auto brute = brute_force_pairs(x, r, skin);
+      REQUIRE(list.size() == brute.size());
+      for (std::size_t k = 0; k < brute.size(); ++k) {
+        REQUIRE(list.first[k] == brute[k].first);
+        REQUIRE(list.second[k] == brute[k].second);
+      }
+      // The transposed incidence lists every pair once under its second particle.
+      std::size_t seen = 0;
+      for (std::uint32_t p = 0; p < x.size(); ++p)
+        for (auto e = list.by_second_start[p]; e < list.by_second_start[p + 1]; ++e, ++seen)
+          REQUIRE(list.second[list.by_second[e]] == p);
+      CHECK(seen == list.size());
+    }
+  }
+}
+
+TEST_CASE("during a run every touching pair is in the Verlet list, also after moves far beyond the skin",
+          "[neighbors]") {
+  Scene s = random_gas(800, 4e-3, 5, 0.2);
+  s.contact_law = ContactLaw::from(ParamValues{{0.3, 0.05, 0.9}});
+  Simulation sim(s);
+  const Vec3 start = sim.particles().position[0];
+  const double skin = s.solver.skin_ratio * 100e-6;
+  for (int k = 0; k < 3000; ++k) {
+    sim.step();
+    if (k % 50) continue;
+    const auto& x = sim.particles().position;
+    const auto& r = sim.particles().radius;
+    std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
+    for (std::size_t q = 0; q < sim.pairs().size(); ++q) listed.insert({sim.pairs().first[q], sim.pairs().second[q]});
+    for (const auto& pr : brute_force_pairs(x, r, 0.0)) REQUIRE(listed.count(pr) == 1);
+  }
+  CHECK(sim.neighbor_builds() > 5);
+  CHECK((sim.particles().position[0] - start).norm() > 10 * skin);
+}
