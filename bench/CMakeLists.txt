@@ -1,1 +1,4 @@
-# populated later
+# Google Benchmark programs (outside the test suite): build with -DAEROBPM_BENCHMARKS=ON (default).
+find_package(benchmark REQUIRED)
+add_executable(bench_kernel bench_kernel.cpp)
+target_link_libraries(bench_kernel PRIVATE aerobpm_experiments benchmark::benchmark)

@@ -1,1 +1,11 @@
-# populated later
+# Virtual experiments on the kernel: each turns a run into a curve.
+add_library(aerobpm_experiments
+  compression.cpp
+  compression_config.cpp
+  curve.cpp
+  model.cpp
+  outputs.cpp
+  progress.cpp
+  specimen_source.cpp
+)
+target_link_libraries(aerobpm_experiments PUBLIC aerobpm_kernel spdlog::spdlog)

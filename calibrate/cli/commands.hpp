@@ -6,4 +6,5 @@ class App;
 
 namespace aerobpm::cli {
 void add_generate_command(CLI::App& app);
+void add_compress_command(CLI::App& app);
 }  // namespace aerobpm::cli

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(AEROBPM_VERSION));
   app.require_subcommand(1);
   aerobpm::cli::add_generate_command(app);
+  aerobpm::cli::add_compress_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

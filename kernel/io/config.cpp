@@ -127,6 +127,19 @@ std::vector<double> ConfigTable::numbers(std::string_view key) const {
   return out;
 }
 
+std::vector<std::string> ConfigTable::strings(std::string_view key) const {
+  const toml::node* n = get(key);
+  if (!n) fail(key, "required key is missing (an array of strings)");
+  const toml::array* a = n->as_array();
+  if (!a) fail(key, fmt::format("expected an array of strings, found {}", type_name(*n)));
+  std::vector<std::string> out;
+  for (const auto& e : *a) {
+    if (!e.is_string()) fail(key, fmt::format("expected an array of strings, found an element that is {}", type_name(e)));
+    out.push_back(*e.value<std::string>());
+  }
+  return out;
+}
+
 double ConfigTable::param(const ParamSpec& spec) const {
   const double v = number(spec.key, spec.default_value);
   if (!(v >= spec.min && v <= spec.max))

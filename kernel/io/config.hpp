@@ -40,6 +40,7 @@ class ConfigTable {
   std::string string(std::string_view key) const;
   std::string string(std::string_view key, std::string_view fallback) const;
   std::vector<double> numbers(std::string_view key) const;
+  std::vector<std::string> strings(std::string_view key) const;
   // A declared parameter: range-checked in config units, returned in SI.
   double param(const ParamSpec& spec) const;
   ParamValues params(std::span<const ParamSpec> specs) const;

@@ -1,0 +1,178 @@
+#include "experiments/compression.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace aerobpm {
+
+namespace {
+// Vertical extent of the specimen: the platform and the punch start touching its lowest and highest sphere.
+std::pair<double, double> vertical_extent(const Particles& p) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    lo = std::min(lo, p.position[i].z() - p.radius[i]);
+    hi = std::max(hi, p.position[i].z() + p.radius[i]);
+  }
+  return {lo, hi};
+}
+
+class CompressionProtocol {
+ public:
+  CompressionProtocol(const Specimen& specimen, const ModelSpec& model, const CompressionSpec& spec)
+      : spec_(spec), sim_(make_compression_scene(specimen, model, height_, top_)),
+        area_(std::numbers::pi * specimen.spec.shape.radius * specimen.spec.shape.radius),
+        load_(spec.strain_spacing), unload_(spec.strain_spacing) {}
+
+  CompressionRun run(Progress& progress, std::size_t task) {
+    const auto t0 = std::chrono::steady_clock::now();
+    dt_min_ = dt_max_ = sim_.time_step();
+    travel(-spec_.punch_speed, progress, task);
+    final_kinetic_ratio_ = kinetic_ratio();
+    if (spec_.unload) travel(+spec_.punch_speed, progress, task);
+    CompressionRun out;
+    out.curve.load = load_.branch(false);
+    out.curve.unload = unload_.branch(true);
+    RunSummary& s = out.summary;
+    s.particles = sim_.particles().size();
+    s.bonds = sim_.bonds().size();
+    s.steps = sim_.step_count();
+    s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    s.simulated_seconds = sim_.time();
+    s.dt_min = dt_min_, s.dt_max = dt_max_;
+    s.bonds_collapsed = sim_.count_bonds(BondStatus::collapsed);
+    s.bonds_broken = sim_.count_bonds(BondStatus::broken);
+    s.max_kinetic_ratio = max_kinetic_ratio_;
+    s.final_kinetic_ratio = final_kinetic_ratio_;
+    s.residual_strain = residual_strain_;
+    s.height = height_, s.area = area_;
+    out.final_state = final_state(sim_);
+    progress.update(task, 1.0, "done");
+    return out;
+  }
+
+ private:
+  static Scene make_compression_scene(const Specimen& specimen, const ModelSpec& model, double& height,
+                                      double& top) {
+    if (specimen.spec.shape.horizontal)
+      throw std::invalid_argument("compression needs a vertical specimen (shape.horizontal = false)");
+    Scene s = make_scene(specimen, model);
+    const auto [lo, hi] = vertical_extent(s.particles);
+    height = hi - lo;
+    top = hi;
+    s.walls.push_back(Wall::plane("platform", Vec3(0, 0, lo), Vec3::UnitZ()));
+    s.walls.push_back(Wall::plane("punch", Vec3(0, 0, hi), -Vec3::UnitZ()));
+    s.effects.wall_contacts = true;  // the experiment needs them whatever the model says
+    return s;
+  }
+
+  double strain() const { return (top_ - sim_.scene().walls[1].point.z()) / height_; }
+  double punch_force() const { return sim_.scene().walls[1].force.z(); }
+  double kinetic_ratio() const {
+    const Energy e = sim_.energy();
+    return e.elastic() > 0.0 ? e.kinetic() / e.elastic() : 0.0;
+  }
+
+  // Moves the punch at velocity v (down < 0: loading) until the branch's end, recording the averaged force.
+  void travel(double v, Progress& progress, std::size_t task) {
+    const bool loading = v < 0.0;
+    sim_.wall(1).velocity = Vec3(0, 0, v);
+    StrainGridAverager& grid = loading ? load_ : unload_;
+    double zero_run = 0.0, next_energy = strain() + (loading ? spec_.energy_every : -spec_.energy_every);
+    for (;;) {
+      const double before = strain();
+      sim_.step();
+      const double after = strain();
+      const double stress = punch_force() / area_;
+      grid.add(before, after, stress);
+      dt_min_ = std::min(dt_min_, sim_.time_step()), dt_max_ = std::max(dt_max_, sim_.time_step());
+      if (loading ? after >= next_energy : after <= next_energy) {
+        next_energy += loading ? spec_.energy_every : -spec_.energy_every;
+        const double ratio = kinetic_ratio();
+        if (loading && after > 0.01) max_kinetic_ratio_ = std::max(max_kinetic_ratio_, ratio);
+        const double done = loading ? 0.5 * after / spec_.max_strain
+                                    : 0.5 + 0.5 * (spec_.max_strain - after) / spec_.max_strain;
+        progress.update(task, done, fmt::format("strain {:.3f} stress {:.4g} MPa Ekin/Eel {:.2g}", after,
+                                                stress * 1e-6, ratio));
+      }
+      if (loading) {
+        if (after >= spec_.max_strain) return;
+        continue;
+      }
+      // Unloading: stop once the punch has been free over release_strain (or is back where it started).
+      if (punch_force() <= 0.0) {
+        if (zero_run == 0.0) residual_strain_ = before;
+        zero_run += before - after;
+      } else {
+        zero_run = 0.0;
+      }
+      if (zero_run >= spec_.release_strain || after <= 0.0) return;
+    }
+  }
+
+  CompressionSpec spec_;
+  double height_ = 0.0, top_ = 0.0;
+  Simulation sim_;
+  double area_;
+  StrainGridAverager load_, unload_;
+  double dt_min_ = 0.0, dt_max_ = 0.0, max_kinetic_ratio_ = 0.0, final_kinetic_ratio_ = 0.0;
+  double residual_strain_ = 0.0;
+};
+}  // namespace
+
+FinalState final_state(const Simulation& sim) {
+  FinalState f;
+  const Particles& p = sim.particles();
+  const Bonds& b = sim.bonds();
+  f.position = p.position;
+  f.radius = p.radius;
+  f.bond_first = b.first;
+  f.bond_second = b.second;
+  f.bond_status.resize(b.size());
+  f.bond_strain.resize(b.size());
+  for (std::size_t q = 0; q < b.size(); ++q) {
+    f.bond_status[q] = static_cast<std::uint8_t>(b.status[q]);
+    f.bond_strain[q] = (p.position[b.second[q]] - p.position[b.first[q]]).norm() / b.length0[q] - 1.0;
+  }
+  return f;
+}
+
+CompressionRun run_compression(const Specimen& specimen, const ModelSpec& model, const CompressionSpec& spec,
+                               Progress& progress, std::size_t task) {
+  if (!(spec.max_strain > 0.0 && spec.max_strain < 1.0)) throw std::invalid_argument("max_strain must be in (0, 1)");
+  if (!(spec.punch_speed > 0.0)) throw std::invalid_argument("punch speed must be > 0");
+  CompressionProtocol protocol(specimen, model, spec);
+  return protocol.run(progress, task);
+}
+
+EnsembleRun run_compression_ensemble(const std::vector<Specimen>& specimens, const ModelSpec& model,
+                                     const CompressionSpec& spec, Progress& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  EnsembleRun out;
+  out.runs.resize(specimens.size());
+  std::size_t largest = 0;
+  for (const auto& s : specimens) largest = std::max(largest, s.particles.size());
+  out.parallel_specimens = specimens.size() > 1 && omp_get_max_threads() > 1 && largest < kParallelSpecimensBelow;
+  if (out.parallel_specimens) {
+    // One thread per specimen; the runs' own loops then execute serially (no nested parallelism), and each run
+    // is bitwise the same as on its own.
+#pragma omp parallel for schedule(dynamic, 1)
+    for (std::size_t k = 0; k < specimens.size(); ++k)
+      out.runs[k] = run_compression(specimens[k], model, spec, progress, k);
+  } else {
+    for (std::size_t k = 0; k < specimens.size(); ++k)
+      out.runs[k] = run_compression(specimens[k], model, spec, progress, k);
+  }
+  std::vector<Curve> curves;
+  for (const auto& r : out.runs) curves.push_back(r.curve);
+  out.mean = average_curves(curves);
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace aerobpm

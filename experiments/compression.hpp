@@ -1,0 +1,74 @@
+#pragma once
+// Uniaxial load/unload compression (MODEL.md section 5): the specimen stands on a fixed platform; a flat punch
+// moves down at constant speed to the target strain, then up until its force stays zero.
+// Stress = punch force / initial cross-section, strain = punch travel / initial height; both branches on a fixed
+// strain grid, the force averaged over each grid interval.
+#include <cstdint>
+#include <vector>
+
+#include "experiments/curve.hpp"
+#include "experiments/model.hpp"
+#include "experiments/progress.hpp"
+#include "kernel/simulation.hpp"
+#include "kernel/specimen/specimen.hpp"
+
+namespace aerobpm {
+
+struct CompressionSpec {
+  double max_strain = 0.4;
+  double punch_speed = 0.5;       // m/s; the default comes from the convergence study (docs/compression.md)
+  double strain_spacing = 0.002;  // grid of the recorded curve
+  bool unload = true;
+  double release_strain = 0.01;   // unloading ends once the punch force has been zero over this much strain
+  double energy_every = 0.005;    // strain between energy samples (kinetic / elastic ratio)
+};
+
+// What the run did, for the log and the outputs.
+struct RunSummary {
+  std::size_t particles = 0, bonds = 0;
+  std::uint64_t steps = 0;
+  double wall_seconds = 0.0, simulated_seconds = 0.0;
+  double dt_min = 0.0, dt_max = 0.0;
+  std::size_t bonds_collapsed = 0, bonds_broken = 0;
+  double max_kinetic_ratio = 0.0;   // largest kinetic / elastic energy seen after 1 % strain
+  double final_kinetic_ratio = 0.0; // at the end of loading
+  double residual_strain = 0.0;     // where the unloading force vanished
+  double height = 0.0, area = 0.0;  // initial height and cross-section
+};
+
+// Final configuration (paper's Figure 6): positions, bond states and residual bond strains.
+struct FinalState {
+  std::vector<Vec3> position;
+  std::vector<double> radius;
+  std::vector<std::uint32_t> bond_first, bond_second;
+  std::vector<std::uint8_t> bond_status;
+  std::vector<double> bond_strain;  // (L - L0) / L0
+};
+
+struct CompressionRun {
+  Curve curve;
+  RunSummary summary;
+  FinalState final_state;
+};
+
+CompressionRun run_compression(const Specimen& specimen, const ModelSpec& model, const CompressionSpec& spec,
+                               Progress& progress = Progress::silent(), std::size_t task = 0);
+
+struct EnsembleRun {
+  Curve mean;                     // mean and standard deviation over the specimens
+  std::vector<CompressionRun> runs;
+  bool parallel_specimens = false;
+  double wall_seconds = 0.0;
+};
+
+// Runs every specimen and averages the curves. Specimens run side by side (one thread each) when there are
+// several and they are small enough that this beats threads inside one run (see docs/compression.md).
+EnsembleRun run_compression_ensemble(const std::vector<Specimen>& specimens, const ModelSpec& model,
+                                     const CompressionSpec& spec, Progress& progress = Progress::silent());
+
+// The specimen count above which threads go inside each run instead of across runs.
+inline constexpr std::size_t kParallelSpecimensBelow = 60000;
+
+FinalState final_state(const Simulation& sim);
+
+}  // namespace aerobpm

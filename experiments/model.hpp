@@ -1,0 +1,38 @@
+#pragma once
+// The material model of a run: bond law and its parameters, moduli, contact law, effects and solver settings,
+// applied to a specimen to make a scene. Read from the [model] and [solver] tables of a config.
+#include <string>
+
+#include "kernel/io/config.hpp"
+#include "kernel/scene.hpp"
+#include "kernel/specimen/specimen.hpp"
+
+namespace aerobpm {
+
+struct ModelSpec {
+  BondLawChoice bond_law;                // default: the paper's aerogel law with the paper's values
+  double bond_youngs = 100e6;            // Pa, E_b (calibration step 1 scales it)
+  double particle_youngs_ratio = 1.0;    // particle E = ratio * E_b: the two are scaled together
+  double poisson = 0.2;                  // bonds and particles (Table 1)
+  double particle_density = 147.0;       // kg/m^3 (aerogel density 66 kg/m^3 over a 0.45 packing fraction)
+  ContactLaw contact = ContactLaw::from(default_values(ContactLaw::params));
+  Effects effects = quasi_static_effects();
+  double break_strain = 0.0;             // tensile break strain, used when effects.tensile_breakage
+  SolverSettings solver;
+
+  static Effects quasi_static_effects();
+  double particle_youngs() const { return particle_youngs_ratio * bond_youngs; }
+  SpecimenMaterial material() const;
+  // The same model with bond and particle moduli multiplied by lambda.
+  ModelSpec scaled(double lambda) const;
+};
+
+// Reads [model] (bond_law, moduli, [model.<law name>] parameters, [model.contact], [model.effects]) and [solver].
+ModelSpec read_model(const ConfigTable& root);
+// The keys these tables accept, as Markdown (for --help and docs).
+std::string describe_model_keys();
+
+// The specimen's particles and bonds with this model's materials, laws, effects and solver settings; no walls.
+Scene make_scene(const Specimen& specimen, const ModelSpec& model);
+
+}  // namespace aerobpm

@@ -1,0 +1,151 @@
+#include "experiments/outputs.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "kernel/io/hdf5_file.hpp"
+#include "kernel/io/xdmf.hpp"
+
+namespace aerobpm {
+
+void write_text_file(const std::string& path, const std::string& text) {
+  h5::AtomicFile out(path);
+  {
+    std::ofstream f(out.temp_path());
+    f << text;
+    if (!f) throw std::runtime_error(fmt::format("{}: cannot write", out.temp_path()));
+  }
+  out.commit();
+}
+
+namespace {
+void write_branch(h5::File& f, const std::string& group, const CurveBranch& b) {
+  f.write(group + "/x", std::span<const double>(b.strain));
+  f.write(group + "/y", std::span<const double>(b.stress));
+  f.write(group + "/y_std", std::span<const double>(b.stress_std));
+}
+
+void write_curve(h5::File& f, const std::string& group, const Curve& c, const CurveColumns& col) {
+  write_branch(f, group + "/load", c.load);
+  write_branch(f, group + "/unload", c.unload);
+  f.set_attribute(group, "x", col.x + " (SI in the file)");
+  f.set_attribute(group, "y", col.y + " (SI in the file)");
+}
+
+xdmf::Grid particle_grid(const std::string& g, std::size_t n) {
+  xdmf::Grid grid;
+  grid.name = g + " particles";
+  grid.topology = xdmf::Topology::points;
+  grid.points = n;
+  grid.geometry = g + "/position";
+  grid.fields = {{"radius", g + "/radius", 1, xdmf::Number::float64}};
+  return grid;
+}
+
+xdmf::Grid bond_grid(const std::string& g, std::size_t n, std::size_t bonds) {
+  xdmf::Grid grid;
+  grid.name = g + " bonds";
+  grid.topology = xdmf::Topology::lines;
+  grid.points = n;
+  grid.geometry = g + "/position";
+  grid.lines = bonds;
+  grid.connectivity = g + "/bond_particles";
+  grid.fields = {{"status (0 intact, 1 collapsed, 2 broken)", g + "/bond_status", 1, xdmf::Number::uint8},
+                 {"residual strain", g + "/bond_strain", 1, xdmf::Number::float64}};
+  return grid;
+}
+
+void write_state(h5::File& f, const std::string& g, const FinalState& s) {
+  f.write(g + "/position", std::span<const Vec3>(s.position));
+  f.write(g + "/radius", std::span<const double>(s.radius));
+  std::vector<std::uint32_t> pairs(2 * s.bond_first.size());
+  for (std::size_t q = 0; q < s.bond_first.size(); ++q) pairs[2 * q] = s.bond_first[q], pairs[2 * q + 1] = s.bond_second[q];
+  f.write(g + "/bond_particles", std::span<const std::uint32_t>(pairs), 2);
+  f.write(g + "/bond_status", std::span<const std::uint8_t>(s.bond_status));
+  f.write(g + "/bond_strain", std::span<const double>(s.bond_strain));
+}
+}  // namespace
+
+ResultPaths write_results(const std::string& dir, const std::string& stem, const Curve& mean,
+                          const std::vector<Curve>& per_specimen, const std::vector<FinalState>& states,
+                          const RunRecord& record, const CurveColumns& columns) {
+  std::filesystem::create_directories(dir);
+  ResultPaths paths;
+  const std::string base = (std::filesystem::path(dir) / stem).string();
+  paths.csv = base + ".csv", paths.h5 = base + ".h5", paths.xdmf = base + ".xdmf", paths.png = base + ".png";
+
+  std::vector<std::string> header = {fmt::format("aerobpm {} {} result: mean over {} specimen(s) (seeds:{})",
+                                                 AEROBPM_VERSION, record.kind, per_specimen.size(), [&] {
+                                                   std::string s;
+                                                   for (auto v : record.seeds) s += fmt::format(" {}", v);
+                                                   return s;
+                                                 }())};
+  write_text_file(paths.csv, curve_csv(mean, header, columns));
+
+  std::vector<xdmf::Grid> grids;
+  {
+    h5::AtomicFile out(paths.h5);
+    h5::File f = h5::File::create(out.temp_path());
+    f.set_attribute("/", "format", std::string("aerobpm-result"));
+    f.set_attribute("/", "kind", record.kind);
+    f.set_attribute("/", "aerobpm_version", std::string(AEROBPM_VERSION));
+    f.write_string("/config", record.config_text);
+    std::vector<double> seeds(record.seeds.begin(), record.seeds.end());
+    f.write("/seeds", std::span<const double>(seeds));
+    write_curve(f, "/curve/mean", mean, columns);
+    for (std::size_t k = 0; k < per_specimen.size(); ++k) {
+      const std::string g = fmt::format("/curve/specimen_{}", k);
+      write_curve(f, g, per_specimen[k], columns);
+      if (k < record.summaries.size())
+        for (const auto& [name, value] : record.summaries[k]) f.set_attribute(g, name, value);
+    }
+    for (std::size_t k = 0; k < states.size(); ++k) {
+      const std::string g = fmt::format("/final_state/specimen_{}", k);
+      write_state(f, g, states[k]);
+      grids.push_back(particle_grid(g, states[k].position.size()));
+      grids.push_back(bond_grid(g, states[k].position.size(), states[k].bond_first.size()));
+    }
+    out.commit();
+  }
+  xdmf::write(paths.xdmf, std::filesystem::path(paths.h5).filename().string(), grids);
+  return paths;
+}
+
+bool plot_curves(const std::string& png, const std::vector<std::pair<std::string, std::string>>& series,
+                 const std::string& title, const std::vector<std::string>& extra_args) {
+  const std::string script = std::string(AEROBPM_SOURCE_DIR) + "/scripts/plot_curves.py";
+  std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}'", script, png);
+  for (const auto& [label, path] : series) cmd += fmt::format(" '{}={}'", label, path);
+  cmd += fmt::format(" --title '{}'", title);
+  for (const auto& a : extra_args) cmd += fmt::format(" '{}'", a);
+  cmd += " 2>&1";
+  if (std::system(cmd.c_str()) != 0) {
+    spdlog::warn("no plot written ({}): is /usr/bin/python3 with matplotlib installed (scripts/setup.sh)?", png);
+    return false;
+  }
+  return true;
+}
+
+std::vector<std::pair<std::string, double>> summary_fields(const RunSummary& s) {
+  return {{"particles", double(s.particles)},
+          {"bonds", double(s.bonds)},
+          {"steps", double(s.steps)},
+          {"wall_seconds", s.wall_seconds},
+          {"simulated_seconds", s.simulated_seconds},
+          {"dt_min_s", s.dt_min},
+          {"dt_max_s", s.dt_max},
+          {"bonds_collapsed", double(s.bonds_collapsed)},
+          {"bonds_broken", double(s.bonds_broken)},
+          {"max_kinetic_over_elastic", s.max_kinetic_ratio},
+          {"kinetic_over_elastic_at_max_strain", s.final_kinetic_ratio},
+          {"residual_strain", s.residual_strain},
+          {"height_m", s.height},
+          {"area_m2", s.area}};
+}
+
+}  // namespace aerobpm

@@ -1,0 +1,42 @@
+#pragma once
+// Result files of a virtual experiment, all written atomically (temporary file, then rename):
+//   <stem>.csv            mean curve with standard deviation
+//   <stem>.h5 / .xdmf     curves (mean and per specimen), config, seeds, version, run summaries, and the final
+//                         state of every specimen (positions, bond status, residual bond strain) for ParaView
+//   <stem>.png            the curve, with the measured one when given (needs /usr/bin/python3 + matplotlib)
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "experiments/compression.hpp"
+#include "experiments/curve.hpp"
+
+namespace aerobpm {
+
+struct RunRecord {
+  std::string kind;         // "compression", "bending", ...
+  std::string config_text;  // the TOML the run was configured with
+  std::vector<std::uint64_t> seeds;
+  std::vector<std::vector<std::pair<std::string, double>>> summaries;  // per specimen, name -> value
+};
+
+struct ResultPaths {
+  std::string csv, h5, xdmf, png;
+};
+
+ResultPaths write_results(const std::string& dir, const std::string& stem, const Curve& mean,
+                          const std::vector<Curve>& per_specimen, const std::vector<FinalState>& states,
+                          const RunRecord& record, const CurveColumns& columns = {});
+
+// Writes text to path atomically.
+void write_text_file(const std::string& path, const std::string& text);
+
+// Plots CSV curves (label, path) into png with scripts/plot_curves.py; returns false (and logs why) when Python
+// or matplotlib is missing, so that a missing plot never fails a run.
+bool plot_curves(const std::string& png, const std::vector<std::pair<std::string, std::string>>& series,
+                 const std::string& title, const std::vector<std::string>& extra_args = {});
+
+std::vector<std::pair<std::string, double>> summary_fields(const RunSummary& s);
+
+}  // namespace aerobpm
