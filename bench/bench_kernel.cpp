@@ -41,6 +41,7 @@ std::unique_ptr<Simulation> squeezed(std::size_t n, const Effects& effects) {
   auto sim = std::make_unique<Simulation>(std::move(s));
   sim->wall(1).velocity = Vec3(0, 0, -5.0);
   while (sim->scene().walls[1].point.z() > hi - 0.02 * (hi - lo)) sim->step();
+  sim->wall(1).velocity = Vec3(0, 0, -0.5);  // then on at the speed of the experiment
   return sim;
 }
 

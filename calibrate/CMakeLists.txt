@@ -1,8 +1,18 @@
-# The calibration library (curves, cost, fitting, prediction) and the command-line driver.
+# The calibration library (measured curves, the Eq. 3 cost, modulus, the two-step fit with NLopt, the evaluation
+# log, prediction) and the command-line driver.
+add_library(aerobpm_calibrate
+  calibration.cpp
+  cost.cpp
+  evaluation_log.cpp
+  measured_curve.cpp
+  modulus.cpp
+)
+target_link_libraries(aerobpm_calibrate PUBLIC aerobpm_experiments PRIVATE NLopt::nlopt)
+
 add_executable(aerobpm
   cli/main.cpp
   cli/common.cpp
   cli/cmd_compress.cpp
   cli/cmd_generate.cpp
 )
-target_link_libraries(aerobpm PRIVATE aerobpm_experiments CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(aerobpm PRIVATE aerobpm_calibrate CLI11::CLI11 spdlog::spdlog)

@@ -15,7 +15,7 @@ namespace aerobpm {
 
 // Stiffnesses derived from E, nu, r_b, L0: k_n = E A / L0, k_t = G A / L0, k_b = E I / L0, k_tw = G J / L0.
 struct BondStiffness {
-  std::vector<double> area, normal, shear, bending, torsion;
+  std::vector<double> area, normal, shear, bending, torsion, inverse_length0;
   void compute(const Bonds& bonds);
 };
 
@@ -36,10 +36,14 @@ struct BondPassResult {
 
 namespace detail {
 // Rotates v (perpendicular to a) by the smallest rotation taking unit a onto unit b.
+// For the nearly parallel axes of consecutive steps 1/(1+c) is a series in (1-c) ~ angle^2/2 (exact to ~1e-18
+// for the angles of one step; the division is kept for large turns).
 inline Vec3 turn_with_axis(const Vec3& v, const Vec3& a, const Vec3& b) {
   const Vec3 k = a.cross(b);
   const double c = a.dot(b);
-  return c * v + k.cross(v) + (k.dot(v) / (1.0 + c)) * k;
+  const double e = 1.0 - c;
+  const double inv = e < 1e-4 ? 0.5 * (1.0 + 0.5 * e * (1.0 + 0.5 * e)) : 1.0 / (1.0 + c);
+  return c * v + k.cross(v) + (k.dot(v) * inv) * k;
 }
 // The rotation by rotation vector psi (Rodrigues), with sin(t)/t and (1 - cos t)/t^2 as series: exact to
 // ~t^8 for the small rotations of one step, and no trigonometric calls in the inner loop.
@@ -81,7 +85,7 @@ BondPassResult compute_bond_forces(const typename Law::Coeffs& law, Bonds& bonds
     const std::uint32_t i = bonds.first[b], j = bonds.second[b];
     const Vec3 d = x[j] - x[i];
     const double len = d.norm();
-    const Vec3 n = d / len;
+    const Vec3 n = d * (1.0 / len);
     const Vec3 wsum = w[i] + w[j];
 
     // Kinematics of the step. The bond vector changed by dd; a rigid motion with the mean rotation psi of the
@@ -91,15 +95,15 @@ BondPassResult compute_bond_forces(const typename Law::Coeffs& law, Bonds& bonds
     const Vec3 dd = (v[j] - v[i]) * dt;
     const detail::SmallRotation rot((0.5 * dt) * wsum);
     const Vec3 du = dd - rot.minus_identity(d - dd);
-    const Vec3 n_rigid = (d - du).normalized();  // = R n_old
+    const Vec3 d_rigid = d - du;  // = R d_old
+    const Vec3 n_rigid = d_rigid * (1.0 / d_rigid.norm());
     Vec3 ft = detail::turn_with_axis(rot.apply(bonds.tangential_force[b]), n_rigid, n);
     Vec3 mb = detail::turn_with_axis(rot.apply(bonds.bending_moment[b]), n_rigid, n);
     ft -= ft.dot(n) * n;  // remove round-off drift out of the plane
     mb -= mb.dot(n) * n;
 
     // Normal force from the law; compressive strain c = -eps.
-    const double l0 = bonds.length0[b];
-    const double c = (l0 - len) / l0;
+    const double c = 1.0 - len * k.inverse_length0[b];
     const BondStatus before = status;
     double c_max = bonds.max_compression[b];
     const double sigma = Law::stress(law, c, bonds.youngs_modulus[b], status, c_max);

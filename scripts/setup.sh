@@ -7,7 +7,7 @@ build=${1:-"$root/build"}
 
 packages=(
   build-essential cmake pkg-config
-  libeigen3-dev libnlopt-dev libhdf5-dev hdf5-tools catch2
+  libeigen3-dev libnlopt-dev libnlopt-cxx-dev libhdf5-dev hdf5-tools catch2
   libtomlplusplus-dev libcli11-dev libspdlog-dev libfmt-dev libbenchmark-dev
   python3-matplotlib python3-numpy python3-h5py
 )

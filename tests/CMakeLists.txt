@@ -4,7 +4,7 @@ include(Catch)
 # One test program per library; tests tagged [slow] get the CTest label "slow" and stay out of the default run.
 function(aerobpm_test_program name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain aerobpm_kernel)
+  target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain aerobpm_calibrate)
   catch_discover_tests(${name} TEST_SPEC "~[slow]" PROPERTIES TIMEOUT 900)
   catch_discover_tests(${name} TEST_SPEC "[slow]" TEST_SUFFIX " (slow)" PROPERTIES LABELS slow TIMEOUT 7200)
 endfunction()
@@ -23,3 +23,9 @@ aerobpm_test_program(specimen_tests
   kernel/test_specimen.cpp
 )
 endif()
+
+aerobpm_test_program(calibrate_tests
+  calibrate/test_cost.cpp
+  calibrate/test_evaluation_log.cpp
+  calibrate/test_measured_curve.cpp
+)

@@ -1,0 +1,188 @@
+#include "calibrate/calibration.hpp"
+
+#include <fmt/format.h>
+#include <nlopt.hpp>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace aerobpm {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::vector<std::size_t> fit_indices(const BondLawChoice& law, const CalibrationSpec& spec) {
+  if (!spec.fit.empty()) return spec.fit;
+  std::vector<std::size_t> all(law.values.si.size());
+  for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
+  return all;
+}
+
+// Step 1. The elastic scene: linear elastic bonds, no particle contacts, loading only, to just past the window.
+double fit_modulus(const CalibrationProblem& p, const CalibrationSpec& spec, EvaluationLog& log, ModelSpec& model,
+                   CalibrationResult& out) {
+  ModelSpec elastic = model;
+  elastic.bond_law = default_bond_law(LinearElasticLaw::name);
+  elastic.effects.particle_contacts = elastic.effects.rolling_resistance = elastic.effects.tensile_breakage = false;
+  CompressionSpec short_run = p.compression;
+  short_run.max_strain = spec.window.to + 2.0 * short_run.strain_spacing;
+  short_run.unload = false;
+  const double target = out.measured_modulus;
+  for (int run = 1; run <= spec.max_modulus_runs; ++run) {
+    const std::vector<double> key = {model.bond_youngs};
+    double e_sim;
+    if (auto logged = log.find("modulus", key)) {
+      e_sim = logged->cost;
+    } else {
+      const auto t0 = Clock::now();
+      elastic.bond_youngs = model.bond_youngs;
+      const EnsembleRun r = run_compression_ensemble(p.specimens, elastic, short_run);
+      e_sim = youngs_modulus(r.mean, spec.window);
+      log.append({"modulus", run, key, e_sim, 0.0, 0.0, seconds_since(t0)});
+    }
+    out.modulus_runs = run;
+    out.simulated_modulus = e_sim;
+    spdlog::info("step 1, run {}: E_b = {:.6g} MPa gives E = {:.6g} MPa (measured {:.6g} MPa, {:+.2f} %)", run,
+                 model.bond_youngs * 1e-6, e_sim * 1e-6, target * 1e-6, 100.0 * (e_sim / target - 1.0));
+    if (std::abs(e_sim / target - 1.0) <= spec.modulus_tolerance) return e_sim;
+    if (run == spec.max_modulus_runs) break;
+    model.bond_youngs *= target / e_sim;  // E_sim is proportional to E_b in the elastic regime
+  }
+  spdlog::warn("step 1: the modulus is still {:+.2f} % off after {} runs", 100.0 * (out.simulated_modulus / target - 1.0),
+               spec.max_modulus_runs);
+  return out.simulated_modulus;
+}
+
+struct Objective {
+  const CalibrationProblem* problem = nullptr;
+  const CalibrationSpec* spec = nullptr;
+  EvaluationLog* log = nullptr;
+  ModelSpec model;
+  std::vector<std::size_t> fit;
+  std::vector<std::string> names;
+  int evaluations = 0, replayed = 0, max_evaluations = 0;
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<double> best_x;
+  CostTerms best_terms, first_terms;
+  Curve best_curve;
+  std::vector<CompressionRun> best_runs;
+  bool best_in_memory = false;
+  Clock::time_point start = Clock::now();
+  double simulated_seconds = 0.0;
+  int simulated = 0;
+
+  double operator()(const std::vector<double>& x) {
+    ++evaluations;
+    CostTerms terms;
+    bool ran = false;
+    EnsembleRun run;
+    if (auto logged = log->find("simplex", x)) {
+      terms = {logged->cost_load, logged->cost_unload};
+      ++replayed;
+    } else {
+      const auto t0 = Clock::now();
+      ModelSpec m = model;
+      for (std::size_t k = 0; k < fit.size(); ++k) m.bond_law.values.si[fit[k]] = x[k];
+      run = run_compression_ensemble(problem->specimens, m, problem->compression);
+      terms = curve_distance(problem->measured.curve, run.mean, spec->cost_grid);
+      const double secs = seconds_since(t0);
+      log->append({"simplex", evaluations, x, terms.total(), terms.load, terms.unload, secs});
+      simulated_seconds += secs, ++simulated, ran = true;
+    }
+    if (evaluations == 1) first_terms = terms;
+    if (terms.total() < best) {
+      best = terms.total(), best_x = x, best_terms = terms;
+      best_in_memory = ran;
+      if (ran) best_curve = run.mean, best_runs = std::move(run.runs);
+    }
+    std::string params;
+    for (std::size_t k = 0; k < x.size(); ++k) params += fmt::format(" {}={:.6g}", names[k], x[k]);
+    const double per_eval = simulated ? simulated_seconds / simulated : 0.0;
+    spdlog::info("step 2, evaluation {}{}:{} cost {:.6g} MPa (best {:.6g}); {:.1f} s/evaluation, at most {} left",
+                 evaluations, ran ? "" : " (from the log)", params, terms.total() * 1e-6, best * 1e-6, per_eval,
+                 format_duration(per_eval * (max_evaluations - evaluations)));
+    return terms.total();
+  }
+};
+
+double nlopt_objective(const std::vector<double>& x, std::vector<double>&, void* data) {
+  return (*static_cast<Objective*>(data))(x);
+}
+
+const char* result_name(nlopt::result r) {
+  switch (r) {
+    case nlopt::SUCCESS: return "success";
+    case nlopt::STOPVAL_REACHED: return "stopval reached";
+    case nlopt::FTOL_REACHED: return "ftol reached";
+    case nlopt::XTOL_REACHED: return "xtol reached";
+    case nlopt::MAXEVAL_REACHED: return "maximum number of evaluations reached";
+    case nlopt::MAXTIME_REACHED: return "maximum time reached";
+    default: return "stopped";
+  }
+}
+}  // namespace
+
+std::vector<std::string> fitted_names(const BondLawChoice& law, const CalibrationSpec& spec) {
+  const auto& info = bond_law_info(law.kind);
+  std::vector<std::string> names;
+  for (std::size_t k : fit_indices(law, spec)) names.emplace_back(info.params[k].key);
+  return names;
+}
+
+CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& spec, EvaluationLog& log) {
+  const auto t0 = Clock::now();
+  CalibrationResult out;
+  out.model = p.model;
+  out.measured_modulus = youngs_modulus(p.measured.curve, spec.window);
+  out.measured_area = curve_area(p.measured.curve, spec.cost_grid);
+  if (spec.fit_modulus) fit_modulus(p, spec, log, out.model, out);
+
+  Objective obj;
+  obj.problem = &p, obj.spec = &spec, obj.log = &log, obj.model = out.model;
+  obj.fit = fit_indices(p.model.bond_law, spec);
+  obj.names = fitted_names(p.model.bond_law, spec);
+  const std::size_t n = obj.fit.size();
+  obj.max_evaluations = spec.max_evaluations > 0 ? spec.max_evaluations : int(200 * n);
+  std::vector<double> x(n), step(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    x[k] = out.model.bond_law.values[obj.fit[k]];
+    step[k] = spec.initial_step * x[k];  // signed, like fminsearch: a negative beta steps to 1.05 beta
+  }
+  out.names = obj.names;
+  out.start = x;
+  nlopt::opt opt(nlopt::LN_NELDERMEAD, unsigned(n));
+  if (!spec.lower.empty()) opt.set_lower_bounds(spec.lower);
+  if (!spec.upper.empty()) opt.set_upper_bounds(spec.upper);
+  opt.set_initial_step(step);
+  opt.set_xtol_rel(spec.xtol_rel);
+  opt.set_ftol_rel(spec.ftol_rel);
+  opt.set_maxeval(obj.max_evaluations);
+  opt.set_min_objective(nlopt_objective, &obj);
+  double best = 0.0;
+  try {
+    out.stop_reason = result_name(opt.optimize(x, best));
+  } catch (const nlopt::roundoff_limited&) {
+    out.stop_reason = "round-off limited";
+  }
+  out.fitted = obj.best_x;
+  for (std::size_t k = 0; k < n; ++k) out.model.bond_law.values.si[obj.fit[k]] = obj.best_x[k];
+  out.start_cost = obj.first_terms;
+  out.best_cost = obj.best_terms;
+  out.evaluations = obj.evaluations;
+  out.replayed = obj.replayed;
+  if (obj.best_in_memory) {
+    out.fitted_curve = obj.best_curve;
+    out.fitted_runs = std::move(obj.best_runs);
+  } else {  // the optimum came from the log: run it once more for the curve and the final states
+    EnsembleRun r = run_compression_ensemble(p.specimens, out.model, p.compression);
+    out.fitted_curve = r.mean;
+    out.fitted_runs = std::move(r.runs);
+  }
+  out.wall_seconds = seconds_since(t0);
+  return out;
+}
+
+}  // namespace aerobpm

@@ -1,0 +1,63 @@
+#pragma once
+// The two-step calibration of MODEL.md section 6.
+//   Step 1: scale the bond and particle moduli until the simulated Young's modulus (least-squares slope of the
+//           loading branch, 1 % to 4 %) matches the measured one within a tolerance. These runs are short (to
+//           4 % strain) and switch off what they do not need: a linear elastic bond law (no plasticity
+//           bookkeeping, no unloading) and no particle contacts (the particles do not touch before ~17 % bond
+//           strain). In that regime E_sim is proportional to E_b, so one run and one check usually suffice.
+//   Step 2: NLopt's Nelder-Mead simplex (LN_NELDERMEAD) over the bond law parameters (eps_y, beta, alpha) with
+//           bounds, minimising the Eq. 3 cost of the full load/unload curve averaged over K specimens with fixed
+//           seeds. The initial simplex is fminsearch's: x0 and x0 with one coordinate multiplied by 1.05.
+// Every evaluation is logged as it finishes (evaluation_log.hpp); a restarted calibration replays the log.
+#include <string>
+#include <vector>
+
+#include "calibrate/cost.hpp"
+#include "calibrate/evaluation_log.hpp"
+#include "calibrate/measured_curve.hpp"
+#include "calibrate/modulus.hpp"
+#include "experiments/compression.hpp"
+
+namespace aerobpm {
+
+struct CalibrationSpec {
+  bool fit_modulus = true;
+  ModulusWindow window;
+  double modulus_tolerance = 0.005;  // relative
+  int max_modulus_runs = 3;
+  std::vector<std::size_t> fit;      // indices of the bond law parameters to fit (default: all)
+  std::vector<double> lower, upper;  // bounds of the fitted parameters (SI)
+  double initial_step = 0.05;        // the simplex: each coordinate x (1 + initial_step)
+  double xtol_rel = 1e-4, ftol_rel = 1e-4;
+  int max_evaluations = 0;           // 0: 200 per fitted parameter (fminsearch's default)
+  std::size_t cost_grid = 2001;
+};
+
+struct CalibrationProblem {
+  MeasuredCurve measured;
+  std::vector<Specimen> specimens;  // generated once, reused by every evaluation
+  ModelSpec model;                  // the starting point: law parameters x0 and the first E_b
+  CompressionSpec compression;
+};
+
+struct CalibrationResult {
+  ModelSpec model;  // fitted
+  double measured_modulus = 0.0, simulated_modulus = 0.0;
+  int modulus_runs = 0;
+  std::vector<std::string> names;   // fitted parameter keys
+  std::vector<double> start, fitted;
+  CostTerms start_cost, best_cost;
+  double measured_area = 0.0;       // area under the measured curve (scale of the cost)
+  int evaluations = 0, replayed = 0;
+  std::string stop_reason;
+  Curve fitted_curve;               // mean simulated curve at the optimum
+  std::vector<CompressionRun> fitted_runs;
+  double wall_seconds = 0.0;
+};
+
+CalibrationResult calibrate(const CalibrationProblem& problem, const CalibrationSpec& spec, EvaluationLog& log);
+
+// The names of the fitted parameters of a spec for a law (log columns and outputs).
+std::vector<std::string> fitted_names(const BondLawChoice& law, const CalibrationSpec& spec);
+
+}  // namespace aerobpm

@@ -1,0 +1,104 @@
+#include "calibrate/evaluation_log.hpp"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace aerobpm {
+
+std::string fingerprint(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  return fmt::format("{:016x}", h);
+}
+
+namespace {
+std::string header_line(const std::string& fp) { return "# aerobpm calibration log; fingerprint " + fp; }
+
+std::string columns_line(const std::vector<std::string>& names) {
+  std::string s = "stage,evaluation";
+  for (const auto& n : names) s += "," + n;
+  return s + ",cost,cost_load,cost_unload,wall_seconds";
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  for (std::string c; std::getline(ss, c, ',');) out.push_back(c);
+  return out;
+}
+}  // namespace
+
+EvaluationLog::EvaluationLog(std::string path, std::string fp, std::vector<std::string> names)
+    : path_(std::move(path)), fingerprint_(std::move(fp)), names_(std::move(names)) {
+  if (std::filesystem::exists(path_)) {
+    std::ifstream in(path_);
+    std::string line;
+    std::getline(in, line);
+    if (line != header_line(fingerprint_))
+      throw std::runtime_error(fmt::format(
+          "{}: this log belongs to a different calibration (config, measured curve or version changed: its first "
+          "line is '{}', expected '{}'). Delete it, or pass --restart, to start a new calibration.",
+          path_, line, header_line(fingerprint_)));
+    std::getline(in, line);
+    if (line != columns_line(names_))
+      throw std::runtime_error(fmt::format("{}: unexpected columns '{}'", path_, line));
+    std::size_t n = 2;
+    while (std::getline(in, line)) {
+      ++n;
+      const auto cells = split(line);
+      // A line cut short by a kill is ignored: that evaluation is simply run again.
+      if (cells.size() != names_.size() + 6) continue;
+      Evaluation e;
+      try {
+        e.stage = cells[0];
+        e.index = std::stoi(cells[1]);
+        for (std::size_t k = 0; k < names_.size(); ++k) e.params.push_back(std::stod(cells[2 + k]));
+        e.cost = std::stod(cells[2 + names_.size()]);
+        e.cost_load = std::stod(cells[3 + names_.size()]);
+        e.cost_unload = std::stod(cells[4 + names_.size()]);
+        e.wall_seconds = std::stod(cells[5 + names_.size()]);
+      } catch (const std::exception&) {
+        continue;
+      }
+      index_[{e.stage, e.params}] = entries_.size();
+      entries_.push_back(e);
+    }
+  } else {
+    std::filesystem::create_directories(std::filesystem::path(path_).parent_path().empty()
+                                            ? std::filesystem::path(".")
+                                            : std::filesystem::path(path_).parent_path());
+    std::ofstream out(path_);
+    out << header_line(fingerprint_) << "\n" << columns_line(names_) << "\n";
+    if (!out) throw std::runtime_error(fmt::format("{}: cannot write the calibration log", path_));
+  }
+}
+
+std::optional<Evaluation> EvaluationLog::find(const std::string& stage, const std::vector<double>& params) const {
+  const auto it = index_.find({stage, params});
+  if (it == index_.end()) return std::nullopt;
+  ++replayed_;
+  return entries_[it->second];
+}
+
+void EvaluationLog::append(const Evaluation& e) {
+  // %.17g round-trips doubles exactly, so a replay finds exactly these parameters again.
+  std::string line = fmt::format("{},{}", e.stage, e.index);
+  for (double p : e.params) line += fmt::format(",{:.17g}", p);
+  line += fmt::format(",{:.17g},{:.17g},{:.17g},{:.3f}\n", e.cost, e.cost_load, e.cost_unload, e.wall_seconds);
+  const int fd = ::open(path_.c_str(), O_WRONLY | O_APPEND);
+  if (fd < 0) throw std::runtime_error(fmt::format("{}: cannot append to the calibration log", path_));
+  const bool ok = ::write(fd, line.data(), line.size()) == static_cast<ssize_t>(line.size()) && ::fsync(fd) == 0;
+  ::close(fd);
+  if (!ok) throw std::runtime_error(fmt::format("{}: writing the calibration log failed", path_));
+  index_[{e.stage, e.params}] = entries_.size();
+  entries_.push_back(e);
+}
+
+}  // namespace aerobpm

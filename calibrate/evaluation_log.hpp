@@ -1,0 +1,48 @@
+#pragma once
+// The log of a calibration: every finished evaluation is appended (and flushed to disk) the moment it finishes.
+// A restarted calibration reads the log and answers the optimiser's requests for logged parameters from it, so
+// it replays the finished part without simulating and continues where the run stopped. The optimiser is
+// deterministic and the costs are deterministic functions of the parameters, so the replay is exact.
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace aerobpm {
+
+struct Evaluation {
+  std::string stage;            // "modulus" or "simplex"
+  int index = 0;                // 1-based within its stage
+  std::vector<double> params;   // the varied values, in the log's parameter order
+  double cost = 0.0;            // Eq. 3 cost (simplex), or the simulated modulus in Pa (modulus stage)
+  double cost_load = 0.0, cost_unload = 0.0;
+  double wall_seconds = 0.0;
+};
+
+class EvaluationLog {
+ public:
+  // Opens (or creates) the log at path. An existing log must carry the same fingerprint (a hash of everything
+  // that determines the costs) and parameter names, else std::runtime_error says why and how to start anew.
+  EvaluationLog(std::string path, std::string fingerprint, std::vector<std::string> parameter_names);
+
+  // A finished evaluation of `stage` at exactly these parameters, if logged.
+  std::optional<Evaluation> find(const std::string& stage, const std::vector<double>& params) const;
+  void append(const Evaluation& e);  // writes one line and flushes it to disk
+
+  const std::vector<Evaluation>& entries() const { return entries_; }
+  std::size_t replayed() const { return replayed_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_, fingerprint_;
+  std::vector<std::string> names_;
+  std::vector<Evaluation> entries_;
+  std::map<std::pair<std::string, std::vector<double>>, std::size_t> index_;
+  mutable std::size_t replayed_ = 0;
+};
+
+// FNV-1a 64-bit hash as 16 hex digits (to fingerprint configs and data files).
+std::string fingerprint(const std::string& text);
+
+}  // namespace aerobpm

@@ -1,0 +1,117 @@
+#include "calibrate/measured_curve.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace aerobpm {
+
+namespace {
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  for (std::string cell; std::getline(ss, cell, ',');) out.push_back(trim(cell));
+  return out;
+}
+
+[[noreturn]] void fail(const std::string& source, std::size_t line, const std::string& what) {
+  throw std::runtime_error(fmt::format("{}:{}: {}", source, line, what));
+}
+
+double number(const std::string& cell, const std::string& column, const std::string& source, std::size_t line) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(cell, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != cell.size()) fail(source, line, fmt::format("{} '{}' is not a number", column, cell));
+  if (!std::isfinite(v)) fail(source, line, fmt::format("{} '{}' is not finite", column, cell));
+  return v;
+}
+}  // namespace
+
+std::optional<double> MeasuredCurve::number(const std::string& key) const {
+  const auto it = metadata.find(key);
+  if (it == metadata.end()) return std::nullopt;
+  try {
+    return std::stod(it->second);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+MeasuredCurve parse_measured_curve(const std::string& text, const std::string& source) {
+  MeasuredCurve m;
+  m.path = source;
+  std::stringstream in(text);
+  std::string line;
+  std::size_t n = 0;
+  bool header = false, has_std = false;
+  std::size_t last_line[2] = {0, 0};
+  for (; std::getline(in, line);) {
+    ++n;
+    const std::string t = trim(line);
+    if (t.empty()) continue;
+    if (t[0] == '#') {
+      const auto eq = t.find('=');
+      if (eq != std::string::npos) m.metadata[trim(t.substr(1, eq - 1))] = trim(t.substr(eq + 1));
+      continue;
+    }
+    const auto cells = split(t);
+    if (!header) {
+      const bool ok = (cells.size() == 3 || cells.size() == 4) && cells[0] == "strain" && cells[1] == "stress_MPa" &&
+                      cells.back() == "branch" && (cells.size() == 3 || cells[2] == "stress_std_MPa");
+      if (!ok)
+        fail(source, n, fmt::format("expected the header 'strain,stress_MPa[,stress_std_MPa],branch', found '{}'", t));
+      has_std = cells.size() == 4;
+      header = true;
+      continue;
+    }
+    if (cells.size() != (has_std ? 4u : 3u))
+      fail(source, n, fmt::format("expected {} columns, found {}", has_std ? 4 : 3, cells.size()));
+    const std::string& branch = cells.back();
+    if (branch != "load" && branch != "unload")
+      fail(source, n, fmt::format("branch '{}' is neither 'load' nor 'unload'", branch));
+    const bool loading = branch == "load";
+    const double strain = number(cells[0], "strain", source, n);
+    const double stress = number(cells[1], "stress_MPa", source, n) * 1e6;
+    const double sd = has_std ? number(cells[2], "stress_std_MPa", source, n) * 1e6 : 0.0;
+    if (strain < 0.0) fail(source, n, fmt::format("negative strain {}", strain));
+    CurveBranch& b = loading ? m.curve.load : m.curve.unload;
+    if (!b.empty()) {
+      const double prev = b.strain.back();
+      if (loading ? strain <= prev : strain >= prev)
+        fail(source, n, fmt::format("strain {} after {} (line {}): the {} branch must be strictly {} in strain", strain,
+                                    prev, last_line[loading ? 0 : 1], branch, loading ? "increasing" : "decreasing"));
+    }
+    last_line[loading ? 0 : 1] = n;
+    b.push(strain, stress, sd);
+  }
+  if (!header) fail(source, n, "no header line 'strain,stress_MPa,stress_std_MPa,branch' found");
+  if (m.curve.load.size() < 2) fail(source, n, "the loading branch ('load' rows) is missing or has fewer than 2 points");
+  if (m.curve.unload.size() < 2)
+    fail(source, n, "the unloading branch ('unload' rows) is missing or has fewer than 2 points");
+  return m;
+}
+
+MeasuredCurve read_measured_curve(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error(fmt::format("{}: cannot open the curve file", path));
+  std::stringstream buf;
+  buf << f.rdbuf();
+  return parse_measured_curve(buf.str(), path);
+}
+
+}  // namespace aerobpm

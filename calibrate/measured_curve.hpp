@@ -1,0 +1,26 @@
+#pragma once
+// Measured load/unload curves from CSV, in the format of the bundled reference curves (configs/curves/):
+//   # comment lines; "# key = value" lines are kept as metadata (e.g. density_kg_m3, youngs_modulus_MPa)
+//   strain,stress_MPa[,stress_std_MPa],branch
+//   0.000,0.0000,0.0000,load
+// Strain must be >= 0, increase along the loading branch and decrease along the unloading branch; both branches
+// must be present; every value finite. Errors name the file and the line.
+#include <map>
+#include <optional>
+#include <string>
+
+#include "experiments/curve.hpp"
+
+namespace aerobpm {
+
+struct MeasuredCurve {
+  std::string path;
+  Curve curve;                                // SI (stress in Pa)
+  std::map<std::string, std::string> metadata;  // from "# key = value" comment lines
+  std::optional<double> number(const std::string& key) const;
+};
+
+MeasuredCurve read_measured_curve(const std::string& path);
+MeasuredCurve parse_measured_curve(const std::string& text, const std::string& source_name);
+
+}  // namespace aerobpm
