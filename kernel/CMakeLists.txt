@@ -14,6 +14,8 @@ add_library(aerobpm_kernel
   time_step.cpp
   walls.cpp
   io/config.cpp
+  io/hdf5_file.cpp
+  io/xdmf.cpp
   ${AEROBPM_SPECIMEN_SOURCES}
 )
 target_link_libraries(aerobpm_kernel PUBLIC aerobpm_flags Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt

@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <limits>
 #include <stdexcept>
-#include <cstdio>
-#include <cstdlib>
 
 #include "kernel/cell_grid.hpp"
+#include "kernel/parallel.hpp"
 #include "kernel/specimen/cylinder.hpp"
 
 namespace aerobpm {
@@ -38,27 +38,68 @@ double overlap_shift(std::span<const Vec3> x, std::uint32_t i, double radius, co
   return worst;
 }
 
-// One Jacobi sweep: all shifts are computed from the same positions into a buffer (no order dependence, so
-// any thread count gives the same bits), then applied, the wall acting as a hard constraint.
-double sweep(std::vector<Vec3>& x, std::vector<Vec3>& shift, std::vector<Vec3>& vel, double mu, const PackingProblem& p, const CellGrid& grid,
-             const CylinderShape& domain, bool apply) {
+// Shifts of every sphere, all computed from the same positions into a buffer (no order dependence, so any thread
+// count gives the same bits); returns the largest pair overlap.
+double measure(std::span<const Vec3> x, double radius, const CellGrid& grid, std::vector<Vec3>& shift) {
   const std::int64_t n = static_cast<std::int64_t>(x.size());
+  const bool parallel = x.size() >= kParallelThreshold;
   double worst = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : worst)
+#pragma omp parallel for schedule(static) reduction(max : worst) if (parallel)
   for (std::int64_t i = 0; i < n; ++i)
-    worst = std::max(worst, overlap_shift(x, static_cast<std::uint32_t>(i), p.radius, grid, shift[i]));
-  if (!apply || worst <= p.overlap_tolerance * p.radius) return worst;
-  const double cap = p.radius;  // the first sweeps see deep random overlaps: limit the step to half a diameter
-#pragma omp parallel for schedule(static)
+    worst = std::max(worst, overlap_shift(x, static_cast<std::uint32_t>(i), radius, grid, shift[i]));
+  return worst;
+}
+
+// Moves every sphere by its relaxed shift plus the heavy-ball momentum of its last move. Plain Jacobi shifts
+// converge slowly near a jammed network (thousands of sweeps at packing fraction 0.6); the momentum term cuts
+// that to a few hundred. The wall is a hard constraint: a centre that leaves its domain is put back onto it,
+// which is the shift along the wall force by the wall overlap.
+void move(std::vector<Vec3>& x, std::vector<Vec3>& last_move, const std::vector<Vec3>& shift,
+          const PackingProblem& p, const CylinderShape& domain) {
+  const std::int64_t n = static_cast<std::int64_t>(x.size());
+  const bool parallel = x.size() >= kParallelThreshold;
+  const double cap = p.radius;  // the first sweeps see deep random overlaps: limit a step to half a diameter
+#pragma omp parallel for schedule(static) if (parallel)
   for (std::int64_t i = 0; i < n; ++i) {
-    Vec3 s = p.relaxation * shift[i] + mu * vel[i];
+    Vec3 s = p.relaxation * shift[i] + p.momentum * last_move[i];
     const double len = s.norm();
     if (len > cap) s *= cap / len;
-    const Vec3 old = x[i];
-    x[i] = project_into(domain, p.wall_radius, x[i] + s);
-    vel[i] = x[i] - old;
+    const Vec3 moved = project_into(domain, p.wall_radius, x[i] + s);
+    last_move[i] = moved - x[i];
+    x[i] = moved;
   }
-  return worst;
+}
+
+// Detects a stalled relaxation: the summed squared shifts (the overlap energy, summed serially so the value does
+// not depend on the thread count) have not dropped by 1 % within `window` sweeps.
+struct StallWatch {
+  int window;
+  double best = std::numeric_limits<double>::infinity();
+  int since = 0;
+  bool stalled(const std::vector<Vec3>& shift) {
+    double e = 0.0;
+    for (const auto& s : shift) e += s.squaredNorm();
+    if (e < 0.99 * best) {
+      best = e, since = 0;
+      return false;
+    }
+    if (++since < window) return false;
+    best = std::numeric_limits<double>::infinity(), since = 0;
+    return true;
+  }
+};
+
+// In a narrow cylinder a few overlapping spheres can jam as an arch between two points of the wall, a static
+// equilibrium no shift resolves. A small random displacement of the overlapping spheres (seeded, serial, so
+// still deterministic) breaks such arches; the momentum restarts from zero.
+void shake(std::vector<Vec3>& x, const std::vector<Vec3>& shift, std::vector<Vec3>& last_move,
+           const PackingProblem& p, const CylinderShape& domain, std::mt19937_64& rng) {
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (shift[i].squaredNorm() == 0.0) continue;
+    const Vec3 d(2.0 * unit_random(rng) - 1.0, 2.0 * unit_random(rng) - 1.0, 2.0 * unit_random(rng) - 1.0);
+    x[i] = project_into(domain, p.wall_radius, x[i] + (p.shake * p.radius) * d);
+  }
+  std::fill(last_move.begin(), last_move.end(), Vec3::Zero());
 }
 
 void check(const PackingProblem& p) {
@@ -68,6 +109,9 @@ void check(const PackingProblem& p) {
     throw std::invalid_argument("pack_spheres: the spheres do not fit into the cylinder");
   if (!(p.relaxation > 0.0 && p.relaxation <= 1.0))
     throw std::invalid_argument("pack_spheres: relaxation must be in (0, 1]");
+  if (!(p.momentum >= 0.0 && p.momentum < 1.0))
+    throw std::invalid_argument("pack_spheres: momentum must be in [0, 1)");
+  if (p.stall_window < 1 || !(p.shake >= 0.0)) throw std::invalid_argument("pack_spheres: bad stall settings");
   if (!(p.overlap_tolerance > 0.0)) throw std::invalid_argument("pack_spheres: overlap tolerance must be > 0");
 }
 
@@ -91,14 +135,8 @@ std::vector<Vec3> random_centres(const CylinderShape& container, double wall_rad
 
 double largest_overlap(std::span<const Vec3> x, double radius, CellGrid& grid) {
   grid.build(x, 2.0 * radius);
-  const std::int64_t n = static_cast<std::int64_t>(x.size());
-  double worst = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : worst)
-  for (std::int64_t i = 0; i < n; ++i) {
-    Vec3 unused;
-    worst = std::max(worst, overlap_shift(x, static_cast<std::uint32_t>(i), radius, grid, unused));
-  }
-  return worst;
+  std::vector<Vec3> unused(x.size());
+  return measure(x, radius, grid, unused);
 }
 
 PackingResult pack_spheres(const PackingProblem& p) {
@@ -106,20 +144,25 @@ PackingResult pack_spheres(const PackingProblem& p) {
   PackingResult r;
   r.position = random_centres(p.container, p.wall_radius, p.count, p.seed);
   const CylinderShape domain = centre_domain(p.container, p.wall_radius);
-  std::vector<Vec3> shift(p.count);
+  std::vector<Vec3> shift(p.count), last_move(p.count, Vec3::Zero());
   CellGrid grid;
-  double worst = 0.0, prev = 1e300;
-  std::vector<Vec3> vel(p.count, Vec3::Zero());
-  const double mu0 = getenv("MU") ? atof(getenv("MU")) : 0.0;
+  StallWatch stall{p.stall_window};
+  std::mt19937_64 shake_rng(p.seed ^ 0x9e3779b97f4a7c15ULL);  // its own stream: placement stays unchanged
+  const double tolerance = p.overlap_tolerance * p.radius;
   for (r.iterations = 1;; ++r.iterations) {
     grid.build(r.position, 2.0 * p.radius);
-    const bool last = r.iterations >= p.max_iterations;
-    worst = sweep(r.position, shift, vel, mu0, p, grid, domain, !last);
-    if (getenv("VERBOSE") && r.iterations % 50 == 0) fprintf(stderr, "%d %g\n", r.iterations, worst / p.radius);
-    if (worst <= p.overlap_tolerance * p.radius || last) break;
+    const double worst = measure(r.position, p.radius, grid, shift);
+    r.max_overlap = worst / p.radius;
+    r.converged = worst <= tolerance;
+    // The result is the last measured state, so its reported overlap is exact.
+    if (r.converged || r.iterations >= p.max_iterations) break;
+    if (stall.stalled(shift)) {
+      shake(r.position, shift, last_move, p, domain, shake_rng);
+      ++r.shakes;
+      continue;
+    }
+    move(r.position, last_move, shift, p, domain);
   }
-  r.max_overlap = worst / p.radius;
-  r.converged = worst <= p.overlap_tolerance * p.radius;
   return r;
 }
 

@@ -20,7 +20,10 @@ struct PackingProblem {
   double wall_radius = 0.0;  // m, radius the wall acts on: the final radius, so the shrunk spheres touch it
   double overlap_tolerance = 1e-3;  // stop when every pair overlap is below this fraction of radius
   int max_iterations = 20000;
-  double relaxation = 0.5;   // fraction of the summed half-overlaps a sphere moves per iteration
+  double relaxation = 1.0;   // fraction of the summed half-overlaps a sphere moves per iteration
+  double momentum = 0.9;     // fraction of its previous move a sphere repeats (heavy-ball acceleration)
+  int stall_window = 200;    // sweeps without a 1 % drop of the overlap energy before a shake
+  double shake = 0.1;        // random displacement of a shake, fraction of radius (per coordinate, at most)
   std::uint64_t seed = 1;
 };
 
@@ -28,6 +31,7 @@ struct PackingResult {
   std::vector<Vec3> position;
   int iterations = 0;          // overlap evaluations done
   double max_overlap = 0.0;    // largest pair overlap of the returned positions, relative to radius
+  int shakes = 0;              // random displacements applied to break jammed arches (see packing.cpp)
   bool converged = false;
 };
 

@@ -32,13 +32,14 @@ struct GeneratorSpec {
   CylinderShape shape;
   double particle_radius = 152.5e-6;   // m, final radius after the shrink
   double bond_radius = 122.5e-6;       // m (a bond gets min(r_b, r_i, r_j))
-  double bond_distance = 405e-6;       // m, centre-distance threshold for a bond
+  double bond_distance = 366.5e-6;      // m, centre-distance threshold for a bond
   double packing_fraction = 0.4525;    // final (after the shrink); sets the particle count
   std::size_t particle_count = 0;      // if > 0 it overrides packing_fraction
-  double packing_fraction_initial = 0.6;  // during the force-biased stage (sets the inflated radius)
+  double packing_fraction_initial = 0.58;  // during the force-biased stage (sets the inflated radius)
   double overlap_tolerance = 1e-3;     // largest relative overlap (of the inflated radius) left after packing
   int max_iterations = 20000;
-  double relaxation = 0.5;             // fraction of the summed overlap shifts applied per iteration
+  double relaxation = 1.0;             // fraction of the summed half-overlap shifts applied per iteration
+  double momentum = 0.9;               // fraction of its previous shift a particle repeats (heavy ball)
   double coarse_graining = 1.0;        // s: radii and distances multiplied by s relative to full scale
   std::uint64_t seed = 1;
   SpecimenMaterial material;
@@ -47,6 +48,7 @@ struct GeneratorSpec {
 struct SpecimenStats {
   std::size_t particles = 0, bonds = 0, unbonded_particles = 0;
   double bonds_per_particle = 0.0;     // coordination number 2 * bonds / particles
+  double interior_bonds_per_particle = 0.0;  // the same over particles deeper than bond_distance below the surface
   double bond_length_mean = 0.0, bond_length_min = 0.0, bond_length_max = 0.0;  // m
   double packing_fraction_initial = 0.0, packing_fraction_final = 0.0;
   double inflated_radius = 0.0;        // m, radius during the force-biased stage
@@ -54,6 +56,7 @@ struct SpecimenStats {
   double min_gap = 0.0;                // m, smallest surface gap between final spheres (> 0: no contacts)
   double boundary_fraction = 0.0;      // particles whose centre is closer than bond_distance to the surface
   int iterations = 0;
+  int shakes = 0;                      // random kicks that broke jammed arches during packing
   double seconds = 0.0;                // wall-clock time of generate()
 };
 
