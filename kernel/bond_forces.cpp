@@ -4,7 +4,7 @@ namespace aerobpm {
 
 void BondStiffness::compute(const Bonds& b) {
   const std::size_t n = b.size();
-  area.resize(n), normal.resize(n), shear.resize(n), bending.resize(n), torsion.resize(n), inverse_length0.resize(n);
+  area.resize(n), normal.resize(n), shear.resize(n), bending.resize(n), torsion.resize(n);
   for (std::size_t q = 0; q < n; ++q) {
     const BeamSection s = beam_section(b.radius[q]);
     const double e = b.youngs_modulus[q];
@@ -15,7 +15,6 @@ void BondStiffness::compute(const Bonds& b) {
     shear[q] = g * s.area / l0;
     bending[q] = e * s.inertia / l0;
     torsion[q] = g * s.polar / l0;
-    inverse_length0[q] = 1.0 / l0;
   }
 }
 

@@ -15,7 +15,7 @@ namespace aerobpm {
 
 // Stiffnesses derived from E, nu, r_b, L0: k_n = E A / L0, k_t = G A / L0, k_b = E I / L0, k_tw = G J / L0.
 struct BondStiffness {
-  std::vector<double> area, normal, shear, bending, torsion, inverse_length0;
+  std::vector<double> area, normal, shear, bending, torsion;
   void compute(const Bonds& bonds);
 };
 
@@ -103,7 +103,9 @@ BondPassResult compute_bond_forces(const typename Law::Coeffs& law, Bonds& bonds
     mb -= mb.dot(n) * n;
 
     // Normal force from the law; compressive strain c = -eps.
-    const double c = 1.0 - len * k.inverse_length0[b];
+    // (L0 - L) is exact (Sterbenz), so c has full relative precision even near zero strain.
+    const double l0 = bonds.length0[b];
+    const double c = (l0 - len) / l0;
     const BondStatus before = status;
     double c_max = bonds.max_compression[b];
     const double sigma = Law::stress(law, c, bonds.youngs_modulus[b], status, c_max);
