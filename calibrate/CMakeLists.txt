@@ -6,13 +6,19 @@ add_library(aerobpm_calibrate
   evaluation_log.cpp
   measured_curve.cpp
   modulus.cpp
+  report.cpp
+  calibration_config.cpp
+  power_law.cpp
+  prediction.cpp
 )
 target_link_libraries(aerobpm_calibrate PUBLIC aerobpm_experiments PRIVATE NLopt::nlopt)
 
 add_executable(aerobpm
   cli/main.cpp
   cli/common.cpp
+  cli/cmd_calibrate.cpp
   cli/cmd_compress.cpp
   cli/cmd_generate.cpp
+  cli/cmd_predict.cpp
 )
 target_link_libraries(aerobpm PRIVATE aerobpm_calibrate CLI11::CLI11 spdlog::spdlog)

@@ -146,26 +146,35 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
   obj.names = fitted_names(p.model.bond_law, spec);
   const std::size_t n = obj.fit.size();
   obj.max_evaluations = spec.max_evaluations > 0 ? spec.max_evaluations : int(200 * n);
-  std::vector<double> x(n), step(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    x[k] = out.model.bond_law.values[obj.fit[k]];
-    step[k] = spec.initial_step * x[k];  // signed, like fminsearch: a negative beta steps to 1.05 beta
-  }
+  std::vector<double> x(n);
+  for (std::size_t k = 0; k < n; ++k) x[k] = out.model.bond_law.values[obj.fit[k]];
   out.names = obj.names;
   out.start = x;
-  nlopt::opt opt(nlopt::LN_NELDERMEAD, unsigned(n));
-  if (!spec.lower.empty()) opt.set_lower_bounds(spec.lower);
-  if (!spec.upper.empty()) opt.set_upper_bounds(spec.upper);
-  opt.set_initial_step(step);
-  opt.set_xtol_rel(spec.xtol_rel);
-  opt.set_ftol_rel(spec.ftol_rel);
-  opt.set_maxeval(obj.max_evaluations);
-  opt.set_min_objective(nlopt_objective, &obj);
-  double best = 0.0;
-  try {
-    out.stop_reason = result_name(opt.optimize(x, best));
-  } catch (const nlopt::roundoff_limited&) {
-    out.stop_reason = "round-off limited";
+  for (int round = 0; round <= spec.restarts; ++round) {
+    const double before = obj.best;
+    const int left = obj.max_evaluations - obj.evaluations;
+    if (left <= int(n) + 1) break;
+    std::vector<double> step(n);
+    const double rel = round == 0 ? spec.initial_step : spec.restart_step;
+    for (std::size_t k = 0; k < n; ++k) step[k] = rel * x[k];  // signed, like fminsearch
+    nlopt::opt opt(nlopt::LN_NELDERMEAD, unsigned(n));
+    if (!spec.lower.empty()) opt.set_lower_bounds(spec.lower);
+    if (!spec.upper.empty()) opt.set_upper_bounds(spec.upper);
+    opt.set_initial_step(step);
+    opt.set_xtol_rel(spec.xtol_rel);
+    opt.set_ftol_rel(spec.ftol_rel);
+    opt.set_maxeval(left);
+    opt.set_min_objective(nlopt_objective, &obj);
+    double best = 0.0;
+    try {
+      out.stop_reason = result_name(opt.optimize(x, best));
+    } catch (const nlopt::roundoff_limited&) {
+      out.stop_reason = "round-off limited";
+    }
+    x = obj.best_x;
+    if (round > 0) out.stop_reason += fmt::format(" after {} restart(s)", round);
+    if (round > 0 && !(obj.best < before * (1.0 - spec.ftol_rel))) break;  // the restart found nothing better
+    if (round < spec.restarts) spdlog::info("step 2: simplex stopped ({}); restarting from the best point", out.stop_reason);
   }
   out.fitted = obj.best_x;
   for (std::size_t k = 0; k < n; ++k) out.model.bond_law.values.si[obj.fit[k]] = obj.best_x[k];

@@ -29,7 +29,13 @@ struct CalibrationSpec {
   std::vector<double> lower, upper;  // bounds of the fitted parameters (SI)
   double initial_step = 0.05;        // the simplex: each coordinate x (1 + initial_step)
   double xtol_rel = 1e-4, ftol_rel = 1e-4;
-  int max_evaluations = 0;           // 0: 200 per fitted parameter (fminsearch's default)
+  int max_evaluations = 0;           // 0: 200 per fitted parameter (fminsearch's default); over all restarts
+  // Nelder-Mead can collapse its simplex in a curved valley before reaching the minimum. After it stops, it is
+  // restarted from the best point with a fresh simplex, up to `restarts` times, while a restart still improves
+  // the cost by more than ftol_rel. A restart's simplex is larger (restart_step), so that it spans the flat
+  // stretches where the first simplex shrank.
+  int restarts = 2;
+  double restart_step = 0.2;
   std::size_t cost_grid = 2001;
 };
 

@@ -18,7 +18,7 @@ constexpr ParamSpec kModelParams[] = {
     {"break_strain", 1.0, 0.05, 1e-9, 10.0, "tensile break strain of bonds (with effects.tensile_breakage)"},
 };
 constexpr ParamSpec kSolverParams[] = {
-    {"time_step_safety", 1.0, 0.8, 1e-3, 1.0, "fraction of the stable time step bound used"},
+    {"time_step_safety", 1.0, 0.8, 1e-3, 10.0, "fraction of the stable time step bound used"},
     {"time_step_interval", 1.0, 100, 1, 1e9, "steps between full time-step estimates"},
     {"rayleigh_fraction", 1.0, 0.3, 1e-3, 10.0, "cap dt at this fraction of the Rayleigh time (contacts)"},
     {"skin_ratio", 1.0, 0.15, 0.0, 10.0, "Verlet skin / smallest particle radius"},

@@ -7,4 +7,6 @@ class App;
 namespace aerobpm::cli {
 void add_generate_command(CLI::App& app);
 void add_compress_command(CLI::App& app);
+void add_calibrate_command(CLI::App& app);
+void add_predict_command(CLI::App& app);
 }  // namespace aerobpm::cli

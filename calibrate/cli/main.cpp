@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   aerobpm::cli::add_generate_command(app);
   aerobpm::cli::add_compress_command(app);
+  aerobpm::cli::add_calibrate_command(app);
+  aerobpm::cli::add_predict_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,32 @@
+#include "calibrate/prediction.hpp"
+
+#include "calibrate/measured_curve.hpp"
+#include "calibrate/modulus.hpp"
+
+namespace aerobpm {
+
+ModelSpec model_at_density(const ModelSpec& calibrated, const PowerLaw& law, double rho, double rho_ref) {
+  // rho == rho_ref gives a ratio of exactly 1, so the calibrated model is reproduced bit for bit.
+  return rho == rho_ref ? calibrated : calibrated.scaled(law.ratio(rho, rho_ref));
+}
+
+PredictionItem predict_one(const std::vector<Specimen>& specimens, const ModelSpec& calibrated, const PowerLaw& law,
+                           double rho_ref, const PredictionTarget& target, const CompressionSpec& compression,
+                           Progress& progress) {
+  PredictionItem item;
+  item.target = target;
+  item.modulus_ratio = target.density == rho_ref ? 1.0 : law.ratio(target.density, rho_ref);
+  item.model = model_at_density(calibrated, law, target.density, rho_ref);
+  item.run = run_compression_ensemble(specimens, item.model, compression, progress);
+  item.simulated_modulus = youngs_modulus(item.run.mean);
+  for (const auto& r : item.run.runs) item.residual_strain += r.summary.residual_strain / double(item.run.runs.size());
+  if (!target.measured_curve.empty()) {
+    const MeasuredCurve m = read_measured_curve(target.measured_curve);
+    item.cost = curve_distance(m.curve, item.run.mean);
+    item.measured_area = curve_area(m.curve);
+    item.measured_modulus = youngs_modulus(m.curve);
+  }
+  return item;
+}
+
+}  // namespace aerobpm

@@ -1,0 +1,123 @@
+#include "calibrate/report.hpp"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+
+#include "experiments/outputs.hpp"
+
+namespace aerobpm {
+
+std::string model_toml(const ModelSpec& m) {
+  const auto& info = bond_law_info(m.bond_law.kind);
+  std::string s = fmt::format(
+      "[model]\nbond_law = \"{}\"\nbond_youngs_modulus_MPa = {:.10g}\nparticle_youngs_ratio = {:.10g}\n"
+      "poisson_ratio = {:.10g}\nparticle_density_kg_m3 = {:.10g}\n",
+      info.name, m.bond_youngs * 1e-6, m.particle_youngs_ratio, m.poisson, m.particle_density);
+  if (!info.params.empty()) {
+    s += fmt::format("\n[model.{}]\n", info.name);
+    for (std::size_t k = 0; k < info.params.size(); ++k)
+      s += fmt::format("{} = {:.10g}\n", info.params[k].key, m.bond_law.values[k] / info.params[k].to_si);
+  }
+  s += fmt::format("\n[model.contact]\nsliding_friction = {:.10g}\nrolling_friction = {:.10g}\nrestitution = {:.10g}\n",
+                   m.contact.sliding_friction, m.contact.rolling_friction, m.contact.restitution);
+  return s;
+}
+
+namespace {
+std::string params_text(const std::vector<std::string>& names, const std::vector<double>& v) {
+  std::string s;
+  for (std::size_t k = 0; k < names.size(); ++k) s += fmt::format("{}{} = {:.6g}", k ? ", " : "", names[k], v[k]);
+  return s;
+}
+
+std::string history_csv(const EvaluationLog& log, const std::vector<std::string>& names) {
+  std::string s = "# every evaluation of the calibration, in order (stage modulus: cost is the simulated modulus in MPa)\n";
+  s += "stage,evaluation";
+  for (const auto& n : names) s += "," + n;
+  s += ",bond_youngs_modulus_MPa,cost_MPa,cost_load_MPa,cost_unload_MPa,best_cost_MPa,wall_seconds\n";
+  double best = 1e300;
+  for (const auto& e : log.entries()) {
+    if (e.stage == "modulus") {
+      s += fmt::format("modulus,{}", e.index);
+      for (std::size_t k = 0; k < names.size(); ++k) s += ",";
+      s += fmt::format(",{:.10g},{:.10g},,,,{:.3f}\n", e.params[0] * 1e-6, e.cost * 1e-6, e.wall_seconds);
+      continue;
+    }
+    best = std::min(best, e.cost);
+    s += fmt::format("simplex,{}", e.index);
+    for (double p : e.params) s += fmt::format(",{:.10g}", p);
+    s += fmt::format(",,{:.10g},{:.10g},{:.10g},{:.10g},{:.3f}\n", e.cost * 1e-6, e.cost_load * 1e-6,
+                     e.cost_unload * 1e-6, best * 1e-6, e.wall_seconds);
+  }
+  return s;
+}
+}  // namespace
+
+CalibrationOutputs write_calibration_outputs(const std::string& dir, const CalibrationResult& r,
+                                             const CalibrationProblem& p, const EvaluationLog& log,
+                                             const std::string& config_path, const std::string& config_text,
+                                             const std::vector<std::uint64_t>& seeds) {
+  std::filesystem::create_directories(dir);
+  CalibrationOutputs o;
+  auto path = [&](const char* name) { return (std::filesystem::path(dir) / name).string(); };
+  o.fitted_toml = path("fitted.toml"), o.history_csv = path("history.csv"), o.cost_png = path("cost.png");
+  o.report_md = path("report.md");
+
+  std::string fitted = fmt::format(
+      "# Fitted by `aerobpm calibrate {}` (aerobpm {}) against {}.\n"
+      "# Load it with `aerobpm compress CONFIG --model fitted.toml` or name it in a predict config.\n",
+      config_path, AEROBPM_VERSION, p.measured.path);
+  fitted += model_toml(r.model);
+  fitted += fmt::format(
+      "\n[fit]\nmeasured_curve = \"{}\"\ncost_MPa = {:.10g}\nstart_cost_MPa = {:.10g}\nrelative_cost = {:.6g}\n"
+      "measured_modulus_MPa = {:.10g}\nsimulated_modulus_MPa = {:.10g}\nevaluations = {}\nstop_reason = \"{}\"\n",
+      p.measured.path, r.best_cost.total() * 1e-6, r.start_cost.total() * 1e-6, r.best_cost.total() / r.measured_area,
+      r.measured_modulus * 1e-6, r.simulated_modulus * 1e-6, r.evaluations, r.stop_reason);
+  write_text_file(o.fitted_toml, fitted);
+  write_text_file(o.history_csv, history_csv(log, r.names));
+
+  std::vector<Curve> curves;
+  std::vector<FinalState> states;
+  RunRecord record{"calibration fit", config_text, seeds, {}};
+  for (const auto& run : r.fitted_runs) {
+    curves.push_back(run.curve);
+    states.push_back(run.final_state);
+    record.summaries.push_back(summary_fields(run.summary));
+  }
+  const ResultPaths fit = write_results(dir, "fit", r.fitted_curve, curves, states, record);
+  o.fit_csv = fit.csv, o.fit_png = fit.png;
+  plot_curves(fit.png, {{"measured", p.measured.path}, {"fitted (mean of specimens)", fit.csv}},
+              fmt::format("calibration: {}", params_text(r.names, r.fitted)));
+  const std::string script = std::string(AEROBPM_SOURCE_DIR) + "/scripts/plot_history.py";
+  if (std::system(fmt::format("/usr/bin/python3 '{}' '{}' '{}' 2>&1", script, o.history_csv, o.cost_png).c_str()) != 0)
+    o.cost_png.clear();
+
+  std::string md = fmt::format("# Calibration report\n\nConfig `{}`, measured curve `{}`, {} specimen(s) (seeds:",
+                               config_path, p.measured.path, p.specimens.size());
+  for (auto s : seeds) md += fmt::format(" {}", s);
+  md += fmt::format(
+      "), aerobpm {}.\n\n## Step 1: bond modulus\nMeasured Young's modulus (least-squares slope, {:.0f} % to {:.0f} % "
+      "strain): **{:.4g} MPa**. Fitted bond modulus E_b = **{:.6g} MPa** (particle E = {:.6g} MPa), simulated modulus "
+      "{:.4g} MPa ({:+.2f} %) after {} elastic run(s).\n\n",
+      AEROBPM_VERSION, 100 * 0.01, 100 * 0.04, r.measured_modulus * 1e-6, r.model.bond_youngs * 1e-6,
+      r.model.particle_youngs() * 1e-6, r.simulated_modulus * 1e-6, 100.0 * (r.simulated_modulus / r.measured_modulus - 1.0),
+      r.modulus_runs);
+  md += fmt::format(
+      "## Step 2: Nelder-Mead simplex\n| | start | fitted |\n|---|---|---|\n");
+  for (std::size_t k = 0; k < r.names.size(); ++k)
+    md += fmt::format("| {} | {:.6g} | **{:.6g}** |\n", r.names[k], r.start[k], r.fitted[k]);
+  md += fmt::format(
+      "| Eq. 3 cost (MPa) | {:.5g} | **{:.5g}** |\n| cost / area under the measured curve | {:.3f} | **{:.4f}** |\n\n"
+      "Loading part of the cost {:.4g} MPa, unloading part {:.4g} MPa. {} evaluations ({} replayed from the log), "
+      "stopped: {}. Wall time {:.0f} s.\n\n![measured and fitted curves](fit.png)\n\n![cost history](cost.png)\n\n",
+      r.start_cost.total() * 1e-6, r.best_cost.total() * 1e-6, r.start_cost.total() / r.measured_area,
+      r.best_cost.total() / r.measured_area, r.best_cost.load * 1e-6, r.best_cost.unload * 1e-6, r.evaluations,
+      r.replayed, r.stop_reason, r.wall_seconds);
+  md += "Files: `fitted.toml` (the model), `history.csv` (every evaluation), `fit.csv` / `fit.h5` / `fit.xdmf` (the "
+        "fitted curve and final states), `log.csv` (the resumable evaluation log).\n";
+  write_text_file(o.report_md, md);
+  return o;
+}
+
+}  // namespace aerobpm

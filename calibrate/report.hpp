@@ -1,0 +1,26 @@
+#pragma once
+// Outputs of a calibration, written atomically into the output folder:
+//   fitted.toml            the fitted model ([model] table: loadable by `compress --model` and `predict`)
+//   history.csv            every evaluation: parameters, cost, best so far, wall time
+//   fit.csv / fit.h5 ...   the fitted mean curve (and final states) as from `compress`
+//   fit.png, cost.png      measured vs fitted curves; cost against evaluation
+//   report.md              a short report with the numbers and the figures
+#include <string>
+
+#include "calibrate/calibration.hpp"
+
+namespace aerobpm {
+
+struct CalibrationOutputs {
+  std::string fitted_toml, history_csv, fit_csv, fit_png, cost_png, report_md;
+};
+
+// The [model] table of a model, as TOML text (round-trips through read_model).
+std::string model_toml(const ModelSpec& m);
+
+CalibrationOutputs write_calibration_outputs(const std::string& dir, const CalibrationResult& r,
+                                             const CalibrationProblem& p, const EvaluationLog& log,
+                                             const std::string& config_path, const std::string& config_text,
+                                             const std::vector<std::uint64_t>& seeds);
+
+}  // namespace aerobpm

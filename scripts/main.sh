@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# The main job: sets everything up, then on the bundled reconstructed curves (configs/curves/: NOT measured data)
+#   1. calibrates the model on 5 g/L (step 1: bond modulus; step 2: Nelder-Mead over eps_y, beta, alpha),
+#   2. fits Eq. 1 (ln E = a + b ln rho) to the (density, modulus) data and predicts 0.5 and 1 g/L,
+#   3. writes results/main/report.md with the parameters, costs and figures.
+# About 15 minutes on two cores (setup included). Results go to results/main/ (override: AEROBPM_RESULTS).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+"$root/scripts/setup.sh" "$root/build"
+aerobpm="$root/build/calibrate/aerobpm"
+out=${AEROBPM_RESULTS:-results/main}
+"$aerobpm" calibrate configs/calibration/alginate_5gL_cg1k.toml -o "$out/calibration"
+"$aerobpm" predict configs/prediction/alginate_cg1k.toml --model "$out/calibration/fitted.toml" -o "$out/prediction"
+/usr/bin/python3 "$root/scripts/main_report.py" "$out"
+echo "main job done: $out/report.md"

@@ -1,0 +1,57 @@
+#!/usr/bin/python3
+"""Assembles the main job's report (results/main/report.md) from the calibration and prediction outputs.
+
+Usage: main_report.py RESULTS_DIR    (RESULTS_DIR holds calibration/ and prediction/)
+"""
+import os
+import sys
+import tomllib
+
+
+def main(out):
+    cal = os.path.join(out, "calibration")
+    pred = os.path.join(out, "prediction")
+    with open(os.path.join(cal, "fitted.toml"), "rb") as f:
+        fitted = tomllib.load(f)
+    model, fit = fitted["model"], fitted["fit"]
+    law = model["bond_law"]
+    params = model.get(law, {})
+    lines = [
+        "# aerobpm main job: calibrate on 5 g/L, predict 0.5 and 1 g/L",
+        "",
+        "**The curves used here are reconstructions, not measurements**: `configs/curves/` holds curves rebuilt from",
+        "the features the paper (Dosta, Jarolin, Gurikov, Molecules 2019) states in its text, with assumed densities.",
+        "Replace them with measured curves for real work.",
+        "",
+        "## Calibration (5 g/L)",
+        "",
+        f"Bond law `{law}`; fitted parameters:",
+        "",
+        "| parameter | value |",
+        "|---|---|",
+    ]
+    lines += [f"| {k} | {v:.6g} |" for k, v in params.items()]
+    lines += [
+        f"| bond Young's modulus E_b (MPa) | {model['bond_youngs_modulus_MPa']:.6g} |",
+        "",
+        f"Measured modulus {fit['measured_modulus_MPa']:.4g} MPa, simulated {fit['simulated_modulus_MPa']:.4g} MPa. "
+        f"Eq. 3 cost {fit['cost_MPa']:.4g} MPa ({100 * fit['relative_cost']:.2f} % of the area under the measured "
+        f"curve), from {fit['start_cost_MPa']:.4g} MPa at the paper's parameters; {fit['evaluations']} simplex "
+        f"evaluations ({fit['stop_reason']}).",
+        "",
+        "![calibration](calibration/fit.png)",
+        "",
+        "![cost history](calibration/cost.png)",
+        "",
+        "Details: [calibration/report.md](calibration/report.md).",
+        "",
+    ]
+    with open(os.path.join(pred, "prediction.md")) as f:
+        body = f.read().split("\n", 1)[1].replace("](prediction.png)", "](prediction/prediction.png)")
+    lines += ["## Prediction across densities", body]
+    with open(os.path.join(out, "report.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])

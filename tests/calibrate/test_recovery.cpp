@@ -1,0 +1,62 @@
+// The recovery check: a synthetic "measured" curve is made from known bond law parameters on a small specimen;
+// the calibration, started elsewhere, must find them again. Two known points, far apart; each runs in a few
+// minutes on one core, and ctest runs them side by side.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include "calibrate/calibration.hpp"
+#include "kernel/specimen/generator.hpp"
+#include "kernel/specimen/specimen_config.hpp"
+
+using namespace aerobpm;
+
+namespace {
+struct Recovery {
+  std::vector<double> truth, start;
+  CalibrationResult result;
+};
+
+Recovery recover(const std::vector<double>& truth, const std::vector<double>& start, const std::string& tag) {
+  CalibrationProblem p;
+  p.specimens.push_back(generate(load_generator_spec(std::string(AEROBPM_SOURCE_DIR) + "/configs/specimens/cg_500.toml")));
+  p.model.bond_youngs = 20e6;
+  p.model.bond_law = {BondLawKind::aerogel, ParamValues{truth}};
+  p.compression.punch_speed = 8.0;  // the synthetic curve is made at the same speed: quasi-statics do not matter
+  p.measured.path = "synthetic";
+  p.measured.curve = run_compression(p.specimens[0], p.model, p.compression).curve;
+  p.model.bond_law.values.si = start;
+
+  CalibrationSpec spec;
+  spec.fit_modulus = false;  // E_b is known here; step 1 has its own test
+  spec.lower = {0.005, -3.0, 1.0};
+  spec.upper = {0.2, -0.01, 300.0};
+  spec.xtol_rel = 1e-3;
+  spec.ftol_rel = 1e-3;
+  spec.max_evaluations = 250;
+  const std::string log_path = (std::filesystem::temp_directory_path() / ("aerobpm_recovery_" + tag + ".csv")).string();
+  std::filesystem::remove(log_path);
+  EvaluationLog log(log_path, "recovery-" + tag, {"yield_strain", "softening_ratio", "interlocking_ratio"});
+  Recovery r{truth, start, calibrate(p, spec, log)};
+  std::filesystem::remove(log_path);
+  return r;
+}
+
+void check(const Recovery& r) {
+  const auto& x = r.result.fitted;
+  INFO("fitted " << x[0] << ", " << x[1] << ", " << x[2] << " after " << r.result.evaluations
+                 << " evaluations; cost " << r.result.start_cost.total() << " -> " << r.result.best_cost.total());
+  CHECK(std::abs(x[0] / r.truth[0] - 1.0) <= 0.02);
+  CHECK(std::abs(x[1] / r.truth[1] - 1.0) <= 0.05);
+  CHECK(std::abs(x[2] / r.truth[2] - 1.0) <= 0.05);
+  CHECK(r.result.best_cost.total() * 100.0 <= r.result.start_cost.total());
+}
+}  // namespace
+
+TEST_CASE("recovery: the paper's parameters (3.52 %, -0.3, 30) from (2.5 %, -0.5, 15)", "[recovery]") {
+  check(recover({0.0352, -0.3, 30.0}, {0.025, -0.5, 15.0}, "paper"));
+}
+
+TEST_CASE("recovery: a second point (6 %, -0.8, 10) from (4.5 %, -1.1, 6)", "[recovery]") {
+  check(recover({0.06, -0.8, 10.0}, {0.045, -1.1, 6.0}, "second"));
+}

@@ -1,0 +1,104 @@
+// The load/unload compression experiment on a small specimen (~500 particles).
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "calibrate/cost.hpp"
+#include "calibrate/modulus.hpp"
+#include "experiments/compression.hpp"
+#include "kernel/specimen/generator.hpp"
+#include "kernel/specimen/specimen_config.hpp"
+
+using namespace aerobpm;
+
+namespace {
+const Specimen& small_specimen(std::uint64_t seed = 1) {
+  static std::map<std::uint64_t, Specimen> cache;
+  auto it = cache.find(seed);
+  if (it == cache.end()) {
+    GeneratorSpec spec = load_generator_spec(std::string(AEROBPM_SOURCE_DIR) + "/configs/specimens/cg_500.toml");
+    spec.seed = seed;
+    it = cache.emplace(seed, generate(spec)).first;
+  }
+  return it->second;
+}
+
+ModelSpec paper_model() {
+  ModelSpec m;
+  m.bond_youngs = 20e6;
+  m.bond_law = {BondLawKind::aerogel, ParamValues{{0.0352, -0.3, 30.0}}};
+  return m;
+}
+
+// Tangent modulus of the loading branch between two strains (least squares).
+double tangent(const Curve& c, double from, double to) { return youngs_modulus(c, {from, to}); }
+}  // namespace
+
+TEST_CASE("compression with the paper's law: elastic to ~4 %, yielding beyond, elastic recovery", "[compression]") {
+  CompressionSpec spec;
+  spec.punch_speed = 2.0;
+  const CompressionRun run = run_compression(small_specimen(), paper_model(), spec);
+  const Curve& c = run.curve;
+  const double e_initial = tangent(c, 0.004, 0.02), e_upper = tangent(c, 0.02, 0.035);
+  const double e_yield = tangent(c, 0.06, 0.12);
+  INFO("tangent moduli: " << e_initial * 1e-6 << " MPa (0.4-2 %), " << e_upper * 1e-6 << " MPa (2-3.5 %), "
+                          << e_yield * 1e-6 << " MPa (6-12 %); residual strain " << run.summary.residual_strain);
+  CHECK(std::abs(e_upper / e_initial - 1.0) < 0.15);  // linear up to about 4 %
+  CHECK(e_yield < 0.5 * e_initial);                    // then yielding
+  CHECK(run.summary.bonds_collapsed > 0);
+  CHECK(c.load.strain.back() == Approx(0.4).margin(0.002));
+  // Unloading recovers part of the strain elastically: the force vanishes well before the punch is back.
+  CHECK(run.summary.residual_strain < 0.4 - 0.01);
+  CHECK(run.summary.residual_strain > 0.0);
+  CHECK(c.unload.stress.front() > 0.0);
+}
+
+TEST_CASE("elastic bonds and 2 % strain: unloading retraces loading within 2 %", "[compression]") {
+  ModelSpec m = paper_model();
+  m.bond_law = default_bond_law("linear_elastic");
+  CompressionSpec spec;
+  spec.max_strain = 0.02;
+  spec.punch_speed = 0.5;
+  const CompressionRun run = run_compression(small_specimen(), m, spec);
+  const double peak = *std::max_element(run.curve.load.stress.begin(), run.curve.load.stress.end());
+  double worst = 0.0;
+  for (double e = 0.002; e <= 0.018 + 1e-12; e += 0.002)
+    worst = std::max(worst, std::abs(branch_value(run.curve.unload, e, true) - branch_value(run.curve.load, e, false)));
+  INFO("largest loading/unloading gap " << worst / peak * 100 << " % of the peak stress " << peak * 1e-6 << " MPa");
+  CHECK(worst <= 0.02 * peak);
+  CHECK(run.summary.bonds_collapsed == 0);
+}
+
+TEST_CASE("scaling bond and particle moduli by lambda scales the quasi-static curve by lambda", "[compression]") {
+  CompressionSpec spec;
+  spec.max_strain = 0.12;
+  spec.punch_speed = 1.0;
+  const double lambda = 3.0;
+  const ModelSpec base = paper_model();
+  const Curve c1 = run_compression(small_specimen(), base, spec).curve;
+  Curve c3 = run_compression(small_specimen(), base.scaled(lambda), spec).curve;
+  for (auto* b : {&c3.load, &c3.unload})
+    for (auto& s : b->stress) s /= lambda;
+  const double distance = curve_distance(c1, c3).total(), area = curve_area(c1);
+  INFO("Eq. 3 distance between the base curve and the scaled curve / lambda: " << distance / area * 100 << " % of the area");
+  CHECK(distance <= 0.01 * area);
+}
+
+TEST_CASE("the same run twice gives identical curves; specimens in parallel change nothing", "[compression]") {
+  CompressionSpec spec;
+  spec.max_strain = 0.08;
+  spec.punch_speed = 4.0;
+  const std::vector<Specimen> two = {small_specimen(1), small_specimen(2)};
+  const CompressionRun a = run_compression(two[0], paper_model(), spec);
+  const CompressionRun b = run_compression(two[0], paper_model(), spec);
+  CHECK(a.curve.load.stress == b.curve.load.stress);
+  CHECK(a.curve.unload.stress == b.curve.unload.stress);
+  const EnsembleRun e = run_compression_ensemble(two, paper_model(), spec);
+  CHECK(e.runs[0].curve.load.stress == a.curve.load.stress);
+  const CompressionRun second = run_compression(two[1], paper_model(), spec);
+  CHECK(e.runs[1].curve.unload.stress == second.curve.unload.stress);
+  // The mean is the average of the two at every point.
+  CHECK(e.mean.load.stress[10] == Approx(0.5 * (a.curve.load.stress[10] + second.curve.load.stress[10])));
+}
