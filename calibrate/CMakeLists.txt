@@ -16,8 +16,10 @@ target_link_libraries(aerobpm_calibrate PUBLIC aerobpm_experiments PRIVATE NLopt
 add_executable(aerobpm
   cli/main.cpp
   cli/common.cpp
+  cli/cmd_bend.cpp
   cli/cmd_calibrate.cpp
   cli/cmd_compress.cpp
+  cli/cmd_distance.cpp
   cli/cmd_generate.cpp
   cli/cmd_predict.cpp
 )

@@ -30,9 +30,11 @@ double fit_modulus(const CalibrationProblem& p, const CalibrationSpec& spec, Eva
   CompressionSpec short_run = p.compression;
   short_run.max_strain = spec.window.to + 2.0 * short_run.strain_spacing;
   short_run.unload = false;
+  short_run.punch_speed *= spec.modulus_speed_ratio;
   const double target = out.measured_modulus;
   for (int run = 1; run <= spec.max_modulus_runs; ++run) {
-    const std::vector<double> key = {model.bond_youngs};
+    std::vector<double> key = {model.bond_youngs};  // log key: E_b and the law parameters
+    for (double v : model.bond_law.values.si) key.push_back(v);
     double e_sim;
     if (auto logged = log.find("modulus", key)) {
       e_sim = logged->cost;
@@ -79,7 +81,9 @@ struct Objective {
     CostTerms terms;
     bool ran = false;
     EnsembleRun run;
-    if (auto logged = log->find("simplex", x)) {
+    std::vector<double> key = {model.bond_youngs};  // log key: E_b and the fitted parameters
+    key.insert(key.end(), x.begin(), x.end());
+    if (auto logged = log->find("simplex", key)) {
       terms = {logged->cost_load, logged->cost_unload};
       ++replayed;
     } else {
@@ -89,7 +93,7 @@ struct Objective {
       run = run_compression_ensemble(problem->specimens, m, problem->compression);
       terms = curve_distance(problem->measured.curve, run.mean, spec->cost_grid);
       const double secs = seconds_since(t0);
-      log->append({"simplex", evaluations, x, terms.total(), terms.load, terms.unload, secs});
+      log->append({"simplex", evaluations, key, terms.total(), terms.load, terms.unload, secs});
       simulated_seconds += secs, ++simulated, ran = true;
     }
     if (evaluations == 1) first_terms = terms;
@@ -124,6 +128,16 @@ const char* result_name(nlopt::result r) {
   }
 }
 }  // namespace
+
+std::vector<std::string> log_columns(const BondLawChoice& law, const CalibrationSpec& spec) {
+  std::vector<std::string> names = {"bond_youngs_modulus_Pa"};
+  const auto fitted = fitted_names(law, spec);
+  if (fitted.size() != law.values.si.size())
+    throw std::invalid_argument("the evaluation log needs the modulus step and the simplex to vary the same law "
+                                "parameters: fit all of them");
+  names.insert(names.end(), fitted.begin(), fitted.end());
+  return names;
+}
 
 std::vector<std::string> fitted_names(const BondLawChoice& law, const CalibrationSpec& spec) {
   const auto& info = bond_law_info(law.kind);

@@ -18,6 +18,7 @@ constexpr std::array kCalibration{
     ParamSpec{"max_evaluations", 1.0, 0, 0, 1e6, "at most this many simplex evaluations (0: 200 per parameter)"},
     ParamSpec{"modulus_tolerance", 1.0, 0.005, 1e-6, 1.0, "step 1 ends when E_sim is within this of E_measured"},
     ParamSpec{"max_modulus_runs", 1.0, 3, 1, 100, "at most this many step-1 runs"},
+    ParamSpec{"modulus_speed_ratio", 1.0, 0.25, 1e-3, 1.0, "step-1 elastic runs at this fraction of the punch speed"},
 };
 }  // namespace
 
@@ -63,6 +64,7 @@ CalibrationConfig read_calibration_config(const ConfigTable& root, const BondLaw
   s.max_evaluations = int(t.param(kCalibration[3]));
   s.modulus_tolerance = t.param(kCalibration[4]);
   s.max_modulus_runs = int(t.param(kCalibration[5]));
+  s.modulus_speed_ratio = t.param(kCalibration[6]);
   s.fit_modulus = t.boolean("fit_modulus", true);
   if (t.has("modulus_window")) {
     const auto w = t.numbers("modulus_window");

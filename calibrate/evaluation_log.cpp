@@ -50,7 +50,10 @@ EvaluationLog::EvaluationLog(std::string path, std::string fp, std::vector<std::
     if (line != columns_line(names_))
       throw std::runtime_error(fmt::format("{}: unexpected columns '{}'", path_, line));
     std::size_t n = 2;
+    std::uintmax_t complete = std::uintmax_t(in.tellg());  // bytes up to the last complete line
     while (std::getline(in, line)) {
+      if (in.eof()) break;  // no newline: a line torn by a kill; dropped below, its evaluation runs again
+      complete = std::uintmax_t(in.tellg());
       ++n;
       const auto cells = split(line);
       // A line cut short by a kill is ignored: that evaluation is simply run again.
@@ -70,6 +73,8 @@ EvaluationLog::EvaluationLog(std::string path, std::string fp, std::vector<std::
       index_[{e.stage, e.params}] = entries_.size();
       entries_.push_back(e);
     }
+    in.close();
+    if (std::filesystem::file_size(path_) != complete) std::filesystem::resize_file(path_, complete);
   } else {
     std::filesystem::create_directories(std::filesystem::path(path_).parent_path().empty()
                                             ? std::filesystem::path(".")

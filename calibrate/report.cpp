@@ -33,22 +33,20 @@ std::string params_text(const std::vector<std::string>& names, const std::vector
 
 std::string history_csv(const EvaluationLog& log, const std::vector<std::string>& names) {
   std::string s = "# every evaluation of the calibration, in order (stage modulus: cost is the simulated modulus in MPa)\n";
-  s += "stage,evaluation";
+  s += "stage,evaluation,bond_youngs_modulus_MPa";
   for (const auto& n : names) s += "," + n;
-  s += ",bond_youngs_modulus_MPa,cost_MPa,cost_load_MPa,cost_unload_MPa,best_cost_MPa,wall_seconds\n";
+  s += ",cost_MPa,cost_load_MPa,cost_unload_MPa,best_cost_MPa,wall_seconds\n";
   double best = 1e300;
   for (const auto& e : log.entries()) {
-    if (e.stage == "modulus") {
-      s += fmt::format("modulus,{}", e.index);
-      for (std::size_t k = 0; k < names.size(); ++k) s += ",";
-      s += fmt::format(",{:.10g},{:.10g},,,,{:.3f}\n", e.params[0] * 1e-6, e.cost * 1e-6, e.wall_seconds);
-      continue;
-    }
-    best = std::min(best, e.cost);
-    s += fmt::format("simplex,{}", e.index);
-    for (double p : e.params) s += fmt::format(",{:.10g}", p);
-    s += fmt::format(",,{:.10g},{:.10g},{:.10g},{:.10g},{:.3f}\n", e.cost * 1e-6, e.cost_load * 1e-6,
-                     e.cost_unload * 1e-6, best * 1e-6, e.wall_seconds);
+    const bool simplex = e.stage == "simplex";
+    if (simplex) best = std::min(best, e.cost);
+    s += fmt::format("{},{},{:.10g}", e.stage, e.index, e.params[0] * 1e-6);
+    for (std::size_t k = 1; k < e.params.size(); ++k) s += fmt::format(",{:.10g}", e.params[k]);
+    if (simplex)
+      s += fmt::format(",{:.10g},{:.10g},{:.10g},{:.10g},{:.3f}\n", e.cost * 1e-6, e.cost_load * 1e-6,
+                       e.cost_unload * 1e-6, best * 1e-6, e.wall_seconds);
+    else
+      s += fmt::format(",{:.10g},,,,{:.3f}\n", e.cost * 1e-6, e.wall_seconds);
   }
   return s;
 }

@@ -1,5 +1,7 @@
 # Virtual experiments on the kernel: each turns a run into a curve.
 add_library(aerobpm_experiments
+  bending.cpp
+  bending_config.cpp
   compression.cpp
   compression_config.cpp
   curve.cpp

@@ -158,16 +158,10 @@ EnsembleRun run_compression_ensemble(const std::vector<Specimen>& specimens, con
   std::size_t largest = 0;
   for (const auto& s : specimens) largest = std::max(largest, s.particles.size());
   out.parallel_specimens = specimens.size() > 1 && omp_get_max_threads() > 1 && largest < kParallelSpecimensBelow;
-  if (out.parallel_specimens) {
-    // One thread per specimen; the runs' own loops then execute serially (no nested parallelism), and each run
-    // is bitwise the same as on its own.
-#pragma omp parallel for schedule(dynamic, 1)
-    for (std::size_t k = 0; k < specimens.size(); ++k)
-      out.runs[k] = run_compression(specimens[k], model, spec, progress, k);
-  } else {
-    for (std::size_t k = 0; k < specimens.size(); ++k)
-      out.runs[k] = run_compression(specimens[k], model, spec, progress, k);
-  }
+  // With specimens in parallel each gets one thread and its own loops run serially (no nested parallelism);
+  // either way every run is bitwise the same as on its own.
+#pragma omp parallel for schedule(dynamic, 1) if (out.parallel_specimens)
+  for (std::size_t k = 0; k < specimens.size(); ++k) out.runs[k] = run_compression(specimens[k], model, spec, progress, k);
   std::vector<Curve> curves;
   for (const auto& r : out.runs) curves.push_back(r.curve);
   out.mean = average_curves(curves);

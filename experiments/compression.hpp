@@ -32,7 +32,8 @@ struct RunSummary {
   std::size_t bonds_collapsed = 0, bonds_broken = 0;
   double max_kinetic_ratio = 0.0;   // largest kinetic / elastic energy seen after 1 % strain
   double final_kinetic_ratio = 0.0; // at the end of loading
-  double residual_strain = 0.0;     // where the unloading force vanished
+  double residual_strain = 0.0;     // compression: where the unloading force vanished
+  double peak_force = 0.0;          // bending: largest punch force (N)
   double height = 0.0, area = 0.0;  // initial height and cross-section
 };
 

@@ -144,6 +144,7 @@ std::vector<std::pair<std::string, double>> summary_fields(const RunSummary& s) 
           {"max_kinetic_over_elastic", s.max_kinetic_ratio},
           {"kinetic_over_elastic_at_max_strain", s.final_kinetic_ratio},
           {"residual_strain", s.residual_strain},
+          {"peak_force_N", s.peak_force},
           {"height_m", s.height},
           {"area_m2", s.area}};
 }

@@ -1,6 +1,8 @@
 #include "kernel/hertz_mindlin.hpp"
 
 #include <cmath>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -42,9 +44,8 @@ double hertz_restitution_for_damping(double eta) {
   throw std::runtime_error("hertz_restitution_for_damping: the collision did not end");
 }
 
-double hertz_damping_for_restitution(double e) {
-  if (!(e > 0.0 && e <= 1.0)) throw std::invalid_argument(fmt::format("restitution {} not in (0, 1]", e));
-  if (e == 1.0) return 0.0;
+namespace {
+double solve_damping(double e) {
   // e(eta) decreases monotonically: bisect on eta in [0, hi].
   double lo = 0.0, hi = 1.0;
   while (hertz_restitution_for_damping(hi) > e) hi *= 2.0;
@@ -53,6 +54,19 @@ double hertz_damping_for_restitution(double e) {
     (hertz_restitution_for_damping(mid) > e ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
+}
+}  // namespace
+
+// Memoised: every scene asks for it, and solving takes a few hundred thousand RK4 steps.
+double hertz_damping_for_restitution(double e) {
+  if (!(e > 0.0 && e <= 1.0)) throw std::invalid_argument(fmt::format("restitution {} not in (0, 1]", e));
+  if (e == 1.0) return 0.0;
+  static std::mutex mutex;
+  static std::map<double, double> solved;
+  std::lock_guard lock(mutex);
+  auto it = solved.find(e);
+  if (it == solved.end()) it = solved.emplace(e, solve_damping(e)).first;
+  return it->second;
 }
 
 }  // namespace aerobpm

@@ -34,3 +34,9 @@ aerobpm_test_program(calibrate_tests
 aerobpm_test_program(experiment_tests
   experiments/test_compression.cpp
 )
+
+add_test(NAME "calibration: killed and restarted, it resumes and ends like an uninterrupted run"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibrate/resume_test.sh $<TARGET_FILE:aerobpm>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/calibrate_resume.toml)
+set_tests_properties("calibration: killed and restarted, it resumes and ends like an uninterrupted run"
+                     PROPERTIES TIMEOUT 600)

@@ -46,7 +46,7 @@ void run(const CalibrateOptions& o) {
                                      AEROBPM_VERSION);
   const std::string log_path = (std::filesystem::path(out.directory) / "log.csv").string();
   if (o.restart) std::filesystem::remove(log_path);
-  std::vector<std::string> columns = fitted_names(problem.model.bond_law, cal.spec);
+  std::vector<std::string> columns = log_columns(problem.model.bond_law, cal.spec);
   EvaluationLog log(log_path, fp, columns);
   if (!log.entries().empty())
     spdlog::info("resuming from {} ({} finished evaluations)", log_path, log.entries().size());
@@ -54,7 +54,7 @@ void run(const CalibrateOptions& o) {
   log_model(problem.model);
   problem.specimens = generate_logged(source);
   spdlog::info("calibrating against {} with {} specimen(s); punch {} mm/s; simplex over {} parameter(s)",
-               cal.measured_curve, problem.specimens.size(), problem.compression.punch_speed * 1e3, columns.size());
+               cal.measured_curve, problem.specimens.size(), problem.compression.punch_speed * 1e3, columns.size() - 1);
   const CalibrationResult r = calibrate(problem, cal.spec, log);
   const CalibrationOutputs files =
       write_calibration_outputs(out.directory, r, problem, log, o.config, root.text(), source.seeds);

@@ -9,4 +9,6 @@ void add_generate_command(CLI::App& app);
 void add_compress_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
 void add_predict_command(CLI::App& app);
+void add_distance_command(CLI::App& app);
+void add_bend_command(CLI::App& app);
 }  // namespace aerobpm::cli

@@ -14,8 +14,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   aerobpm::cli::add_generate_command(app);
   aerobpm::cli::add_compress_command(app);
+  aerobpm::cli::add_bend_command(app);
   aerobpm::cli::add_calibrate_command(app);
   aerobpm::cli::add_predict_command(app);
+  aerobpm::cli::add_distance_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -30,5 +30,10 @@ TEST_CASE("evaluation log: append, reopen, find exactly, refuse another calibrat
   CHECK_FALSE(log.find("simplex", {0.0352, -0.3, 30.0}));
   CHECK_FALSE(log.find("modulus", x));
   CHECK_THROWS_WITH(EvaluationLog(path, "other", names), Catch::Contains("different calibration"));
+  // The torn line was cut off, so the next evaluation lands on a line of its own.
+  log.append({"simplex", 2, {0.04, -0.3, 30.0}, 2e5, 1e5, 1e5, 2.0});
+  EvaluationLog again(path, "abc", names);
+  CHECK(again.entries().size() == 2);
+  CHECK(again.find("simplex", {0.04, -0.3, 30.0})->cost == 2e5);
   std::filesystem::remove(path);
 }

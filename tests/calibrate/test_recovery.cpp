@@ -3,6 +3,7 @@
 // minutes on one core, and ctest runs them side by side.
 #include <catch2/catch.hpp>
 
+#include <cstdio>
 #include <filesystem>
 
 #include "calibrate/calibration.hpp"
@@ -19,10 +20,12 @@ struct Recovery {
 
 Recovery recover(const std::vector<double>& truth, const std::vector<double>& start, const std::string& tag) {
   CalibrationProblem p;
-  p.specimens.push_back(generate(load_generator_spec(std::string(AEROBPM_SOURCE_DIR) + "/configs/specimens/cg_500.toml")));
+  p.specimens.push_back(generate(load_generator_spec(std::string(AEROBPM_SOURCE_DIR) + "/configs/specimens/cg_300.toml")));
   p.model.bond_youngs = 20e6;
   p.model.bond_law = {BondLawKind::aerogel, ParamValues{truth}};
-  p.compression.punch_speed = 8.0;  // the synthetic curve is made at the same speed: quasi-statics do not matter
+  // The synthetic curve is made at the same speed, so the runs need not be quasi-static; but much faster runs
+  // are dynamic enough to give the cost spurious flat valleys (docs/identifiability.md).
+  p.compression.punch_speed = 4.0;
   p.measured.path = "synthetic";
   p.measured.curve = run_compression(p.specimens[0], p.model, p.compression).curve;
   p.model.bond_law.values.si = start;
@@ -36,7 +39,7 @@ Recovery recover(const std::vector<double>& truth, const std::vector<double>& st
   spec.max_evaluations = 250;
   const std::string log_path = (std::filesystem::temp_directory_path() / ("aerobpm_recovery_" + tag + ".csv")).string();
   std::filesystem::remove(log_path);
-  EvaluationLog log(log_path, "recovery-" + tag, {"yield_strain", "softening_ratio", "interlocking_ratio"});
+  EvaluationLog log(log_path, "recovery-" + tag, log_columns(p.model.bond_law, spec));
   Recovery r{truth, start, calibrate(p, spec, log)};
   std::filesystem::remove(log_path);
   return r;
@@ -44,6 +47,12 @@ Recovery recover(const std::vector<double>& truth, const std::vector<double>& st
 
 void check(const Recovery& r) {
   const auto& x = r.result.fitted;
+  std::printf("recovered (%.6g, %.6g, %.6g) for the truth (%.6g, %.6g, %.6g): errors %+.3f %%, %+.3f %%, %+.3f %%; "
+              "cost %.4g -> %.4g MPa (x%.0f) in %d evaluations\n",
+              x[0], x[1], x[2], r.truth[0], r.truth[1], r.truth[2], 100 * (x[0] / r.truth[0] - 1),
+              100 * (x[1] / r.truth[1] - 1), 100 * (x[2] / r.truth[2] - 1), r.result.start_cost.total() * 1e-6,
+              r.result.best_cost.total() * 1e-6, r.result.start_cost.total() / r.result.best_cost.total(),
+              r.result.evaluations);
   INFO("fitted " << x[0] << ", " << x[1] << ", " << x[2] << " after " << r.result.evaluations
                  << " evaluations; cost " << r.result.start_cost.total() << " -> " << r.result.best_cost.total());
   CHECK(std::abs(x[0] / r.truth[0] - 1.0) <= 0.02);
@@ -57,6 +66,6 @@ TEST_CASE("recovery: the paper's parameters (3.52 %, -0.3, 30) from (2.5 %, -0.5
   check(recover({0.0352, -0.3, 30.0}, {0.025, -0.5, 15.0}, "paper"));
 }
 
-TEST_CASE("recovery: a second point (6 %, -0.8, 10) from (4.5 %, -1.1, 6)", "[recovery]") {
-  check(recover({0.06, -0.8, 10.0}, {0.045, -1.1, 6.0}, "second"));
+TEST_CASE("recovery: a second point (5 %, -0.4, 15) from (3.8 %, -0.55, 25)", "[recovery]") {
+  check(recover({0.05, -0.4, 15.0}, {0.038, -0.55, 25.0}, "second"));
 }

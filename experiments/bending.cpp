@@ -1,0 +1,154 @@
+#include "experiments/bending.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+
+namespace aerobpm {
+
+namespace {
+struct Extent {
+  double x_mid, z_lo, z_hi, width;
+};
+
+Extent specimen_extent(const Particles& p) {
+  double xlo = std::numeric_limits<double>::infinity(), xhi = -xlo, zlo = xlo, zhi = -xlo, ylo = xlo, yhi = -xlo;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3& x = p.position[i];
+    const double r = p.radius[i];
+    xlo = std::min(xlo, x.x() - r), xhi = std::max(xhi, x.x() + r);
+    ylo = std::min(ylo, x.y() - r), yhi = std::max(yhi, x.y() + r);
+    zlo = std::min(zlo, x.z() - r), zhi = std::max(zhi, x.z() + r);
+  }
+  return {0.5 * (xlo + xhi), zlo, zhi, yhi - ylo};
+}
+
+class BendingProtocol {
+ public:
+  BendingProtocol(const Specimen& specimen, const ModelSpec& model, const BendingSpec& spec)
+      : spec_(spec), sim_(make_bending_scene(specimen, model, spec, top_)), force_(spec.spacing),
+        support_a_(spec.spacing), support_b_(spec.spacing), broken_(spec.spacing), unload_(spec.spacing) {}
+
+  BendingRun run(Progress& progress, std::size_t task) {
+    const auto t0 = std::chrono::steady_clock::now();
+    dt_min_ = dt_max_ = sim_.time_step();
+    travel(-spec_.punch_speed, progress, task);
+    if (spec_.unload) travel(+spec_.punch_speed, progress, task);
+    BendingRun out;
+    out.curve.load = force_.branch(false);
+    out.curve.unload = unload_.branch(true);
+    out.support_a = support_a_.branch(false);
+    out.support_b = support_b_.branch(false);
+    out.broken = broken_.branch(false);
+    out.peak_force = peak_force_, out.peak_displacement = peak_displacement_;
+    RunSummary& s = out.summary;
+    s.particles = sim_.particles().size();
+    s.bonds = sim_.bonds().size();
+    s.steps = sim_.step_count();
+    s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    s.simulated_seconds = sim_.time();
+    s.dt_min = dt_min_, s.dt_max = dt_max_;
+    s.bonds_collapsed = sim_.count_bonds(BondStatus::collapsed);
+    s.bonds_broken = sim_.count_bonds(BondStatus::broken);
+    s.max_kinetic_ratio = max_kinetic_ratio_;
+    s.peak_force = peak_force_;
+    out.final_state = final_state(sim_);
+    progress.update(task, 1.0, "done");
+    return out;
+  }
+
+ private:
+  static Scene make_bending_scene(const Specimen& specimen, const ModelSpec& model, const BendingSpec& spec,
+                                  double& top) {
+    if (!specimen.spec.shape.horizontal)
+      throw std::invalid_argument("bending needs a horizontal specimen (orientation = \"horizontal\")");
+    Scene s = make_scene(specimen, model);
+    const Extent e = specimen_extent(s.particles);
+    if (spec.span + 2.0 * spec.support_radius >= specimen.spec.shape.length)
+      throw std::invalid_argument(fmt::format("the span {} mm with its supports does not fit under the {} mm specimen",
+                                              spec.span * 1e3, specimen.spec.shape.length * 1e3));
+    // Supports and punch: cylinders across the specimen (axis y), touching its lowest / highest sphere.
+    const double length = 2.0 * e.width;
+    s.walls.push_back(Wall::cylinder("support_a", Vec3(e.x_mid - 0.5 * spec.span, 0, e.z_lo - spec.support_radius),
+                                     Vec3::UnitY(), spec.support_radius, length));
+    s.walls.push_back(Wall::cylinder("support_b", Vec3(e.x_mid + 0.5 * spec.span, 0, e.z_lo - spec.support_radius),
+                                     Vec3::UnitY(), spec.support_radius, length));
+    s.walls.push_back(Wall::cylinder("punch", Vec3(e.x_mid, 0, e.z_hi + spec.punch_radius), Vec3::UnitY(),
+                                     spec.punch_radius, length));
+    top = e.z_hi + spec.punch_radius;
+    s.effects.wall_contacts = true;
+    return s;
+  }
+
+  double displacement() const { return top_ - sim_.scene().walls[2].point.z(); }
+
+  void travel(double v, Progress& progress, std::size_t task) {
+    const bool loading = v < 0.0;
+    sim_.wall(2).velocity = Vec3(0, 0, v);
+    double next_energy = displacement() + (loading ? spec_.energy_every : -spec_.energy_every);
+    for (;;) {
+      const double before = displacement();
+      sim_.step();
+      const double after = displacement();
+      const auto& w = sim_.scene().walls;
+      const double f = w[2].force.z();  // particles push the punch up
+      (loading ? force_ : unload_).add(before, after, f);
+      if (loading) {
+        support_a_.add(before, after, -w[0].force.z());
+        support_b_.add(before, after, -w[1].force.z());
+        broken_.add(before, after, double(sim_.count_bonds(BondStatus::broken)));
+        if (f > peak_force_) peak_force_ = f, peak_displacement_ = after;
+      }
+      dt_min_ = std::min(dt_min_, sim_.time_step()), dt_max_ = std::max(dt_max_, sim_.time_step());
+      if (loading ? after >= next_energy : after <= next_energy) {
+        next_energy += loading ? spec_.energy_every : -spec_.energy_every;
+        const Energy e = sim_.energy();
+        const double ratio = e.elastic() > 0.0 ? e.kinetic() / e.elastic() : 0.0;
+        if (loading) max_kinetic_ratio_ = std::max(max_kinetic_ratio_, ratio);
+        const double done = loading ? (spec_.unload ? 0.5 : 1.0) * after / spec_.max_displacement
+                                    : 0.5 + 0.5 * (spec_.max_displacement - after) / spec_.max_displacement;
+        progress.update(task, done, fmt::format("displacement {:.3f} mm force {:.4g} N Ekin/Eel {:.2g}", after * 1e3,
+                                                f, ratio));
+      }
+      if (loading && after >= spec_.max_displacement) return;
+      if (!loading && (after <= 0.0 || (f <= 0.0 && after < peak_displacement_ - 2.0 * spec_.spacing))) return;
+    }
+  }
+
+  BendingSpec spec_;
+  double top_ = 0.0;
+  Simulation sim_;
+  StrainGridAverager force_, support_a_, support_b_, broken_, unload_;
+  double dt_min_ = 0.0, dt_max_ = 0.0, max_kinetic_ratio_ = 0.0, peak_force_ = 0.0, peak_displacement_ = 0.0;
+};
+}  // namespace
+
+BendingRun run_bending(const Specimen& specimen, const ModelSpec& model, const BendingSpec& spec, Progress& progress,
+                       std::size_t task) {
+  if (!(spec.max_displacement > 0.0) || !(spec.punch_speed > 0.0))
+    throw std::invalid_argument("bending: max_displacement and punch_speed must be > 0");
+  BendingProtocol protocol(specimen, model, spec);
+  return protocol.run(progress, task);
+}
+
+BendingEnsemble run_bending_ensemble(const std::vector<Specimen>& specimens, const ModelSpec& model,
+                                     const BendingSpec& spec, Progress& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  BendingEnsemble out;
+  out.runs.resize(specimens.size());
+  std::size_t largest = 0;
+  for (const auto& s : specimens) largest = std::max(largest, s.particles.size());
+  out.parallel_specimens = specimens.size() > 1 && omp_get_max_threads() > 1 && largest < kParallelSpecimensBelow;
+#pragma omp parallel for schedule(dynamic, 1) if (out.parallel_specimens)
+  for (std::size_t k = 0; k < specimens.size(); ++k) out.runs[k] = run_bending(specimens[k], model, spec, progress, k);
+  std::vector<Curve> curves;
+  for (const auto& r : out.runs) curves.push_back(r.curve);
+  out.mean = average_curves(curves);
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace aerobpm

@@ -1,0 +1,46 @@
+#pragma once
+// Three-point bending (MODEL.md section 5): a horizontal cylinder lies on two cylindrical supports (axes across
+// the specimen) a span apart; a cylindrical punch at mid-span moves down at constant speed, then optionally back.
+// Records the punch force against its displacement, the force on each support and, with tensile breakage on, the
+// number of broken bonds; all averaged over the intervals of a fixed displacement grid.
+#include <cstdint>
+#include <vector>
+
+#include "experiments/compression.hpp"
+
+namespace aerobpm {
+
+struct BendingSpec {
+  double span = 26e-3;               // m, between the support axes
+  double support_radius = 1e-3;      // m (2 mm thick)
+  double punch_radius = 1e-3;        // m
+  double max_displacement = 4e-3;    // m, punch travel before it turns back (or stops)
+  double punch_speed = 0.5;          // m/s
+  double spacing = 0.02e-3;          // m, grid of the recorded curve
+  bool unload = false;
+  double energy_every = 0.1e-3;      // m of travel between energy samples
+};
+
+struct BendingRun {
+  Curve curve;                        // force (N) against punch displacement (m)
+  CurveBranch support_a, support_b;   // upward force on each support during loading
+  CurveBranch broken;                 // broken bonds against displacement (loading)
+  RunSummary summary;
+  FinalState final_state;
+  double peak_force = 0.0;
+  double peak_displacement = 0.0;
+};
+
+BendingRun run_bending(const Specimen& specimen, const ModelSpec& model, const BendingSpec& spec,
+                       Progress& progress = Progress::silent(), std::size_t task = 0);
+
+struct BendingEnsemble {
+  Curve mean;
+  std::vector<BendingRun> runs;
+  bool parallel_specimens = false;
+  double wall_seconds = 0.0;
+};
+BendingEnsemble run_bending_ensemble(const std::vector<Specimen>& specimens, const ModelSpec& model,
+                                     const BendingSpec& spec, Progress& progress = Progress::silent());
+
+}  // namespace aerobpm
