@@ -60,7 +60,7 @@ TEST_CASE("elastic bonds and 2 % strain: unloading retraces loading within 2 %",
   m.bond_law = default_bond_law("linear_elastic");
   CompressionSpec spec;
   spec.max_strain = 0.02;
-  spec.punch_speed = 0.5;
+  spec.punch_speed = 0.1;  // the elastic range rings at 0.5 m/s (3-8 % gaps); it is quasi-static at 0.1 m/s
   const CompressionRun run = run_compression(small_specimen(), m, spec);
   const double peak = *std::max_element(run.curve.load.stress.begin(), run.curve.load.stress.end());
   double worst = 0.0;
@@ -74,7 +74,7 @@ TEST_CASE("elastic bonds and 2 % strain: unloading retraces loading within 2 %",
 TEST_CASE("scaling bond and particle moduli by lambda scales the quasi-static curve by lambda", "[compression]") {
   CompressionSpec spec;
   spec.max_strain = 0.12;
-  spec.punch_speed = 1.0;
+  spec.punch_speed = 0.25;  // distance 0.96 % at 0.5 m/s, 0.78 % at 0.25 m/s: slow enough to be quasi-static
   const double lambda = 3.0;
   const ModelSpec base = paper_model();
   const Curve c1 = run_compression(small_specimen(), base, spec).curve;
@@ -86,7 +86,7 @@ TEST_CASE("scaling bond and particle moduli by lambda scales the quasi-static cu
   CHECK(distance <= 0.01 * area);
 }
 
-TEST_CASE("the same run twice gives identical curves; specimens in parallel change nothing", "[compression]") {
+TEST_CASE("the same run twice gives identical curves, and specimens run in parallel change nothing", "[compression]") {
   CompressionSpec spec;
   spec.max_strain = 0.08;
   spec.punch_speed = 4.0;
