@@ -7,7 +7,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-"$root/scripts/setup.sh" "$root/build"
+"$root/scripts/setup.sh" "$root/build" aerobpm  # the tests and benchmarks are not needed here
 aerobpm="$root/build/calibrate/aerobpm"
 out=${AEROBPM_RESULTS:-results/main}
 "$aerobpm" calibrate configs/calibration/alginate_5gL_cg1k.toml -o "$out/calibration"

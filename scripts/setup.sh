@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Installs the Debian packages aerobpm needs (idempotent, non-interactive) and builds it in Release.
-# Usage: scripts/setup.sh [build-dir]   (default: build)
+# Usage: scripts/setup.sh [build-dir [target ...]]   (default: build, every target)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-"$root/build"}
+shift $(( $# > 0 ? 1 : 0 ))
+targets=("$@")
 
 packages=(
   build-essential cmake pkg-config
@@ -25,4 +27,8 @@ if ((${#missing[@]})); then
 fi
 
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release ${AEROBPM_CMAKE_ARGS:-}
-cmake --build "$build" -j"$(nproc)"
+if ((${#targets[@]})); then
+  cmake --build "$build" -j"$(nproc)" --target "${targets[@]}"
+else
+  cmake --build "$build" -j"$(nproc)"
+fi

@@ -17,6 +17,7 @@ aerobpm_test_program(kernel_tests
   kernel/test_hard_cases.cpp
   kernel/test_hertz_mindlin.cpp
   kernel/test_neighbor_list.cpp
+  kernel/test_walls.cpp
 )
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kernel/test_specimen.cpp)  # TEMP until the generator lands
 aerobpm_test_program(specimen_tests
