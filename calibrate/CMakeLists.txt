@@ -22,5 +22,7 @@ add_executable(aerobpm
   cli/cmd_distance.cpp
   cli/cmd_generate.cpp
   cli/cmd_predict.cpp
+  cli/cmd_profile.cpp
+  cli/cmd_study.cpp
 )
 target_link_libraries(aerobpm PRIVATE aerobpm_calibrate CLI11::CLI11 spdlog::spdlog)

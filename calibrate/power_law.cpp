@@ -33,7 +33,12 @@ PowerLaw fit_power_law(const std::vector<double>& rho, const std::vector<double>
   p.points = rho.size();
   p.b = sxy / sxx;
   p.a = my - p.b * mx;
-  const double ssr = std::max(0.0, syy - p.b * sxy);
+  // Residuals summed directly: syy - b sxy cancels catastrophically when the points lie on the law.
+  double ssr = 0.0;
+  for (std::size_t k = 0; k < rho.size(); ++k) {
+    const double r = std::log(e[k]) - (p.a + p.b * std::log(rho[k]));
+    ssr += r * r;
+  }
   const double s2 = rho.size() > 2 ? ssr / (n - 2.0) : 0.0;
   p.se_b = std::sqrt(s2 / sxx);
   p.se_a = std::sqrt(s2 * (1.0 / n + mx * mx / sxx));

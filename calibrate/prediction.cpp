@@ -3,6 +3,8 @@
 #include "calibrate/measured_curve.hpp"
 #include "calibrate/modulus.hpp"
 
+#include <cmath>
+
 namespace aerobpm {
 
 ModelSpec model_at_density(const ModelSpec& calibrated, const PowerLaw& law, double rho, double rho_ref) {
@@ -17,7 +19,11 @@ PredictionItem predict_one(const std::vector<Specimen>& specimens, const ModelSp
   item.target = target;
   item.modulus_ratio = target.density == rho_ref ? 1.0 : law.ratio(target.density, rho_ref);
   item.model = model_at_density(calibrated, law, target.density, rho_ref);
-  item.run = run_compression_ensemble(specimens, item.model, compression, progress);
+  // The punch speed follows the wave speed sqrt(E / rho) (the masses stay): every density is then loaded equally
+  // quasi-statically, and with a strain-based yield the run is exactly the calibrated one scaled by the ratio.
+  CompressionSpec scaled = compression;
+  scaled.punch_speed *= std::sqrt(item.modulus_ratio);
+  item.run = run_compression_ensemble(specimens, item.model, scaled, progress);
   item.simulated_modulus = youngs_modulus(item.run.mean);
   for (const auto& r : item.run.runs) item.residual_strain += r.summary.residual_strain / double(item.run.runs.size());
   if (!target.measured_curve.empty()) {

@@ -2,7 +2,8 @@
 // Prediction across crosslinking degrees (MODEL.md section 6): from a model calibrated at density rho_ref, the
 // bond and particle moduli are scaled by E(rho)/E(rho_ref) of the Eq. 1 power law; the bond law parameters stay as
 // calibrated (eps_y, beta, alpha; or sigma_y, beta, alpha for the stress-based yield). Each target runs the
-// compression and, when its measured curve is given, reports the Eq. 3 distance to it.
+// compression (its punch speed scaled by sqrt(E(rho)/E(rho_ref)), so that every density is equally quasi-static)
+// and, when its measured curve is given, reports the Eq. 3 distance to it.
 #include <optional>
 #include <string>
 #include <vector>

@@ -11,19 +11,32 @@ namespace aerobpm {
 
 namespace {
 struct Extent {
-  double x_mid, z_lo, z_hi, width;
+  double x_mid, width;
 };
 
+// Height of the axis of a cylinder (axis along y, at x = x_axis, radius R) that just touches the specimen from
+// below (below = true) or from above. The specimen's surface is rough on the particle scale, so placing the
+// cylinders at the specimen's global extremes would leave gaps of up to a particle diameter at the supports.
+double touching_axis_height(const Particles& p, double x_axis, double R, bool below) {
+  double best = below ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double reach = R + p.radius[i], dx = p.position[i].x() - x_axis;
+    if (std::abs(dx) >= reach) continue;
+    const double dz = std::sqrt(reach * reach - dx * dx);
+    best = below ? std::min(best, p.position[i].z() - dz) : std::max(best, p.position[i].z() + dz);
+  }
+  return best;
+}
+
 Extent specimen_extent(const Particles& p) {
-  double xlo = std::numeric_limits<double>::infinity(), xhi = -xlo, zlo = xlo, zhi = -xlo, ylo = xlo, yhi = -xlo;
+  double xlo = std::numeric_limits<double>::infinity(), xhi = -xlo, ylo = xlo, yhi = -xlo;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec3& x = p.position[i];
     const double r = p.radius[i];
     xlo = std::min(xlo, x.x() - r), xhi = std::max(xhi, x.x() + r);
     ylo = std::min(ylo, x.y() - r), yhi = std::max(yhi, x.y() + r);
-    zlo = std::min(zlo, x.z() - r), zhi = std::max(zhi, x.z() + r);
   }
-  return {0.5 * (xlo + xhi), zlo, zhi, yhi - ylo};
+  return {0.5 * (xlo + xhi), yhi - ylo};
 }
 
 class BendingProtocol {
@@ -70,15 +83,16 @@ class BendingProtocol {
     if (spec.span + 2.0 * spec.support_radius >= specimen.spec.shape.length)
       throw std::invalid_argument(fmt::format("the span {} mm with its supports does not fit under the {} mm specimen",
                                               spec.span * 1e3, specimen.spec.shape.length * 1e3));
-    // Supports and punch: cylinders across the specimen (axis y), touching its lowest / highest sphere.
+    // Supports and punch: cylinders across the specimen (axis y), each just touching the spheres beneath it.
     const double length = 2.0 * e.width;
-    s.walls.push_back(Wall::cylinder("support_a", Vec3(e.x_mid - 0.5 * spec.span, 0, e.z_lo - spec.support_radius),
+    const double xa = e.x_mid - 0.5 * spec.span, xb = e.x_mid + 0.5 * spec.span;
+    const Particles& p = s.particles;
+    s.walls.push_back(Wall::cylinder("support_a", Vec3(xa, 0, touching_axis_height(p, xa, spec.support_radius, true)),
                                      Vec3::UnitY(), spec.support_radius, length));
-    s.walls.push_back(Wall::cylinder("support_b", Vec3(e.x_mid + 0.5 * spec.span, 0, e.z_lo - spec.support_radius),
+    s.walls.push_back(Wall::cylinder("support_b", Vec3(xb, 0, touching_axis_height(p, xb, spec.support_radius, true)),
                                      Vec3::UnitY(), spec.support_radius, length));
-    s.walls.push_back(Wall::cylinder("punch", Vec3(e.x_mid, 0, e.z_hi + spec.punch_radius), Vec3::UnitY(),
-                                     spec.punch_radius, length));
-    top = e.z_hi + spec.punch_radius;
+    top = touching_axis_height(p, e.x_mid, spec.punch_radius, false);
+    s.walls.push_back(Wall::cylinder("punch", Vec3(e.x_mid, 0, top), Vec3::UnitY(), spec.punch_radius, length));
     s.effects.wall_contacts = true;
     return s;
   }
@@ -87,10 +101,14 @@ class BendingProtocol {
 
   void travel(double v, Progress& progress, std::size_t task) {
     const bool loading = v < 0.0;
-    sim_.wall(2).velocity = Vec3(0, 0, v);
     double next_energy = displacement() + (loading ? spec_.energy_every : -spec_.energy_every);
+    const double start = displacement(), ramp = std::max(spec_.ramp_displacement, 1e-12);
     for (;;) {
       const double before = displacement();
+      // Speed rising linearly in time over the first `ramp` of travel (v(s) = v sqrt(s / ramp)), so the punch
+      // does not strike the specimen and set it ringing.
+      const double moved = std::abs(before - start);
+      sim_.wall(2).velocity = Vec3(0, 0, v * (moved >= ramp ? 1.0 : std::max(std::sqrt(moved / ramp), 1e-3)));
       sim_.step();
       const double after = displacement();
       const auto& w = sim_.scene().walls;

@@ -16,6 +16,7 @@ struct BendingSpec {
   double punch_radius = 1e-3;        // m
   double max_displacement = 4e-3;    // m, punch travel before it turns back (or stops)
   double punch_speed = 0.5;          // m/s
+  double ramp_displacement = 0.05e-3; // m, travel over which the punch speed rises from zero (each direction)
   double spacing = 0.02e-3;          // m, grid of the recorded curve
   bool unload = false;
   double energy_every = 0.1e-3;      // m of travel between energy samples

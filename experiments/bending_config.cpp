@@ -12,6 +12,7 @@ constexpr std::array kBending{
     ParamSpec{"max_displacement_mm", 1e-3, 4.0, 1e-4, 1e3, "punch travel before it turns back (or stops)"},
     ParamSpec{"punch_speed_mm_s", 1e-3, 500.0, 1e-6, 1e6, "punch speed"},
     ParamSpec{"spacing_mm", 1e-3, 0.02, 1e-6, 10.0, "displacement grid of the recorded curve"},
+    ParamSpec{"ramp_mm", 1e-3, 0.05, 0.0, 1e3, "punch travel over which its speed rises from zero"},
 };
 }  // namespace
 
@@ -26,6 +27,7 @@ BendingSpec read_bending_spec(const ConfigTable& root) {
   s.max_displacement = t.param(kBending[3]);
   s.punch_speed = t.param(kBending[4]);
   s.spacing = t.param(kBending[5]);
+  s.ramp_displacement = t.param(kBending[6]);
   s.energy_every = 5.0 * s.spacing;
   s.unload = t.boolean("unload", false);
   return s;

@@ -81,10 +81,16 @@ class CompressionProtocol {
   // Moves the punch at velocity v (down < 0: loading) until the branch's end, recording the averaged force.
   void travel(double v, Progress& progress, std::size_t task) {
     const bool loading = v < 0.0;
-    sim_.wall(1).velocity = Vec3(0, 0, v);
     StrainGridAverager& grid = loading ? load_ : unload_;
     double zero_run = 0.0, next_energy = strain() + (loading ? spec_.energy_every : -spec_.energy_every);
+    const double start = strain(), ramp = std::max(spec_.ramp_strain, 1e-12);
     for (;;) {
+      // Speed rising linearly in time until the punch has moved `ramp`: then s ~ t^2, so v(s) = v sqrt(s / ramp)
+      // (started at a thousandth of v, since v(0) = 0 would never move).
+      const double moved = std::abs(strain() - start);
+      const double ramp_factor = moved >= ramp ? 1.0 : std::max(std::sqrt(moved / ramp), 1e-3);
+      const double slow = moved < (loading ? spec_.slow_strain : spec_.slow_unload_strain) ? spec_.slow_speed_ratio : 1.0;
+      sim_.wall(1).velocity = Vec3(0, 0, v * ramp_factor * slow);
       const double before = strain();
       sim_.step();
       const double after = strain();

@@ -21,6 +21,15 @@ struct CompressionSpec {
   bool unload = true;
   double release_strain = 0.01;   // unloading ends once the punch force has been zero over this much strain
   double energy_every = 0.005;    // strain between energy samples (kinetic / elastic ratio)
+  // Each branch starts from rest: the punch speed rises linearly over this much strain (travelled at half speed
+  // on average). A punch that hits the specimen at full speed sends a stress wave through it that rings through
+  // the whole elastic range.
+  double ramp_strain = 0.005;
+  // ... and runs slower over its first slow_strain (loading) or slow_unload_strain (unloading): the elastic range
+  // rings at speeds the plastic plateau tolerates (docs/compression.md).
+  double slow_strain = 0.05;
+  double slow_unload_strain = 0.0;
+  double slow_speed_ratio = 0.25;
 };
 
 // What the run did, for the log and the outputs.

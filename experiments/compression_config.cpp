@@ -13,6 +13,10 @@ constexpr std::array kCompression{
     ParamSpec{"release_strain", 1.0, 0.01, 0.0, 0.5,
               "unloading ends once the punch force has been zero over this much strain"},
     ParamSpec{"energy_every", 1.0, 0.005, 1e-5, 0.5, "strain between kinetic / elastic energy samples"},
+    ParamSpec{"ramp_strain", 1.0, 0.005, 0.0, 0.5, "each branch starts from rest: the speed rises over this strain"},
+    ParamSpec{"slow_strain", 1.0, 0.05, 0.0, 1.0, "the loading runs slower over its first slow_strain"},
+    ParamSpec{"slow_unload_strain", 1.0, 0.0, 0.0, 1.0, "the unloading runs slower over its first slow_unload_strain"},
+    ParamSpec{"slow_speed_ratio", 1.0, 0.25, 1e-3, 1.0, "speed over slow_strain, as a fraction of the punch speed"},
 };
 }  // namespace
 
@@ -26,6 +30,10 @@ CompressionSpec read_compression_spec(const ConfigTable& root) {
   s.strain_spacing = t.param(kCompression[2]);
   s.release_strain = t.param(kCompression[3]);
   s.energy_every = t.param(kCompression[4]);
+  s.ramp_strain = t.param(kCompression[5]);
+  s.slow_strain = t.param(kCompression[6]);
+  s.slow_unload_strain = t.param(kCompression[7]);
+  s.slow_speed_ratio = t.param(kCompression[8]);
   s.unload = t.boolean("unload", true);
   return s;
 }

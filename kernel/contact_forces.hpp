@@ -25,9 +25,26 @@ struct ContactSlots {
   }
 };
 
+// Per pair constants of the contact law, computed when the Verlet list is built (not every step).
+struct PairConstants {
+  std::vector<double> radius, mass, e_star, g_star, inertia;  // R*, m*, E*, G*, I_i I_j / (I_i + I_j)
+  void compute(const PairList& pairs, const Particles& p) {
+    const std::size_t n = pairs.size();
+    radius.resize(n), mass.resize(n), e_star.resize(n), g_star.resize(n), inertia.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t i = pairs.first[k], j = pairs.second[k];
+      radius[k] = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+      mass[k] = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+      e_star[k] = effective_youngs(p.youngs_modulus[i], p.poisson[i], p.youngs_modulus[j], p.poisson[j]);
+      g_star[k] = effective_shear(p.youngs_modulus[i], p.poisson[i], p.youngs_modulus[j], p.poisson[j]);
+      inertia[k] = p.inertia[i] * p.inertia[j] / (p.inertia[i] + p.inertia[j]);
+    }
+  }
+};
+
 template <bool Rolling>
-void compute_pair_forces(const ContactLaw& law, const PairList& pairs, const Particles& p, double dt,
-                         std::vector<Vec3>& spring, ContactSlots& out) {
+void compute_pair_forces(const ContactLaw& law, const PairList& pairs, const PairConstants& pc, const Particles& p,
+                         double dt, std::vector<Vec3>& spring, ContactSlots& out) {
   const std::size_t np = pairs.size();
   const Vec3* x = p.position.data();
   const Vec3* v = p.velocity.data();
@@ -48,10 +65,10 @@ void compute_pair_forces(const ContactLaw& law, const PairList& pairs, const Par
     ContactPair c;
     c.normal = d / dist;
     c.overlap = rsum - dist;
-    c.radius = r[i] * r[j] / rsum;
-    c.mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-    c.e_star = effective_youngs(p.youngs_modulus[i], p.poisson[i], p.youngs_modulus[j], p.poisson[j]);
-    c.g_star = effective_shear(p.youngs_modulus[i], p.poisson[i], p.youngs_modulus[j], p.poisson[j]);
+    c.radius = pc.radius[k];
+    c.mass = pc.mass[k];
+    c.e_star = pc.e_star[k];
+    c.g_star = pc.g_star[k];
     const double li = r[i] - 0.5 * c.overlap, lj = r[j] - 0.5 * c.overlap;  // centre to contact point
     const Vec3 v_rel = v[j] - v[i] - (lj * w[j] + li * w[i]).cross(c.normal);
     const ContactResult res = hertz_mindlin_force(law, c, v_rel, spring[k], dt);
@@ -60,7 +77,7 @@ void compute_pair_forces(const ContactLaw& law, const PairList& pairs, const Par
     if constexpr (Rolling) {
       Vec3 roll = w[i] - w[j];
       roll -= roll.dot(c.normal) * c.normal;
-      const double i_rel = p.inertia[i] * p.inertia[j] / (p.inertia[i] + p.inertia[j]);
+      const double i_rel = pc.inertia[k];
       mi += rolling_moment(law.rolling_friction, res.normal, r[i], roll, i_rel, dt);
       mj += rolling_moment(law.rolling_friction, res.normal, r[j], -roll, i_rel, dt);
     }

@@ -55,7 +55,7 @@ struct ContactResult {
 
 // Force on body j for relative contact-point velocity v_rel (j relative to i). `spring` is the tangential spring
 // history of the pair; it is turned into the current tangent plane, advanced by v_t dt and capped at sliding.
-inline ContactResult hertz_mindlin_force(const ContactLaw& law, const ContactPair& c, const Vec3& v_rel,
+[[gnu::always_inline]] inline ContactResult hertz_mindlin_force(const ContactLaw& law, const ContactPair& c, const Vec3& v_rel,
                                          Vec3& spring, double dt) {
   const Vec3& n = c.normal;
   const double a = std::sqrt(c.radius * c.overlap);

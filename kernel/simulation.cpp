@@ -116,6 +116,7 @@ void Simulation::rebuild_neighbors() {
     build_pair_list(p.position, p.radius, skin_, grid_, fresh);
     pair_springs_ = carry_history(pairs_.first, pairs_.second, pair_springs_, fresh.first, fresh.second);
     pairs_ = std::move(fresh);
+    pair_constants_.compute(pairs_, p);
     pair_slots_.resize(pairs_.size(), true);
   }
   if (scene_.effects.wall_contacts && !scene_.walls.empty()) {
@@ -178,9 +179,9 @@ BondPassResult Simulation::compute_forces(double dt) {
   const ContactLaw& law = scene_.contact_law;
   if (fx.particle_contacts) {
     if (fx.rolling_resistance)
-      compute_pair_forces<true>(law, pairs_, scene_.particles, dt, pair_springs_, pair_slots_);
+      compute_pair_forces<true>(law, pairs_, pair_constants_, scene_.particles, dt, pair_springs_, pair_slots_);
     else
-      compute_pair_forces<false>(law, pairs_, scene_.particles, dt, pair_springs_, pair_slots_);
+      compute_pair_forces<false>(law, pairs_, pair_constants_, scene_.particles, dt, pair_springs_, pair_slots_);
   }
   if (fx.wall_contacts && !scene_.walls.empty()) {
     if (fx.rolling_resistance)
@@ -303,6 +304,7 @@ void Simulation::apply_time_step(const TimeStepEstimate& e) {
 
 void Simulation::refresh_materials() {
   stiffness_.compute(scene_.bonds);
+  if (scene_.effects.particle_contacts) pair_constants_.compute(pairs_, scene_.particles);
   update_time_step();
 }
 

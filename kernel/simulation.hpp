@@ -74,6 +74,7 @@ class Simulation {
   CellGrid grid_;
   PairList pairs_;
   std::vector<Vec3> pair_springs_;
+  PairConstants pair_constants_;
   ContactSlots pair_slots_;
   WallPairList wall_pairs_;
   std::vector<Vec3> wall_springs_;

@@ -29,10 +29,12 @@ aerobpm_test_program(calibrate_tests
   calibrate/test_cost.cpp
   calibrate/test_evaluation_log.cpp
   calibrate/test_measured_curve.cpp
+  calibrate/test_prediction.cpp
   calibrate/test_recovery.cpp
 )
 
 aerobpm_test_program(experiment_tests
+  experiments/test_bending.cpp
   experiments/test_compression.cpp
 )
 

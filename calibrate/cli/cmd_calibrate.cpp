@@ -18,7 +18,8 @@ namespace aerobpm::cli {
 
 namespace {
 struct CalibrateOptions {
-  std::string config, output;
+  std::string config, output, start;
+  double initial_step = 0.0;  // 0: the config's
   bool restart = false;
 };
 
@@ -34,16 +35,18 @@ void run(const CalibrateOptions& o) {
   const std::string base = folder_of(o.config);
   const SpecimenSource source = read_specimen_source(root, base);
   CalibrationProblem problem;
-  problem.model = read_model(root);
+  problem.model = read_model_with_override(root, o.start);
   problem.compression = read_compression_spec(root);
-  const CalibrationConfig cal = read_calibration_config(root, problem.model.bond_law, base);
+  CalibrationConfig cal = read_calibration_config(root, problem.model.bond_law, base);
+  if (o.initial_step > 0.0) cal.spec.initial_step = o.initial_step;
   const OutputSpec out = read_output_spec(root, base, o.config, o.output);
   root.finish();
   problem.measured = read_measured_curve(cal.measured_curve);
 
   // Everything that determines the costs goes into the log's fingerprint.
-  const std::string fp = fingerprint(root.text() + file_text(cal.measured_curve) + source.config_text +
-                                     AEROBPM_VERSION);
+  const std::string fp =
+      fingerprint(root.text() + file_text(cal.measured_curve) + source.config_text + AEROBPM_VERSION +
+                  (o.start.empty() ? "" : file_text(o.start)) + fmt::format("{}", cal.spec.initial_step));
   const std::string log_path = (std::filesystem::path(out.directory) / "log.csv").string();
   if (o.restart) std::filesystem::remove(log_path);
   std::vector<std::string> columns = log_columns(problem.model.bond_law, cal.spec);
@@ -83,6 +86,13 @@ void add_calibrate_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", opt->output, "output folder (default: [output] directory of the config)");
   cmd->add_flag("--restart", opt->restart, "discard the evaluation log and start from scratch");
+  cmd->add_option("--start", opt->start,
+                  "start from this model (e.g. the fitted.toml of a calibration on a coarser specimen) instead of "
+                  "the config's [model]: the multi-fidelity route of docs/fidelity.md")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--initial-step", opt->initial_step,
+                  "initial simplex: each coordinate x (1 + this); e.g. 0.02 when starting from a coarse fit")
+      ->check(CLI::Range(1e-6, 10.0));
   cmd->footer(experiment_keys_help(describe_calibration_keys() + "\n[compression]\n" + describe(compression_params())));
   cmd->callback([opt] { run(*opt); });
 }

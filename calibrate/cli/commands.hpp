@@ -11,4 +11,6 @@ void add_calibrate_command(CLI::App& app);
 void add_predict_command(CLI::App& app);
 void add_distance_command(CLI::App& app);
 void add_bend_command(CLI::App& app);
+void add_profile_command(CLI::App& app);
+void add_study_command(CLI::App& app);
 }  // namespace aerobpm::cli

@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   aerobpm::cli::add_bend_command(app);
   aerobpm::cli::add_calibrate_command(app);
   aerobpm::cli::add_predict_command(app);
+  aerobpm::cli::add_profile_command(app);
+  aerobpm::cli::add_study_command(app);
   aerobpm::cli::add_distance_command(app);
   try {
     app.parse(argc, argv);

@@ -26,6 +26,7 @@ Recovery recover(const std::vector<double>& truth, const std::vector<double>& st
   // The synthetic curve is made at the same speed, so the runs need not be quasi-static; but much faster runs
   // are dynamic enough to give the cost spurious flat valleys (docs/identifiability.md).
   p.compression.punch_speed = 4.0;
+  p.compression.slow_strain = 0.0;  // no slow elastic start: here the curves need not be quasi-static
   p.measured.path = "synthetic";
   p.measured.curve = run_compression(p.specimens[0], p.model, p.compression).curve;
   p.model.bond_law.values.si = start;

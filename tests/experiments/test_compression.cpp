@@ -61,6 +61,7 @@ TEST_CASE("elastic bonds and 2 % strain: unloading retraces loading within 2 %",
   CompressionSpec spec;
   spec.max_strain = 0.02;
   spec.punch_speed = 0.1;  // the elastic range rings at 0.5 m/s (3-8 % gaps); it is quasi-static at 0.1 m/s
+  spec.slow_strain = 0.0;   // already slow throughout
   const CompressionRun run = run_compression(small_specimen(), m, spec);
   const double peak = *std::max_element(run.curve.load.stress.begin(), run.curve.load.stress.end());
   double worst = 0.0;
@@ -75,6 +76,7 @@ TEST_CASE("scaling bond and particle moduli by lambda scales the quasi-static cu
   CompressionSpec spec;
   spec.max_strain = 0.12;
   spec.punch_speed = 0.25;  // distance 0.96 % at 0.5 m/s, 0.78 % at 0.25 m/s: slow enough to be quasi-static
+  spec.slow_strain = 0.0;
   const double lambda = 3.0;
   const ModelSpec base = paper_model();
   const Curve c1 = run_compression(small_specimen(), base, spec).curve;

@@ -1,0 +1,83 @@
+#!/usr/bin/python3
+"""Table and Pareto plot of a fidelity study (aerobpm study): error against wall time.
+
+Usage: plot_study.py study.csv OUTPUT_DIR   -> OUTPUT_DIR/study.md, OUTPUT_DIR/pareto.png
+(run with /usr/bin/python3: Debian's matplotlib)
+"""
+import csv
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def pareto(points):
+    """Indices of the points no other point beats in both wall time and error."""
+    front, best = [], float("inf")
+    for i in sorted(range(len(points)), key=lambda k: (points[k][0], points[k][1])):
+        if points[i][1] < best:
+            front.append(i)
+            best = points[i][1]
+    return front
+
+
+def main(src, out):
+    rows = list(csv.DictReader(line for line in open(src) if not line.startswith("#")))
+    ref = rows[0]
+    others = rows[1:]
+    pts = [(float(r["wall_seconds"]), max(float(r["relative_error"]), 1e-6)) for r in others]
+    front = set(pareto(pts))
+    lines = [
+        f"Reference (highest fidelity): `{ref['setting']}` ({float(ref['wall_seconds']):.0f} s, "
+        f"{float(ref['peak_memory_MB']):.0f} MB).",
+        "",
+        "| setting | particles | speed (mm/s) | dt safety | specimens | wall time (s) | peak memory (MB) | "
+        "error (% of area) | loading-branch error (%) | Pareto |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for i, r in enumerate(others):
+        lines.append(
+            f"| `{r['setting']}` | {r['particles']} | {float(r['speed_mm_s']):g} | {float(r['time_step_safety']):g} | "
+            f"{r['specimens']}{' (loading only)' if r['loading_only'] == '1' else ''} | {float(r['wall_seconds']):.1f} | "
+            f"{float(r['peak_memory_MB']):.0f} | {100 * float(r['relative_error']):.2f} | "
+            f"{100 * float(r['relative_error_load']):.2f} | {'yes' if i in front else ''} |")
+    with open(os.path.join(out, "study.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.4), dpi=150)
+    groups = {}
+    for i, r in enumerate(others):
+        groups.setdefault(kind(r, ref), []).append(i)
+    for name, idx in groups.items():
+        ax.loglog([pts[i][0] for i in idx], [100 * pts[i][1] for i in idx], "o", ms=5, label=name)
+        for i in idx:
+            ax.annotate(label(others[i], ref), (pts[i][0], 100 * pts[i][1]), fontsize=6, xytext=(3, 3),
+                        textcoords="offset points")
+    f = sorted(front, key=lambda i: pts[i][0])
+    ax.loglog([pts[i][0] for i in f], [100 * pts[i][1] for i in f], "k--", lw=1, label="Pareto front")
+    ax.set_xlabel("wall time [s]")
+    ax.set_ylabel("Eq. 3 distance to the reference [% of its area]")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "pareto.png"))
+
+
+def kind(r, ref):
+    for key, name in (("particles", "particles"), ("speed_mm_s", "punch speed"), ("time_step_safety", "dt safety"),
+                      ("specimens", "specimens")):
+        if r[key] != ref[key]:
+            return name
+    return "other"
+
+
+def label(r, ref):
+    return {"particles": f"{r['particles']}", "punch speed": f"{float(r['speed_mm_s']):g} mm/s",
+            "dt safety": f"x{float(r['time_step_safety']):g}", "specimens": f"K={r['specimens']}"}.get(kind(r, ref), r["setting"])
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], sys.argv[2])

@@ -1,0 +1,77 @@
+// Eq. 1 and prediction across densities.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "calibrate/power_law.hpp"
+#include "calibrate/prediction.hpp"
+#include "kernel/specimen/generator.hpp"
+#include "kernel/specimen/specimen_config.hpp"
+
+using namespace aerobpm;
+
+namespace {
+const Specimen& specimen() {
+  static const Specimen s =
+      generate(load_generator_spec(std::string(AEROBPM_SOURCE_DIR) + "/configs/specimens/cg_300.toml"));
+  return s;
+}
+
+ModelSpec calibrated() {
+  ModelSpec m;
+  m.bond_youngs = 15e6;
+  m.particle_youngs_ratio = 0.3;
+  m.bond_law = {BondLawKind::aerogel, ParamValues{{0.0352, -0.3, 30.0}}};
+  return m;
+}
+}  // namespace
+
+TEST_CASE("Eq. 1: points on the paper's law give a = -11.25 and b = 3.11", "[prediction]") {
+  std::vector<double> rho, e;
+  for (double r = 30.0; r <= 100.0; r += 5.0) rho.push_back(r), e.push_back(std::exp(-11.25 + 3.11 * std::log(r)));
+  const PowerLaw p = fit_power_law(rho, e);
+  CHECK(p.a == Approx(-11.25).epsilon(1e-12));
+  CHECK(p.b == Approx(3.11).epsilon(1e-12));
+  CHECK(p.r2 == Approx(1.0).epsilon(1e-12));
+  CHECK(p.se_b < 1e-10);
+  CHECK(p.modulus_MPa(66.3) == Approx(std::exp(-11.25 + 3.11 * std::log(66.3))));
+  CHECK(p.ratio(46.5, 66.3) == Approx(std::pow(46.5 / 66.3, 3.11)));
+}
+
+TEST_CASE("Eq. 1 on the bundled (density, modulus) data: close to the paper's law", "[prediction]") {
+  const auto d = read_density_modulus(std::string(AEROBPM_SOURCE_DIR) + "/configs/curves/modulus_vs_density.csv");
+  REQUIRE(d.density.size() == 55);
+  const PowerLaw p = fit_power_law(d.density, d.modulus_MPa);
+  INFO("a = " << p.a << " +- " << p.se_a << ", b = " << p.b << " +- " << p.se_b << ", R^2 = " << p.r2);
+  CHECK(std::abs(p.b - 3.11) < 3.0 * p.se_b + 0.3);
+  CHECK(p.r2 > 0.8);
+  CHECK_THROWS_WITH(parse_density_modulus("rho,E\n1,2\n", "x.csv"), Catch::Contains("x.csv:1"));
+  CHECK_THROWS_WITH(parse_density_modulus("density_kg_m3,youngs_modulus_MPa\n50,abc\n", "x.csv"),
+                    Catch::Contains("x.csv:2") && Catch::Contains("'abc'"));
+}
+
+TEST_CASE("predicting at rho = rho_ref reproduces the calibrated curve exactly", "[prediction]") {
+  CompressionSpec spec;
+  spec.punch_speed = 4.0;
+  const PowerLaw law;
+  const Curve calibrated_curve = run_compression(specimen(), calibrated(), spec).curve;
+  const PredictionItem same = predict_one({specimen()}, calibrated(), law, 66.3, {"5 g/L", 66.3, ""}, spec);
+  CHECK(same.modulus_ratio == 1.0);
+  CHECK(same.run.mean.load.stress == calibrated_curve.load.stress);
+  CHECK(same.run.mean.unload.stress == calibrated_curve.unload.stress);
+}
+
+TEST_CASE("with the strain-based yield the recovered strain is the same for every density", "[prediction]") {
+  // The paper's limitation: all moduli scale together, the yield is a strain, so the curve only scales.
+  CompressionSpec spec;
+  spec.punch_speed = 2.0;
+  const PowerLaw law;
+  std::vector<double> residual;
+  for (double rho : {46.5, 53.0, 66.3}) {
+    const PredictionItem p = predict_one({specimen()}, calibrated(), law, 66.3, {"", rho, ""}, spec);
+    residual.push_back(p.residual_strain);
+  }
+  INFO("residual strains " << residual[0] << ", " << residual[1] << ", " << residual[2]);
+  const auto [lo, hi] = std::minmax_element(residual.begin(), residual.end());
+  CHECK(*hi - *lo <= 0.005);
+}
