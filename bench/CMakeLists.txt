@@ -2,3 +2,5 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_kernel bench_kernel.cpp)
 target_link_libraries(bench_kernel PRIVATE aerobpm_experiments benchmark::benchmark)
+add_executable(bench_effects bench_effects.cpp)
+target_link_libraries(bench_effects PRIVATE aerobpm_experiments benchmark::benchmark)

@@ -1,5 +1,7 @@
 #include "calibrate/report.hpp"
 
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -8,19 +10,31 @@
 
 namespace aerobpm {
 
+namespace {
+// A value in the config's unit whose reading back (x_unit * to_si) gives the SI value bit for bit. The DEM run
+// is chaotic: a model rounded to ten digits reproduced the calibrated cost only to 2.5 %.
+std::string exact(double si, double to_si) {
+  double v = si / to_si;
+  for (int k = 0; k < 8 && v * to_si != si; ++k) v = std::nextafter(v, (v * to_si < si) ? HUGE_VAL : -HUGE_VAL);
+  return fmt::format("{}", v);  // shortest representation that reads back as v
+}
+}  // namespace
+
 std::string model_toml(const ModelSpec& m) {
   const auto& info = bond_law_info(m.bond_law.kind);
   std::string s = fmt::format(
-      "[model]\nbond_law = \"{}\"\nbond_youngs_modulus_MPa = {:.10g}\nparticle_youngs_ratio = {:.10g}\n"
-      "poisson_ratio = {:.10g}\nparticle_density_kg_m3 = {:.10g}\n",
-      info.name, m.bond_youngs * 1e-6, m.particle_youngs_ratio, m.poisson, m.particle_density);
+      "[model]\nbond_law = \"{}\"\nbond_youngs_modulus_MPa = {}\nparticle_youngs_ratio = {}\n"
+      "poisson_ratio = {}\nparticle_density_kg_m3 = {}\n",
+      info.name, exact(m.bond_youngs, 1e6), exact(m.particle_youngs_ratio, 1.0), exact(m.poisson, 1.0),
+      exact(m.particle_density, 1.0));
   if (!info.params.empty()) {
     s += fmt::format("\n[model.{}]\n", info.name);
     for (std::size_t k = 0; k < info.params.size(); ++k)
-      s += fmt::format("{} = {:.10g}\n", info.params[k].key, m.bond_law.values[k] / info.params[k].to_si);
+      s += fmt::format("{} = {}\n", info.params[k].key, exact(m.bond_law.values.si[k], info.params[k].to_si));
   }
-  s += fmt::format("\n[model.contact]\nsliding_friction = {:.10g}\nrolling_friction = {:.10g}\nrestitution = {:.10g}\n",
-                   m.contact.sliding_friction, m.contact.rolling_friction, m.contact.restitution);
+  s += fmt::format("\n[model.contact]\nsliding_friction = {}\nrolling_friction = {}\nrestitution = {}\n",
+                   exact(m.contact.sliding_friction, 1.0), exact(m.contact.rolling_friction, 1.0),
+                   exact(m.contact.restitution, 1.0));
   return s;
 }
 

@@ -78,6 +78,16 @@ class CompressionProtocol {
     return e.elastic() > 0.0 ? e.kinetic() / e.elastic() : 0.0;
   }
 
+  // The speed factor of the slow start: slow_speed_ratio up to slow_end, then rising linearly (in strain) to 1
+  // over slow_transition_strain. A sudden jump to full speed sent a stress wave through the specimen that showed
+  // as a bump in the curve at slow_end.
+  double slow_factor(double moved, double slow_end) const {
+    if (moved < slow_end) return spec_.slow_speed_ratio;
+    const double width = spec_.slow_transition_strain;
+    if (slow_end <= 0.0 || width <= 0.0 || moved >= slow_end + width) return 1.0;
+    return spec_.slow_speed_ratio + (1.0 - spec_.slow_speed_ratio) * (moved - slow_end) / width;
+  }
+
   // Moves the punch at velocity v (down < 0: loading) until the branch's end, recording the averaged force.
   void travel(double v, Progress& progress, std::size_t task) {
     const bool loading = v < 0.0;
@@ -89,7 +99,7 @@ class CompressionProtocol {
       // (started at a thousandth of v, since v(0) = 0 would never move).
       const double moved = std::abs(strain() - start);
       const double ramp_factor = moved >= ramp ? 1.0 : std::max(std::sqrt(moved / ramp), 1e-3);
-      const double slow = moved < (loading ? spec_.slow_strain : spec_.slow_unload_strain) ? spec_.slow_speed_ratio : 1.0;
+      const double slow = slow_factor(moved, loading ? spec_.slow_strain : spec_.slow_unload_strain);
       sim_.wall(1).velocity = Vec3(0, 0, v * ramp_factor * slow);
       const double before = strain();
       sim_.step();

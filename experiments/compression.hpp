@@ -30,6 +30,7 @@ struct CompressionSpec {
   double slow_strain = 0.05;
   double slow_unload_strain = 0.0;
   double slow_speed_ratio = 0.25;
+  double slow_transition_strain = 0.02;  // ... from which the speed rises linearly (in strain) to the full one
 };
 
 // What the run did, for the log and the outputs.

@@ -17,6 +17,7 @@ constexpr std::array kCompression{
     ParamSpec{"slow_strain", 1.0, 0.05, 0.0, 1.0, "the loading runs slower over its first slow_strain"},
     ParamSpec{"slow_unload_strain", 1.0, 0.0, 0.0, 1.0, "the unloading runs slower over its first slow_unload_strain"},
     ParamSpec{"slow_speed_ratio", 1.0, 0.25, 1e-3, 1.0, "speed over slow_strain, as a fraction of the punch speed"},
+    ParamSpec{"slow_transition_strain", 1.0, 0.02, 0.0, 1.0, "after slow_strain the speed rises to the full one over this"},
 };
 }  // namespace
 
@@ -34,6 +35,7 @@ CompressionSpec read_compression_spec(const ConfigTable& root) {
   s.slow_strain = t.param(kCompression[6]);
   s.slow_unload_strain = t.param(kCompression[7]);
   s.slow_speed_ratio = t.param(kCompression[8]);
+  s.slow_transition_strain = t.param(kCompression[9]);
   s.unload = t.boolean("unload", true);
   return s;
 }

@@ -25,9 +25,14 @@ def pareto(points):
 
 
 def main(src, out):
+    with open(src) as f:
+        first = f.readline()
+    baseline_name = first.split("baseline")[-1].strip() if "baseline" in first else None
     rows = list(csv.DictReader(line for line in open(src) if not line.startswith("#")))
     ref = rows[0]
     others = rows[1:]
+    # Each setting differs from the baseline in one factor: that factor names its group in the plot.
+    base = next((r for r in rows if r["setting"] == baseline_name), ref)
     pts = [(float(r["wall_seconds"]), max(float(r["relative_error"]), 1e-6)) for r in others]
     front = set(pareto(pts))
     lines = [
@@ -50,11 +55,11 @@ def main(src, out):
     fig, ax = plt.subplots(figsize=(6.4, 4.4), dpi=150)
     groups = {}
     for i, r in enumerate(others):
-        groups.setdefault(kind(r, ref), []).append(i)
+        groups.setdefault(kind(r, base), []).append(i)
     for name, idx in groups.items():
         ax.loglog([pts[i][0] for i in idx], [100 * pts[i][1] for i in idx], "o", ms=5, label=name)
         for i in idx:
-            ax.annotate(label(others[i], ref), (pts[i][0], 100 * pts[i][1]), fontsize=6, xytext=(3, 3),
+            ax.annotate(label(others[i], base), (pts[i][0], 100 * pts[i][1]), fontsize=6, xytext=(3, 3),
                         textcoords="offset points")
     f = sorted(front, key=lambda i: pts[i][0])
     ax.loglog([pts[i][0] for i in f], [100 * pts[i][1] for i in f], "k--", lw=1, label="Pareto front")
@@ -66,17 +71,19 @@ def main(src, out):
     fig.savefig(os.path.join(out, "pareto.png"))
 
 
-def kind(r, ref):
+def kind(r, base):
+    if r["setting"] == base["setting"]:
+        return "baseline"
     for key, name in (("particles", "particles"), ("speed_mm_s", "punch speed"), ("time_step_safety", "dt safety"),
                       ("specimens", "specimens")):
-        if r[key] != ref[key]:
+        if r[key] != base[key]:
             return name
     return "other"
 
 
-def label(r, ref):
+def label(r, base):
     return {"particles": f"{r['particles']}", "punch speed": f"{float(r['speed_mm_s']):g} mm/s",
-            "dt safety": f"x{float(r['time_step_safety']):g}", "specimens": f"K={r['specimens']}"}.get(kind(r, ref), r["setting"])
+            "dt safety": f"x{float(r['time_step_safety']):g}", "specimens": f"K={r['specimens']}"}.get(kind(r, base), r["setting"])
 
 
 if __name__ == "__main__":

@@ -208,7 +208,8 @@ void run_study(const std::string& config, const std::string& output) {
   Curve reference_load = reference;
   reference_load.unload = CurveBranch{};
   const double area = curve_area(reference), area_load = curve_area(reference_load);
-  std::string text = "# aerobpm fidelity study; reference " + ref.name() + "\n" + kHeader;
+  std::string text = fmt::format("# aerobpm fidelity study; reference {}; baseline {}\n", ref.name(), c.baseline.name());
+  text += kHeader;
   for (const Setting& s : c.settings) {
     const Curve curve = read_measured_curve((fs::path(c.output) / s.name() / "compression.csv").string()).curve;
     const CostTerms t = curve_distance(reference, curve);
