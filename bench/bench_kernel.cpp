@@ -1,5 +1,6 @@
 // Whole time steps of the DEM kernel on bonded random packings (generated specimens), in bond-steps per second.
-//   bench_kernel --benchmark_filter=Step/20000
+//   bench_kernel --benchmark_filter=Step/particles:20000 --benchmark_min_time=3
+// bench/compare_kernels.sh runs this file against an older kernel too, so it uses only the Simulation API.
 // Counters: bond_steps_per_s (bonds x steps / wall time), particles, bonds, contacts (active at the end).
 #include <benchmark/benchmark.h>
 #include <omp.h>
@@ -57,7 +58,13 @@ void BM_Step(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
   omp_set_num_threads(threads);
-  auto sim = squeezed(n, ModelSpec::quasi_static_effects());
+  // Squeezing takes far longer than the timed steps and Google Benchmark calls this function several times
+  // (to pick the iteration count), so every call starts from a copy of one squeezed state. Results do not
+  // depend on the thread count, so one state serves every count.
+  static std::map<std::size_t, std::unique_ptr<Simulation>> cache;
+  auto& start = cache[n];
+  if (!start) start = squeezed(n, ModelSpec::quasi_static_effects());
+  auto sim = std::make_unique<Simulation>(*start);
   std::uint64_t steps = 0;
   for (auto _ : state) {
     sim->step();
@@ -67,6 +74,13 @@ void BM_Step(benchmark::State& state) {
 }
 }  // namespace
 
-BENCHMARK(BM_Step)->ArgsProduct({{20000}, {1, 2}})->ArgNames({"particles", "threads"})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+// No MinTime here, so that --benchmark_min_time decides (the library's default is 0.5 s).
+BENCHMARK(BM_Step)
+    ->Args({1000, 1})
+    ->Args({20000, 1})
+    ->Args({20000, 2})
+    ->ArgNames({"particles", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();
