@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# Before/after throughput of the kernel in one run: builds bench_kernel of a base revision and of the current
+# tree, then runs the two binaries alternately, so that both see the same machine state (the machine is noisy).
+#
+#   bench/compare_kernels.sh [-b BASE_REV] [-r ROUNDS] [-t MIN_TIME_S] [-f FILTER]
+#
+#   -b  base revision (default: git merge-base HEAD main)
+#   -r  rounds; each round runs both binaries once, in alternating order (default 3)
+#   -t  --benchmark_min_time per case, seconds (default 2)
+#   -f  --benchmark_filter (default: 1k particles on 1 thread, 20k particles on 1 and 2 threads)
+#
+# The base is built from a temporary git worktree with the CURRENT bench/bench_kernel.cpp copied in, so both
+# binaries run the same cases with the same harness and differ only in the kernel. The current tree (with
+# uncommitted changes) is built in build/ (configured Release if it is not yet). Builds use -j1.
+# Prints the median bond-steps/s of the rounds per case and the after/before ratio.
+set -euo pipefail
+
+root=$(git -C "$(dirname "$0")" rev-parse --show-toplevel)
+base=""
+rounds=3
+min_time=2
+filter='Step/particles:(1000/threads:1|20000/threads:[12])/'
+while getopts "b:r:t:f:h" opt; do
+  case $opt in
+    b) base=$OPTARG ;;
+    r) rounds=$OPTARG ;;
+    t) min_time=$OPTARG ;;
+    f) filter=$OPTARG ;;
+    *) sed -n '2,14p' "$0"; exit 2 ;;
+  esac
+done
+[[ -n $base ]] || base=$(git -C "$root" merge-base HEAD main)
+base=$(git -C "$root" rev-parse --verify "$base^{commit}")
+
+work=$(mktemp -d "${TMPDIR:-/tmp}/compare_kernels.XXXXXX")
+cleanup() {
+  git -C "$root" worktree remove --force "$work/src" 2>/dev/null || true
+  rm -rf "$work"
+}
+trap cleanup EXIT
+
+build_bench() {  # source dir, build dir
+  if [[ ! -f $2/CMakeCache.txt ]]; then
+    cmake -S "$1" -B "$2" -DCMAKE_BUILD_TYPE=Release -DAEROBPM_TESTS=OFF >"$work/cmake.log" 2>&1 ||
+      { cat "$work/cmake.log"; exit 1; }
+  fi
+  make -C "$2" -j1 bench_kernel >"$work/make.log" 2>&1 || { tail -50 "$work/make.log"; exit 1; }
+}
+
+echo "base    $(git -C "$root" log -1 --format='%h %s' "$base" | cut -c1-90)"
+echo "current $(git -C "$root" log -1 --format='%h %s' HEAD | cut -c1-90)$(git -C "$root" diff --quiet HEAD || echo ' + uncommitted changes')"
+echo "building base in $work ..."
+git -C "$root" worktree add --detach "$work/src" "$base" >/dev/null 2>&1
+cp "$root/bench/bench_kernel.cpp" "$work/src/bench/bench_kernel.cpp"
+build_bench "$work/src" "$work/build"
+echo "building current tree in $root/build ..."
+build_bench "$root" "$root/build"
+
+declare -A bin=([before]="$work/build/bench/bench_kernel" [after]="$root/build/bench/bench_kernel")
+for ((r = 1; r <= rounds; ++r)); do
+  order=(before after)
+  ((r % 2)) || order=(after before)  # alternate who goes first, so a drift in machine load cancels
+  for which in "${order[@]}"; do
+    echo "round $r/$rounds: $which"
+    "${bin[$which]}" --benchmark_filter="$filter" --benchmark_min_time="$min_time" \
+      --benchmark_format=console --benchmark_out_format=json --benchmark_out="$work/$which.$r.json" >/dev/null
+  done
+done
+
+python3 - "$work" "$rounds" <<'EOF'
+import json, statistics, sys
+work, rounds = sys.argv[1], int(sys.argv[2])
+rates = {}  # case -> which -> [bond-steps/s per round]
+for which in ("before", "after"):
+    for r in range(1, rounds + 1):
+        for b in json.load(open(f"{work}/{which}.{r}.json"))["benchmarks"]:
+            case = b["name"].removeprefix("BM_Step/").removesuffix("/real_time")
+            rates.setdefault(case, {}).setdefault(which, []).append(b["bond_steps_per_s"])
+print(f"\nmedian of {rounds} rounds, bond-steps/s (min..max in brackets)")
+print(f"{'case':<28} {'before':>24} {'after':>24} {'after/before':>13}")
+for case, by in rates.items():
+    cell = lambda v: f"{statistics.median(v)/1e6:6.2f}M [{min(v)/1e6:.2f}..{max(v)/1e6:.2f}]"
+    ratio = statistics.median(by["after"]) / statistics.median(by["before"])
+    print(f"{case:<28} {cell(by['before']):>24} {cell(by['after']):>24} {ratio:>12.3f}x")
+EOF
