@@ -35,31 +35,34 @@ struct BondPassResult {
 };
 
 namespace detail {
-// Rotates v (perpendicular to a) by the smallest rotation taking unit a onto unit b.
+// The smallest rotation taking unit a onto unit b, applied to vectors perpendicular to a. Both stored beam
+// vectors of a bond turn with the same axis, so k = a x b, c = a . b and 1/(1+c) are computed once per bond.
 // For the nearly parallel axes of consecutive steps 1/(1+c) is a series in (1-c) ~ angle^2/2 (exact to ~1e-18
 // for the angles of one step; the division is kept for large turns).
-inline Vec3 turn_with_axis(const Vec3& v, const Vec3& a, const Vec3& b) {
-  const Vec3 k = a.cross(b);
-  const double c = a.dot(b);
-  const double e = 1.0 - c;
-  const double inv = e < 1e-4 ? 0.5 * (1.0 + 0.5 * e * (1.0 + 0.5 * e)) : 1.0 / (1.0 + c);
-  return c * v + k.cross(v) + (k.dot(v) * inv) * k;
-}
+struct AxisTurn {
+  Vec3 k;
+  double c, inv;
+  [[gnu::always_inline]] AxisTurn(const Vec3& a, const Vec3& b) : k(a.cross(b)), c(a.dot(b)) {
+    const double e = 1.0 - c;
+    inv = e < 1e-4 ? 0.5 * (1.0 + 0.5 * e * (1.0 + 0.5 * e)) : 1.0 / (1.0 + c);
+  }
+  [[gnu::always_inline]] Vec3 apply(const Vec3& v) const { return c * v + k.cross(v) + (k.dot(v) * inv) * k; }
+};
 // The rotation by rotation vector psi (Rodrigues), with sin(t)/t and (1 - cos t)/t^2 as series: exact to
 // ~t^8 for the small rotations of one step, and no trigonometric calls in the inner loop.
 struct SmallRotation {
   Vec3 psi;
   double a, b;
-  explicit SmallRotation(const Vec3& p) : psi(p) {
+  [[gnu::always_inline]] explicit SmallRotation(const Vec3& p) : psi(p) {
     const double t2 = p.squaredNorm();
     a = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0));
     b = 0.5 - t2 / 24.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0));
   }
-  Vec3 minus_identity(const Vec3& v) const {  // (R - I) v
+  [[gnu::always_inline]] Vec3 minus_identity(const Vec3& v) const {  // (R - I) v
     const Vec3 c = psi.cross(v);
     return a * c + b * psi.cross(c);
   }
-  Vec3 apply(const Vec3& v) const { return v + minus_identity(v); }
+  [[gnu::always_inline]] Vec3 apply(const Vec3& v) const { return v + minus_identity(v); }
 };
 }  // namespace detail
 
@@ -97,8 +100,9 @@ BondPassResult compute_bond_forces(const typename Law::Coeffs& law, Bonds& bonds
     const Vec3 du = dd - rot.minus_identity(d - dd);
     const Vec3 d_rigid = d - du;  // = R d_old
     const Vec3 n_rigid = d_rigid * (1.0 / d_rigid.norm());
-    Vec3 ft = detail::turn_with_axis(rot.apply(bonds.tangential_force[b]), n_rigid, n);
-    Vec3 mb = detail::turn_with_axis(rot.apply(bonds.bending_moment[b]), n_rigid, n);
+    const detail::AxisTurn turn(n_rigid, n);
+    Vec3 ft = turn.apply(rot.apply(bonds.tangential_force[b]));
+    Vec3 mb = turn.apply(rot.apply(bonds.bending_moment[b]));
     ft -= ft.dot(n) * n;  // remove round-off drift out of the plane
     mb -= mb.dot(n) * n;
 
