@@ -61,9 +61,13 @@ for ((r = 1; r <= rounds; ++r)); do
   order=(before after)
   ((r % 2)) || order=(after before)  # alternate who goes first, so a drift in machine load cancels
   for which in "${order[@]}"; do
-    echo "round $r/$rounds: $which"
     "${bin[$which]}" --benchmark_filter="$filter" --benchmark_min_time="$min_time" \
-      --benchmark_format=console --benchmark_out_format=json --benchmark_out="$work/$which.$r.json" >/dev/null
+      --benchmark_out_format=json --benchmark_out="$work/$which.$r.json" >/dev/null 2>&1
+    python3 - "$work/$which.$r.json" "round $r/$rounds $which:" <<'EOF'
+import json, sys
+runs = json.load(open(sys.argv[1]))["benchmarks"]
+print(sys.argv[2], " ".join(f"{b['name'][8:-10]}={b['bond_steps_per_s'] / 1e6:.2f}M" for b in runs))
+EOF
   done
 done
 
