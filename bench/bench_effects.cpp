@@ -6,27 +6,13 @@
 #include <malloc.h>
 #include <omp.h>
 
-#include <map>
 #include <memory>
 
-#include "experiments/model.hpp"
-#include "kernel/simulation.hpp"
-#include "kernel/specimen/generator.hpp"
-#include "kernel/specimen/specimen_config.hpp"
+#include "bench_scene.hpp"
 
 using namespace aerobpm;
 
 namespace {
-const Specimen& specimen(std::size_t n) {
-  static std::map<std::size_t, std::unique_ptr<Specimen>> cache;
-  auto& s = cache[n];
-  if (!s) {
-    GeneratorSpec full = load_generator_spec(std::string(AEROBPM_SOURCE_DIR) + "/configs/specimens/full_scale.toml");
-    s = std::make_unique<Specimen>(generate(coarse_grain(full, double(n))));
-  }
-  return *s;
-}
-
 std::size_t heap_in_use() { return mallinfo2().uordblks; }
 
 struct Built {
@@ -34,32 +20,23 @@ struct Built {
   double particle_bytes = 0, bond_bytes = 0, solver_bytes = 0;  // heap growth: state, and the solver's own
 };
 
-// The scene of the compression experiment, squeezed by 2 % so that contacts exist, then moving on slowly.
+// The benchmark scene with these effects, and the heap its state and its solver take.
 Built squeezed(std::size_t n, const Effects& effects) {
   ModelSpec m;
   m.effects = effects;
   m.break_strain = 1e9;  // breakage checked on every bond, never triggered: the cost of the check alone
   Built b;
-  Scene s = make_scene(specimen(n), m);
+  double lo, hi;
+  Scene s = bench::compression_scene(m, n, lo, hi);
   const std::size_t h0 = heap_in_use();
   Particles particles = s.particles;
   const std::size_t h1 = heap_in_use();
   Bonds bonds = s.bonds;
   const std::size_t h2 = heap_in_use();
   b.particle_bytes = double(h1 - h0), b.bond_bytes = double(h2 - h1);
-  double lo = 1e9, hi = -1e9;
-  for (std::size_t i = 0; i < s.particles.size(); ++i) {
-    lo = std::min(lo, s.particles.position[i].z() - s.particles.radius[i]);
-    hi = std::max(hi, s.particles.position[i].z() + s.particles.radius[i]);
-  }
-  s.walls.push_back(Wall::plane("platform", Vec3(0, 0, lo), Vec3::UnitZ()));
-  s.walls.push_back(Wall::plane("punch", Vec3(0, 0, hi), -Vec3::UnitZ()));
-  const std::size_t h3 = heap_in_use();
   b.sim = std::make_unique<Simulation>(std::move(s));
-  b.sim->wall(1).velocity = Vec3(0, 0, -5.0);
-  while (b.sim->scene().walls[1].point.z() > hi - 0.02 * (hi - lo)) b.sim->step();
-  b.sim->wall(1).velocity = Vec3(0, 0, -0.5);
-  b.solver_bytes = double(heap_in_use() - h3);
+  bench::squeeze(*b.sim, lo, hi);
+  b.solver_bytes = double(heap_in_use() - h2);
   return b;
 }
 

@@ -9,7 +9,7 @@
 #   -t  --benchmark_min_time per case, seconds (default 2)
 #   -f  --benchmark_filter (default: 1k particles on 1 thread, 20k particles on 1 and 2 threads)
 #
-# The base is built from a temporary git worktree with the CURRENT bench/bench_kernel.cpp copied in, so both
+# The base is built from a temporary git worktree with the CURRENT bench/bench_kernel.cpp and bench_scene.hpp copied in, so both
 # binaries run the same cases with the same harness and differ only in the kernel. The current tree (with
 # uncommitted changes) is built in build/ (configured Release if it is not yet). Builds use -j1.
 # Prints the median bond-steps/s of the rounds per case and the after/before ratio.
@@ -51,7 +51,7 @@ echo "base    $(git -C "$root" log -1 --format='%h %s' "$base" | cut -c1-90)"
 echo "current $(git -C "$root" log -1 --format='%h %s' HEAD | cut -c1-90)$(git -C "$root" diff --quiet HEAD || echo ' + uncommitted changes')"
 echo "building base in $work ..."
 git -C "$root" worktree add --detach "$work/src" "$base" >/dev/null 2>&1
-cp "$root/bench/bench_kernel.cpp" "$work/src/bench/bench_kernel.cpp"
+cp "$root/bench/bench_kernel.cpp" "$root/bench/bench_scene.hpp" "$work/src/bench/"
 build_bench "$work/src" "$work/build"
 echo "building current tree in $root/build ..."
 build_bench "$root" "$root/build"

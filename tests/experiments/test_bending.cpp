@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "calibrate/cost.hpp"
 #include "experiments/bending.hpp"
@@ -48,7 +49,11 @@ double relative_distance(const CurveBranch& a, const CurveBranch& b) {
 TEST_CASE("bending: the supports carry the punch force, half each", "[bending]") {
   // 5,000 particles: the punch's resultant wanders by about a particle radius, which on 2,000 particles
   // (r = 0.57 mm) already shifts 5 % of the load from one support to the other.
-  const BendingRun r = run_bending(load_beam("bending_cg_5k.toml"), model(), slow_bend());
+  // Without Cundall's local damping: it pushes every moving particle against its velocity, an external force
+  // that takes ~2 % of the load off the supports while the beam deflects (docs/bending.md).
+  ModelSpec m = model();
+  m.effects.damping = false;
+  const BendingRun r = run_bending(load_beam("bending_cg_5k.toml"), m, slow_bend());
   REQUIRE(r.peak_force > 0.0);
   // Over the second half of the travel (well loaded): the mean forces, because the beam still rings faintly in
   // its first bending mode, which moves load between punch and supports from one grid point to the next.
@@ -58,6 +63,8 @@ TEST_CASE("bending: the supports carry the punch force, half each", "[bending]")
     f += r.curve.load.stress[k], a += r.support_a.stress[k], b += r.support_b.stress[k];
   const double worst_sum = std::abs(a + b - f) / f;
   const double worst_half = std::max(std::abs(a / f - 0.5), std::abs(b / f - 0.5)) / 0.5;
+  std::printf("peak force %.4g N; supports - punch: %.3f %%; largest deviation of a support from half, relative to "
+              "half: %.3f %%\n", r.peak_force, 100 * worst_sum, 100 * worst_half);
   INFO("peak force " << r.peak_force << " N; supports - punch: " << 100 * worst_sum
                      << " %; largest deviation of a support from half, relative to half: " << 100 * worst_half << " %");
   CHECK(worst_sum <= 0.02);

@@ -1,0 +1,55 @@
+#pragma once
+// The benchmark scene shared by bench_kernel and bench_effects: the compression cylinder coarse-grained to about
+// n particles, squeezed by 2 % so that contacts exist, then moving on at the speed of the experiment. Uses only
+// the Simulation API, so that bench/compare_kernels.sh can build it against older kernels too.
+#include <algorithm>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "experiments/model.hpp"
+#include "kernel/simulation.hpp"
+#include "kernel/specimen/generator.hpp"
+#include "kernel/specimen/specimen_config.hpp"
+
+namespace aerobpm::bench {
+
+// Generated once per size.
+inline const Specimen& specimen(std::size_t n) {
+  static std::map<std::size_t, std::unique_ptr<Specimen>> cache;
+  auto& s = cache[n];
+  if (!s) {
+    GeneratorSpec full = load_generator_spec(std::string(AEROBPM_SOURCE_DIR) + "/configs/specimens/full_scale.toml");
+    s = std::make_unique<Specimen>(generate(coarse_grain(full, double(n))));
+  }
+  return *s;
+}
+
+// The scene between a platform and a punch touching the specimen's lowest and highest spheres.
+inline Scene compression_scene(const ModelSpec& m, std::size_t n, double& lo, double& hi) {
+  Scene s = make_scene(specimen(n), m);
+  lo = 1e9, hi = -1e9;
+  for (std::size_t i = 0; i < s.particles.size(); ++i) {
+    lo = std::min(lo, s.particles.position[i].z() - s.particles.radius[i]);
+    hi = std::max(hi, s.particles.position[i].z() + s.particles.radius[i]);
+  }
+  s.walls.push_back(Wall::plane("platform", Vec3(0, 0, lo), Vec3::UnitZ()));
+  s.walls.push_back(Wall::plane("punch", Vec3(0, 0, hi), -Vec3::UnitZ()));
+  return s;
+}
+
+// Squeezes a simulation of that scene by 2 %, then sets the punch to the experiment's 0.5 m/s.
+inline void squeeze(Simulation& sim, double lo, double hi) {
+  sim.wall(1).velocity = Vec3(0, 0, -5.0);
+  while (sim.scene().walls[1].point.z() > hi - 0.02 * (hi - lo)) sim.step();
+  sim.wall(1).velocity = Vec3(0, 0, -0.5);
+}
+
+inline std::unique_ptr<Simulation> squeezed(std::size_t n, const ModelSpec& m) {
+  double lo, hi;
+  auto sim = std::make_unique<Simulation>(compression_scene(m, n, lo, hi));
+  squeeze(*sim, lo, hi);
+  return sim;
+}
+
+}  // namespace aerobpm::bench
