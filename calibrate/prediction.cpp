@@ -7,18 +7,24 @@
 
 namespace aerobpm {
 
-ModelSpec model_at_density(const ModelSpec& calibrated, const PowerLaw& law, double rho, double rho_ref) {
+ModelSpec model_at_density(const ModelSpec& calibrated, const PowerLaw& law, double rho, double rho_ref,
+                           double yield_stress_exponent) {
   // rho == rho_ref gives a ratio of exactly 1, so the calibrated model is reproduced bit for bit.
-  return rho == rho_ref ? calibrated : calibrated.scaled(law.ratio(rho, rho_ref));
+  if (rho == rho_ref) return calibrated;
+  const double ratio = law.ratio(rho, rho_ref);
+  ModelSpec m = calibrated.scaled(ratio);
+  if (m.bond_law.kind == BondLawKind::aerogel_stress_yield)
+    m.bond_law.values.si[0] *= std::pow(ratio, yield_stress_exponent);  // sigma_y
+  return m;
 }
 
 PredictionItem predict_one(const std::vector<Specimen>& specimens, const ModelSpec& calibrated, const PowerLaw& law,
                            double rho_ref, const PredictionTarget& target, const CompressionSpec& compression,
-                           Progress& progress) {
+                           Progress& progress, double yield_stress_exponent) {
   PredictionItem item;
   item.target = target;
   item.modulus_ratio = target.density == rho_ref ? 1.0 : law.ratio(target.density, rho_ref);
-  item.model = model_at_density(calibrated, law, target.density, rho_ref);
+  item.model = model_at_density(calibrated, law, target.density, rho_ref, yield_stress_exponent);
   // The punch speed follows the wave speed sqrt(E / rho) (the masses stay): every density is then loaded equally
   // quasi-statically, and with a strain-based yield the run is exactly the calibrated one scaled by the ratio.
   CompressionSpec scaled = compression;

@@ -31,11 +31,13 @@ struct PredictionItem {
   double measured_area = 0.0;
 };
 
-// The model for density rho: moduli scaled by law.ratio(rho, rho_ref), everything else unchanged.
-ModelSpec model_at_density(const ModelSpec& calibrated, const PowerLaw& law, double rho, double rho_ref);
+// The model for density rho: moduli scaled by r = law.ratio(rho, rho_ref), everything else unchanged; with the
+// stress-based yield, sigma_y is scaled by r^yield_stress_exponent (0: kept; 1: the strain-based law's scaling).
+ModelSpec model_at_density(const ModelSpec& calibrated, const PowerLaw& law, double rho, double rho_ref,
+                           double yield_stress_exponent = 0.0);
 
 PredictionItem predict_one(const std::vector<Specimen>& specimens, const ModelSpec& calibrated, const PowerLaw& law,
                            double rho_ref, const PredictionTarget& target, const CompressionSpec& compression,
-                           Progress& progress = Progress::silent());
+                           Progress& progress = Progress::silent(), double yield_stress_exponent = 0.0);
 
 }  // namespace aerobpm

@@ -26,6 +26,7 @@ struct PredictionConfig {
   PowerLaw law;
   std::string power_law_data;  // empty: a and b given
   double reference_density = 0.0;
+  double yield_stress_exponent = 0.0;  // stress-based yield only: sigma_y ~ (E ratio)^this
   std::vector<PredictionTarget> targets;
 };
 
@@ -61,6 +62,7 @@ PredictionConfig read_prediction(const ConfigTable& root, const std::string& bas
     if (!(c.reference_density > 0.0))
       t.fail("reference_density_kg_m3", "not given, and the calibrated model's curve has no density_kg_m3 header");
   }
+  c.yield_stress_exponent = t.number("yield_stress_exponent", 0.0);
   for (const ConfigTable& g : t.tables("target")) {
     PredictionTarget p;
     p.name = g.string("name");
@@ -105,7 +107,8 @@ void run(const PredictOptions& o) {
                       "predicted | residual strain measured | Eq. 3 distance (MPa) | / area |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& target : pc.targets) {
     Progress progress("predict " + target.name, specimens.size());
-    const PredictionItem item = predict_one(specimens, model, pc.law, pc.reference_density, target, compression, progress);
+    const PredictionItem item = predict_one(specimens, model, pc.law, pc.reference_density, target, compression, progress,
+                                                pc.yield_stress_exponent);
     progress.finish();
     RunRecord record{"prediction " + target.name, root.text(), source.seeds, {}};
     std::vector<Curve> curves;
@@ -169,7 +172,7 @@ void add_predict_command(CLI::App& app) {
   cmd->add_option("-o,--output", opt->output, "output folder (default: [output] directory of the config)");
   cmd->footer(experiment_keys_help(
       "[prediction] model = \"fitted.toml\", reference_density_kg_m3 (default: from the calibration curve's "
-      "header)\n[prediction.power_law] data = \"modulus_vs_density.csv\" (fit) or a, b\n[[prediction.target]] name, "
+      "header), yield_stress_exponent (aerogel_stress_yield only: sigma_y x (E ratio)^this; default 0)\n[prediction.power_law] data = \"modulus_vs_density.csv\" (fit) or a, b\n[[prediction.target]] name, "
       "density_kg_m3 (default: from its curve's header), measured_curve\n\n[compression]\n" +
       describe(compression_params())));
   cmd->callback([opt] { run(*opt); });
