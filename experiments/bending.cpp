@@ -1,7 +1,6 @@
 #include "experiments/bending.hpp"
 
 #include <fmt/format.h>
-#include <omp.h>
 
 #include <algorithm>
 #include <chrono>
@@ -154,19 +153,8 @@ BendingRun run_bending(const Specimen& specimen, const ModelSpec& model, const B
 
 BendingEnsemble run_bending_ensemble(const std::vector<Specimen>& specimens, const ModelSpec& model,
                                      const BendingSpec& spec, Progress& progress) {
-  const auto t0 = std::chrono::steady_clock::now();
-  BendingEnsemble out;
-  out.runs.resize(specimens.size());
-  std::size_t largest = 0;
-  for (const auto& s : specimens) largest = std::max(largest, s.particles.size());
-  out.parallel_specimens = specimens.size() > 1 && omp_get_max_threads() > 1 && largest < kParallelSpecimensBelow;
-#pragma omp parallel for schedule(dynamic, 1) if (out.parallel_specimens)
-  for (std::size_t k = 0; k < specimens.size(); ++k) out.runs[k] = run_bending(specimens[k], model, spec, progress, k);
-  std::vector<Curve> curves;
-  for (const auto& r : out.runs) curves.push_back(r.curve);
-  out.mean = average_curves(curves);
-  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return out;
+  return run_ensemble<BendingRun>(
+      specimens, [&](const Specimen& s, std::size_t k) { return run_bending(s, model, spec, progress, k); });
 }
 
 }  // namespace aerobpm

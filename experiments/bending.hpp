@@ -35,12 +35,7 @@ struct BendingRun {
 BendingRun run_bending(const Specimen& specimen, const ModelSpec& model, const BendingSpec& spec,
                        Progress& progress = Progress::silent(), std::size_t task = 0);
 
-struct BendingEnsemble {
-  Curve mean;
-  std::vector<BendingRun> runs;
-  bool parallel_specimens = false;
-  double wall_seconds = 0.0;
-};
+using BendingEnsemble = Ensemble<BendingRun>;
 BendingEnsemble run_bending_ensemble(const std::vector<Specimen>& specimens, const ModelSpec& model,
                                      const BendingSpec& spec, Progress& progress = Progress::silent());
 

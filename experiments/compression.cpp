@@ -1,7 +1,6 @@
 #include "experiments/compression.hpp"
 
 #include <fmt/format.h>
-#include <omp.h>
 
 #include <algorithm>
 #include <chrono>
@@ -168,21 +167,8 @@ CompressionRun run_compression(const Specimen& specimen, const ModelSpec& model,
 
 EnsembleRun run_compression_ensemble(const std::vector<Specimen>& specimens, const ModelSpec& model,
                                      const CompressionSpec& spec, Progress& progress) {
-  const auto t0 = std::chrono::steady_clock::now();
-  EnsembleRun out;
-  out.runs.resize(specimens.size());
-  std::size_t largest = 0;
-  for (const auto& s : specimens) largest = std::max(largest, s.particles.size());
-  out.parallel_specimens = specimens.size() > 1 && omp_get_max_threads() > 1 && largest < kParallelSpecimensBelow;
-  // With specimens in parallel each gets one thread and its own loops run serially (no nested parallelism);
-  // either way every run is bitwise the same as on its own.
-#pragma omp parallel for schedule(dynamic, 1) if (out.parallel_specimens)
-  for (std::size_t k = 0; k < specimens.size(); ++k) out.runs[k] = run_compression(specimens[k], model, spec, progress, k);
-  std::vector<Curve> curves;
-  for (const auto& r : out.runs) curves.push_back(r.curve);
-  out.mean = average_curves(curves);
-  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return out;
+  return run_ensemble<CompressionRun>(
+      specimens, [&](const Specimen& s, std::size_t k) { return run_compression(s, model, spec, progress, k); });
 }
 
 }  // namespace aerobpm

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "experiments/curve.hpp"
+#include "experiments/ensemble.hpp"
 #include "experiments/model.hpp"
 #include "experiments/progress.hpp"
 #include "kernel/simulation.hpp"
@@ -65,20 +66,12 @@ struct CompressionRun {
 CompressionRun run_compression(const Specimen& specimen, const ModelSpec& model, const CompressionSpec& spec,
                                Progress& progress = Progress::silent(), std::size_t task = 0);
 
-struct EnsembleRun {
-  Curve mean;                     // mean and standard deviation over the specimens
-  std::vector<CompressionRun> runs;
-  bool parallel_specimens = false;
-  double wall_seconds = 0.0;
-};
+using EnsembleRun = Ensemble<CompressionRun>;
 
 // Runs every specimen and averages the curves. Specimens run side by side (one thread each) when there are
 // several and they are small enough that this beats threads inside one run (see docs/compression.md).
 EnsembleRun run_compression_ensemble(const std::vector<Specimen>& specimens, const ModelSpec& model,
                                      const CompressionSpec& spec, Progress& progress = Progress::silent());
-
-// The specimen count above which threads go inside each run instead of across runs.
-inline constexpr std::size_t kParallelSpecimensBelow = 60000;
 
 FinalState final_state(const Simulation& sim);
 
