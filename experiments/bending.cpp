@@ -57,14 +57,8 @@ class BendingProtocol {
     out.broken = broken_.branch(false);
     out.peak_force = peak_force_, out.peak_displacement = peak_displacement_;
     RunSummary& s = out.summary;
-    s.particles = sim_.particles().size();
-    s.bonds = sim_.bonds().size();
-    s.steps = sim_.step_count();
-    s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    s.simulated_seconds = sim_.time();
-    s.dt_min = dt_min_, s.dt_max = dt_max_;
-    s.bonds_collapsed = sim_.count_bonds(BondStatus::collapsed);
-    s.bonds_broken = sim_.count_bonds(BondStatus::broken);
+    s = simulation_summary(sim_, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                           dt_min_, dt_max_);
     s.max_kinetic_ratio = max_kinetic_ratio_;
     s.peak_force = peak_force_;
     out.final_state = final_state(sim_);

@@ -38,14 +38,8 @@ class CompressionProtocol {
     out.curve.load = load_.branch(false);
     out.curve.unload = unload_.branch(true);
     RunSummary& s = out.summary;
-    s.particles = sim_.particles().size();
-    s.bonds = sim_.bonds().size();
-    s.steps = sim_.step_count();
-    s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    s.simulated_seconds = sim_.time();
-    s.dt_min = dt_min_, s.dt_max = dt_max_;
-    s.bonds_collapsed = sim_.count_bonds(BondStatus::collapsed);
-    s.bonds_broken = sim_.count_bonds(BondStatus::broken);
+    s = simulation_summary(sim_, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                           dt_min_, dt_max_);
     s.max_kinetic_ratio = max_kinetic_ratio_;
     s.final_kinetic_ratio = final_kinetic_ratio_;
     s.residual_strain = residual_strain_;
@@ -155,6 +149,19 @@ FinalState final_state(const Simulation& sim) {
     f.bond_strain[q] = (p.position[b.second[q]] - p.position[b.first[q]]).norm() / b.length0[q] - 1.0;
   }
   return f;
+}
+
+RunSummary simulation_summary(const Simulation& sim, double wall_seconds, double dt_min, double dt_max) {
+  RunSummary s;
+  s.particles = sim.particles().size();
+  s.bonds = sim.bonds().size();
+  s.steps = sim.step_count();
+  s.wall_seconds = wall_seconds;
+  s.simulated_seconds = sim.time();
+  s.dt_min = dt_min, s.dt_max = dt_max;
+  s.bonds_collapsed = sim.count_bonds(BondStatus::collapsed);
+  s.bonds_broken = sim.count_bonds(BondStatus::broken);
+  return s;
 }
 
 CompressionRun run_compression(const Specimen& specimen, const ModelSpec& model, const CompressionSpec& spec,

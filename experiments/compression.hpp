@@ -75,4 +75,7 @@ EnsembleRun run_compression_ensemble(const std::vector<Specimen>& specimens, con
 
 FinalState final_state(const Simulation& sim);
 
+// The parts of a run's summary every experiment fills the same way: sizes, steps, times, bond states.
+RunSummary simulation_summary(const Simulation& sim, double wall_seconds, double dt_min, double dt_max);
+
 }  // namespace aerobpm
