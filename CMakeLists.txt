@@ -26,6 +26,10 @@ find_package(fmt REQUIRED CONFIG)
 # Warnings and optimisation flags shared by every target of the project.
 add_library(aerobpm_flags INTERFACE)
 target_compile_options(aerobpm_flags INTERFACE -Wall -Wextra -Wpedantic)
+# Arithmetic as written: GCC contracts a*b+c into FMA in C++ even in ISO mode, differently depending on what got
+# inlined where, so the same expression could round differently in two places (the kernel and a test checking
+# it, the pack and the one-by-one bond loops). Off, every result is reproducible from the source alone.
+target_compile_options(aerobpm_flags INTERFACE -ffp-contract=off)
 if(AEROBPM_NATIVE AND NOT AEROBPM_SANITIZE)
   target_compile_options(aerobpm_flags INTERFACE $<$<CONFIG:Release>:-march=native>)
 endif()

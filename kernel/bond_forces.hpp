@@ -2,6 +2,7 @@
 // Phase 1 for bonds: every bond computes its force and moments into its own slot (no atomics). The normal force
 // follows the bond law `Law`; tangential force, bending and torsion are the incremental elastic beam of
 // MODEL.md section 3, their stored vectors turned with the bond axis every step.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "kernel/bonds.hpp"
 #include "kernel/parallel.hpp"
 #include "kernel/particles.hpp"
+#include "kernel/simd.hpp"
 
 namespace aerobpm {
 
@@ -35,20 +37,32 @@ struct BondPassResult {
 };
 
 namespace detail {
-// Plain 3-vectors for the bond loop. Eigen's cross() returns an evaluated Vector3d; GCC keeps such
-// temporaries in stack memory, stores their lanes one by one and reads two back with one 16-byte load, which
-// cannot be forwarded from the two stores (a stall of ~20 cycles, several per bond). The members of this
-// struct are scalarised and stay in registers.
-struct D3 {
-  double x, y, z;
+// Plain 3-vectors of T = double or T = simd::Pack (one bond, or one bond per lane). Eigen's cross() returns an
+// evaluated Vector3d that GCC keeps in stack memory, stores lane by lane and reads back with one wide load,
+// which cannot be forwarded from the narrow stores (a stall of ~20 cycles, several per bond); the members of
+// this struct stay in registers.
+template <class T>
+struct V3 {
+  T x, y, z;
 };
-[[gnu::always_inline]] inline D3 load(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-[[gnu::always_inline]] inline void store(const D3& a, Vec3& v) { v.x() = a.x, v.y() = a.y, v.z() = a.z; }
-[[gnu::always_inline]] inline D3 operator+(const D3& a, const D3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-[[gnu::always_inline]] inline D3 operator-(const D3& a, const D3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-[[gnu::always_inline]] inline D3 operator*(double s, const D3& a) { return {s * a.x, s * a.y, s * a.z}; }
-[[gnu::always_inline]] inline double dot(const D3& a, const D3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-[[gnu::always_inline]] inline D3 cross(const D3& a, const D3& b) {
+template <class T>
+[[gnu::always_inline]] inline V3<T> operator+(const V3<T>& a, const V3<T>& b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+template <class T>
+[[gnu::always_inline]] inline V3<T> operator-(const V3<T>& a, const V3<T>& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+template <class S, class T>
+[[gnu::always_inline]] inline V3<T> operator*(const S& s, const V3<T>& a) {
+  return {s * a.x, s * a.y, s * a.z};
+}
+template <class T>
+[[gnu::always_inline]] inline T dot(const V3<T>& a, const V3<T>& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+template <class T>
+[[gnu::always_inline]] inline V3<T> cross(const V3<T>& a, const V3<T>& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 
@@ -56,118 +70,272 @@ struct D3 {
 // vectors of a bond turn with the same axis, so k = a x b, c = a . b and 1/(1+c) are computed once per bond.
 // For the nearly parallel axes of consecutive steps 1/(1+c) is a series in (1-c) ~ angle^2/2 (exact to ~1e-18
 // for the angles of one step; the division is kept for large turns).
+template <class T>
 struct AxisTurn {
-  D3 k;
-  double c, inv;
-  [[gnu::always_inline]] AxisTurn(const D3& a, const D3& b) : k(cross(a, b)), c(dot(a, b)) {
-    const double e = 1.0 - c;
-    inv = e < 1e-4 ? 0.5 * (1.0 + 0.5 * e * (1.0 + 0.5 * e)) : 1.0 / (1.0 + c);
+  V3<T> k;
+  T c, inv;
+  [[gnu::always_inline]] AxisTurn(const V3<T>& a, const V3<T>& b) : k(cross(a, b)), c(dot(a, b)) {
+    const T e = 1.0 - c;
+    inv = simd::select(e < 1e-4, 0.5 * (1.0 + 0.5 * e * (1.0 + 0.5 * e)), 1.0 / (1.0 + c));
   }
-  [[gnu::always_inline]] D3 apply(const D3& v) const { return c * v + cross(k, v) + (dot(k, v) * inv) * k; }
+  [[gnu::always_inline]] V3<T> apply(const V3<T>& v) const { return c * v + cross(k, v) + (dot(k, v) * inv) * k; }
 };
 // The rotation by rotation vector psi (Rodrigues), with sin(t)/t and (1 - cos t)/t^2 as series: exact to
 // ~t^8 for the small rotations of one step, and no trigonometric calls in the inner loop. The coefficients
 // are reciprocals folded at compile time: dividing by 6, 20, ... would cost six divisions per bond.
+template <class T>
 struct SmallRotation {
-  D3 psi;
-  double a, b;
-  [[gnu::always_inline]] explicit SmallRotation(const D3& p) : psi(p) {
-    const double t2 = dot(p, p);
+  V3<T> psi;
+  T a, b;
+  [[gnu::always_inline]] explicit SmallRotation(const V3<T>& p) : psi(p) {
+    const T t2 = dot(p, p);
     a = 1.0 - t2 * (1.0 / 6.0) * (1.0 - t2 * (1.0 / 20.0) * (1.0 - t2 * (1.0 / 42.0)));
     b = 0.5 - t2 * (1.0 / 24.0) * (1.0 - t2 * (1.0 / 30.0) * (1.0 - t2 * (1.0 / 56.0)));
   }
-  [[gnu::always_inline]] D3 minus_identity(const D3& v) const {  // (R - I) v
-    const D3 c = cross(psi, v);
+  [[gnu::always_inline]] V3<T> minus_identity(const V3<T>& v) const {  // (R - I) v
+    const V3<T> c = cross(psi, v);
     return a * c + b * cross(psi, c);
   }
-  [[gnu::always_inline]] D3 apply(const D3& v) const { return v + minus_identity(v); }
+  [[gnu::always_inline]] V3<T> apply(const V3<T>& v) const { return v + minus_identity(v); }
 };
+
+// What one step of the ends does to a bond before its law is evaluated. Inputs: the bond vector d = x_j - x_i,
+// the displacement difference dd = dt (v_j - v_i), the end spins, the stored beam vectors and L0.
+template <class T>
+struct BondMotion {
+  V3<T> d, n, du, w_rel;
+  V3<T> ft, mb;  // stored tangential force and bending moment, turned with the bond
+  T len, c;      // length and compressive strain c = -eps
+
+  [[gnu::always_inline]] BondMotion(const V3<T>& d_, const V3<T>& dd, const V3<T>& wi, const V3<T>& wj,
+                                    const V3<T>& ft0, const V3<T>& mb0, const T& l0, double dt)
+      : d(d_), w_rel(wj - wi) {
+    // The length: this sum order is the one of Eigen's norm(), which the tests use to check the law state.
+    len = simd::sqrt(dot(d, d));
+    n = (1.0 / len) * d;
+    // The bond vector changed by dd; a rigid motion with the mean rotation psi of the two ends would have
+    // changed it by (R - I) d_old. What is left, du, deforms the bond at its centre. The stored beam vectors
+    // follow the mean rotation and then the rest of the turn of the axis. Both are exact for a rigid rotation
+    // of the pair about any axis, so such a rotation produces no spurious load.
+    const SmallRotation<T> rot((0.5 * dt) * (wi + wj));
+    du = dd - rot.minus_identity(d - dd);
+    const V3<T> d_rigid = d - du;  // = R d_old
+    const V3<T> n_rigid = (1.0 / simd::sqrt(dot(d_rigid, d_rigid))) * d_rigid;
+    const AxisTurn<T> turn(n_rigid, n);
+    ft = turn.apply(rot.apply(ft0));
+    mb = turn.apply(rot.apply(mb0));
+    ft = ft - dot(ft, n) * n;  // remove round-off drift out of the plane
+    mb = mb - dot(mb, n) * n;
+    // (L0 - L) is exact (Sterbenz), so c has full relative precision even near zero strain.
+    c = (l0 - len) / l0;
+  }
+};
+
+// The elastic beam after the law gave the normal stress sigma: shear from the tangential part of du, bending
+// and torsion from the relative rotation of the ends; the force on `second` and the moments on both ends.
+template <class T>
+struct BeamUpdate {
+  V3<T> ft, mb;  // new stored state
+  T mt;
+  V3<T> force, moment_first, moment_second;
+
+  [[gnu::always_inline]] BeamUpdate(const BondMotion<T>& m, const T& sigma, const T& area, const T& k_shear,
+                                    const T& k_bending, const T& k_torsion, const T& mt0, double dt) {
+    ft = m.ft - k_shear * (m.du - dot(m.du, m.n) * m.n);
+    const T w_n = dot(m.w_rel, m.n);
+    mb = m.mb - (k_bending * dt) * (m.w_rel - w_n * m.n);
+    mt = mt0 - k_torsion * dt * w_n;
+    const V3<T> lever = cross(-0.5 * m.d, ft);  // moment of the shear force about either centre
+    const V3<T> m_pair = mb + mt * m.n;
+    force = (sigma * area) * m.n + ft;
+    moment_second = m_pair + lever;
+    moment_first = lever - m_pair;
+  }
+};
+
+[[gnu::always_inline]] inline V3<double> load(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+[[gnu::always_inline]] inline void store(const V3<double>& a, Vec3& v) { v.x() = a.x, v.y() = a.y, v.z() = a.z; }
+
+// The law step of one bond, shared by both loops: updates status and c_max, counts a change of state and the
+// stiffest axial eigenvalue it brings (for the time step). Returns the normal stress; false in `live` when the
+// bond is (or just got) broken.
+template <class Law, bool Breakage>
+[[gnu::always_inline]] inline double law_step(const typename Law::Coeffs& law, double c, double e,
+                                              double break_strain, double k_normal, const double* axial_weight,
+                                              std::size_t b, BondStatus& status, double& c_max,
+                                              std::uint32_t& changes, double& max_eig) {
+  const BondStatus before = status;
+  const double sigma = Law::stress(law, c, e, status, c_max);
+  if constexpr (Breakage) {
+    if (-c > break_strain) status = BondStatus::broken;
+  }
+  if (status != before) {
+    ++changes;
+    if (axial_weight) max_eig = std::max(max_eig, Law::stiffness_ratio(law, status) * k_normal * axial_weight[b]);
+  }
+  return sigma;
+}
+
+inline void clear_slot(BondSlots& out, std::size_t b) {
+  out.force[b].setZero(), out.moment_first[b].setZero(), out.moment_second[b].setZero();
+}
+inline void break_bond(Bonds& bonds, BondSlots& out, std::size_t b) {
+  bonds.status[b] = BondStatus::broken;
+  bonds.tangential_force[b].setZero(), bonds.bending_moment[b].setZero(), bonds.torsion_moment[b] = 0.0;
+  clear_slot(out, b);
+}
 }  // namespace detail
 
 // `velocity` and `angular_velocity` are the half-step values, so velocity * dt is the displacement of this step
 // (dt = 0 evaluates the current state without increments). axial_weight[b] = deg_i/m_i + deg_j/m_j (time step).
+//
+// The bonds are processed simd::kLanes at a time: the geometry and the beam run on packs (one bond per lane),
+// the branchy law runs lane by lane in between. Blocks start at multiples of kLanes whatever the thread count,
+// and lanes past the last bond repeat it without storing anything, so the result does not depend on threads.
+// Bitwise equal to compute_bond_forces_one_by_one (tests/kernel/test_determinism.cpp).
 template <class Law, bool Breakage>
 BondPassResult compute_bond_forces(const typename Law::Coeffs& law, Bonds& bonds, const BondStiffness& k,
                                    const Particles& p, double dt, double break_strain,
                                    const double* axial_weight, BondSlots& out) {
-  using detail::D3, detail::load, detail::store, detail::dot, detail::cross;
+  using detail::V3, simd::Pack, simd::kLanes, simd::gather;
   const std::size_t nb = bonds.size();
+  if (nb == 0) return {};
+  const std::size_t blocks = (nb + kLanes - 1) / kLanes;
   const Vec3* x = p.position.data();
   const Vec3* v = p.velocity.data();
   const Vec3* w = p.angular_velocity.data();
+  const std::uint32_t* first = bonds.first.data();
+  const std::uint32_t* second = bonds.second.data();
   std::uint32_t changes = 0;
   double max_eig = 0.0;
 #pragma omp parallel for schedule(static) if (nb > kParallelThreshold) reduction(+ : changes) reduction(max : max_eig)
-  for (std::size_t b = 0; b < nb; ++b) {
+  for (std::size_t blk = 0; blk < blocks; ++blk) {
+    const std::size_t b0 = blk * kLanes;
+    const std::size_t lanes = std::min<std::size_t>(kLanes, nb - b0);
+    // Full blocks load their bonds' own data with wide loads and their ends' with hardware gathers; the last,
+    // partly filled block assembles packs from scalars (same values, lanes past the end repeat its last bond).
+    const bool full = lanes == kLanes;
+    auto bond = [&](std::size_t l) { return b0 + std::min(l, lanes - 1); };
+    auto own1 = [&](const std::vector<double>& a) {
+      return full ? simd::load(a.data() + b0) : gather([&](std::size_t l) { return a[bond(l)]; });
+    };
+    auto own3 = [&](const std::vector<Vec3>& a) {
+      if (full) {
+        const simd::Packs3 r = simd::load3(a[b0].data());
+        return V3<Pack>{r.x, r.y, r.z};
+      }
+      auto c = [&](int k) { return gather([&](std::size_t l) { return a[bond(l)][k]; }); };
+      return V3<Pack>{c(0), c(1), c(2)};
+    };
+    auto ends3 = [&](const Vec3* a, const std::uint32_t* end) {
+      if (full) {
+        const double* base = a->data();
+        return V3<Pack>{simd::gather3(base, end + b0, 0), simd::gather3(base, end + b0, 1),
+                        simd::gather3(base, end + b0, 2)};
+      }
+      auto c = [&](int k) { return gather([&](std::size_t l) { return a[end[bond(l)]][k]; }); };
+      return V3<Pack>{c(0), c(1), c(2)};
+    };
+
+    const V3<Pack> d = ends3(x, second) - ends3(x, first);
+    const V3<Pack> dd = dt * (ends3(v, second) - ends3(v, first));
+    const detail::BondMotion<Pack> m(d, dd, ends3(w, first), ends3(w, second), own3(bonds.tangential_force),
+                                     own3(bonds.bending_moment), own1(bonds.length0), dt);
+
+    alignas(sizeof(Pack)) double sigma[kLanes];
+    bool live[kLanes];
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      const std::size_t b = bond(l);
+      BondStatus status = bonds.status[b];
+      live[l] = status != BondStatus::broken;
+      sigma[l] = 0.0;
+      if (l >= lanes) continue;  // a padding lane: its bond belongs to another lane
+      if (!live[l]) {
+        detail::clear_slot(out, b);
+        continue;
+      }
+      double c_max = bonds.max_compression[b];
+      sigma[l] = detail::law_step<Law, Breakage>(law, m.c[l], bonds.youngs_modulus[b], break_strain, k.normal[b],
+                                                 axial_weight, b, status, c_max, changes, max_eig);
+      if (status == BondStatus::broken) {
+        live[l] = false;
+        detail::break_bond(bonds, out, b);
+        continue;
+      }
+      bonds.status[b] = status;
+      bonds.max_compression[b] = c_max;
+    }
+
+    Pack sig;
+    __builtin_memcpy(&sig, sigma, sizeof sig);
+    const detail::BeamUpdate<Pack> u(m, sig, own1(k.area), own1(k.shear), own1(k.bending), own1(k.torsion),
+                                     own1(bonds.torsion_moment), dt);
+    bool all_live = full;
+    for (std::size_t l = 0; l < kLanes; ++l) all_live = all_live && live[l];
+    if (all_live) {
+      auto put3 = [](const V3<Pack>& a, std::vector<Vec3>& to, std::size_t at) {
+        simd::store3(a.x, a.y, a.z, to[at].data());
+      };
+      put3(u.ft, bonds.tangential_force, b0);
+      put3(u.mb, bonds.bending_moment, b0);
+      simd::store(u.mt, bonds.torsion_moment.data() + b0);
+      put3(u.force, out.force, b0);
+      put3(u.moment_first, out.moment_first, b0);
+      put3(u.moment_second, out.moment_second, b0);
+      continue;
+    }
+    for (std::size_t l = 0; l < lanes; ++l) {
+      const std::size_t b = b0 + l;
+      if (!live[l]) continue;
+      auto put = [l](const V3<Pack>& a, Vec3& to) { to = Vec3(a.x[l], a.y[l], a.z[l]); };
+      put(u.ft, bonds.tangential_force[b]);
+      put(u.mb, bonds.bending_moment[b]);
+      bonds.torsion_moment[b] = u.mt[l];
+      put(u.force, out.force[b]);
+      put(u.moment_first, out.moment_first[b]);
+      put(u.moment_second, out.moment_second[b]);
+    }
+  }
+  return {changes, max_eig};
+}
+
+// The same pass one bond at a time: the reference the pack loop is tested against, and the plain reading of
+// the algorithm.
+template <class Law, bool Breakage>
+BondPassResult compute_bond_forces_one_by_one(const typename Law::Coeffs& law, Bonds& bonds, const BondStiffness& k,
+                                              const Particles& p, double dt, double break_strain,
+                                              const double* axial_weight, BondSlots& out) {
+  using detail::V3, detail::load, detail::store;
+  std::uint32_t changes = 0;
+  double max_eig = 0.0;
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
     BondStatus status = bonds.status[b];
     if (status == BondStatus::broken) {
-      out.force[b].setZero(), out.moment_first[b].setZero(), out.moment_second[b].setZero();
+      detail::clear_slot(out, b);
       continue;
     }
     const std::uint32_t i = bonds.first[b], j = bonds.second[b];
-    // The length as Eigen computes it: callers that check the law state recompute it with norm().
-    const Vec3 d_vec = x[j] - x[i];
-    const double len = d_vec.norm();
-    const D3 d = load(d_vec);
-    const D3 n = (1.0 / len) * d;
-    const D3 wi = load(w[i]), wj = load(w[j]);
-
-    // Kinematics of the step. The bond vector changed by dd; a rigid motion with the mean rotation psi of the
-    // two ends would have changed it by (R - I) d_old. What is left, du, deforms the bond at its centre. The
-    // stored beam vectors follow the mean rotation and then the rest of the turn of the axis. Both are exact
-    // for a rigid rotation of the pair about any axis, so such a rotation produces no spurious load.
-    const D3 dd = dt * (load(v[j]) - load(v[i]));
-    const detail::SmallRotation rot((0.5 * dt) * (wi + wj));
-    const D3 du = dd - rot.minus_identity(d - dd);
-    const D3 d_rigid = d - du;  // = R d_old
-    const D3 n_rigid = (1.0 / std::sqrt(dot(d_rigid, d_rigid))) * d_rigid;
-    const detail::AxisTurn turn(n_rigid, n);
-    D3 ft = turn.apply(rot.apply(load(bonds.tangential_force[b])));
-    D3 mb = turn.apply(rot.apply(load(bonds.bending_moment[b])));
-    ft = ft - dot(ft, n) * n;  // remove round-off drift out of the plane
-    mb = mb - dot(mb, n) * n;
-
-    // Normal force from the law; compressive strain c = -eps.
-    // (L0 - L) is exact (Sterbenz), so c has full relative precision even near zero strain.
-    const double l0 = bonds.length0[b];
-    const double c = (l0 - len) / l0;
-    const BondStatus before = status;
+    const detail::BondMotion<double> m(load(p.position[j]) - load(p.position[i]),
+                                       dt * (load(p.velocity[j]) - load(p.velocity[i])), load(p.angular_velocity[i]),
+                                       load(p.angular_velocity[j]), load(bonds.tangential_force[b]),
+                                       load(bonds.bending_moment[b]), bonds.length0[b], dt);
     double c_max = bonds.max_compression[b];
-    const double sigma = Law::stress(law, c, bonds.youngs_modulus[b], status, c_max);
-    if constexpr (Breakage) {
-      if (-c > break_strain) status = BondStatus::broken;
+    const double sigma = detail::law_step<Law, Breakage>(law, m.c, bonds.youngs_modulus[b], break_strain,
+                                                         k.normal[b], axial_weight, b, status, c_max, changes, max_eig);
+    if (status == BondStatus::broken) {
+      detail::break_bond(bonds, out, b);
+      continue;
     }
-    if (status != before) {
-      ++changes;
-      if (axial_weight)
-        max_eig = std::max(max_eig, Law::stiffness_ratio(law, status) * k.normal[b] * axial_weight[b]);
-      if (status == BondStatus::broken) {
-        bonds.status[b] = status;
-        bonds.tangential_force[b].setZero(), bonds.bending_moment[b].setZero(), bonds.torsion_moment[b] = 0.0;
-        out.force[b].setZero(), out.moment_first[b].setZero(), out.moment_second[b].setZero();
-        continue;
-      }
-    }
-
-    // Elastic beam increments: shear from the tangential part of du, bending and torsion from the relative
-    // rotation of the ends.
-    ft = ft - k.shear[b] * (du - dot(du, n) * n);
-    const D3 w_rel = wj - wi;
-    const double w_n = dot(w_rel, n);
-    mb = mb - (k.bending[b] * dt) * (w_rel - w_n * n);
-    const double mt = bonds.torsion_moment[b] - k.torsion[b] * dt * w_n;
-
     bonds.status[b] = status;
     bonds.max_compression[b] = c_max;
-    store(ft, bonds.tangential_force[b]);
-    store(mb, bonds.bending_moment[b]);
-    bonds.torsion_moment[b] = mt;
-
-    const D3 lever = cross(-0.5 * d, ft);  // moment of the shear force about either centre
-    const D3 m_pair = mb + mt * n;
-    store((sigma * k.area[b]) * n + ft, out.force[b]);
-    store(m_pair + lever, out.moment_second[b]);
-    store(lever - m_pair, out.moment_first[b]);
+    const detail::BeamUpdate<double> u(m, sigma, k.area[b], k.shear[b], k.bending[b], k.torsion[b],
+                                       bonds.torsion_moment[b], dt);
+    store(u.ft, bonds.tangential_force[b]);
+    store(u.mb, bonds.bending_moment[b]);
+    bonds.torsion_moment[b] = u.mt;
+    store(u.force, out.force[b]);
+    store(u.moment_first, out.moment_first[b]);
+    store(u.moment_second, out.moment_second[b]);
   }
   return {changes, max_eig};
 }

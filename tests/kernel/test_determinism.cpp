@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <omp.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "kernel/parallel.hpp"
@@ -71,4 +72,66 @@ TEST_CASE("switching off particle contacts where no particles touch changes no b
   CHECK(same_bits(a.particles().position, b.particles().position));
   CHECK(same_bits(a.particles().velocity, b.particles().velocity));
   CHECK(same_bits(a.particles().angular_velocity, b.particles().angular_velocity));
+}
+
+namespace {
+struct BondPass {
+  Bonds bonds;
+  BondSlots slots;
+  BondPassResult result;
+};
+template <bool Packs, bool Breakage>
+BondPass bond_pass(const Scene& s, double dt, double break_strain) {
+  BondPass r{s.bonds, {}, {}};
+  BondStiffness k;
+  k.compute(r.bonds);
+  r.slots.resize(r.bonds.size());
+  const std::vector<double> weight(r.bonds.size(), 1.0);
+  const AerogelLaw::Coeffs law(s.bond_law.values);
+  r.result = Packs ? compute_bond_forces<AerogelLaw, Breakage>(law, r.bonds, k, s.particles, dt, break_strain,
+                                                               weight.data(), r.slots)
+                   : compute_bond_forces_one_by_one<AerogelLaw, Breakage>(law, r.bonds, k, s.particles, dt,
+                                                                          break_strain, weight.data(), r.slots);
+  return r;
+}
+template <bool Breakage>
+void check_packs_equal_one_by_one(const Scene& s, double dt, double break_strain) {
+  const BondPass a = bond_pass<true, Breakage>(s, dt, break_strain);
+  const BondPass b = bond_pass<false, Breakage>(s, dt, break_strain);
+  CHECK(a.result.status_changes == b.result.status_changes);
+  CHECK(a.result.max_axial_eigenvalue == b.result.max_axial_eigenvalue);
+  CHECK(same_bits(a.slots.force, b.slots.force));
+  CHECK(same_bits(a.slots.moment_first, b.slots.moment_first));
+  CHECK(same_bits(a.slots.moment_second, b.slots.moment_second));
+  CHECK(same_bits(a.bonds.status, b.bonds.status));
+  CHECK(same_bits(a.bonds.max_compression, b.bonds.max_compression));
+  CHECK(same_bits(a.bonds.tangential_force, b.bonds.tangential_force));
+  CHECK(same_bits(a.bonds.bending_moment, b.bonds.bending_moment));
+  CHECK(same_bits(a.bonds.torsion_moment, b.bonds.torsion_moment));
+}
+}  // namespace
+
+TEST_CASE("the bond loop over packs of bonds equals the one-bond-at-a-time loop bit for bit", "[determinism]") {
+  // A loaded state: collapsed bonds, stored shear and bending, spinning particles, a bond count that leaves a
+  // partly filled last pack.
+  const Simulation sim = run(squeezed_block(), 1, 1000);
+  Scene s = sim.scene();
+  REQUIRE(s.bonds.size() % simd::kLanes != 0);
+  REQUIRE(sim.count_bonds(BondStatus::collapsed) > 0);
+  const double dt = sim.time_step();
+  SECTION("one step, no breakage") { check_packs_equal_one_by_one<false>(s, dt, 0.0); }
+  SECTION("dt = 0 (state evaluation)") { check_packs_equal_one_by_one<false>(s, 0.0, 0.0); }
+  SECTION("with breakage: some bonds break now, some were broken before") {
+    std::vector<double> tension;
+    for (std::size_t q = 0; q < s.bonds.size(); ++q)
+      tension.push_back((s.particles.position[s.bonds.second[q]] - s.particles.position[s.bonds.first[q]]).norm() /
+                            s.bonds.length0[q] - 1.0);
+    std::vector<double> sorted = tension;
+    std::sort(sorted.begin(), sorted.end());
+    const double break_strain = sorted[sorted.size() * 9 / 10];  // the most stretched 10 % break
+    REQUIRE(break_strain > 0.0);
+    for (std::size_t q = 0; q < s.bonds.size(); q += 17) s.bonds.status[q] = BondStatus::broken;
+    check_packs_equal_one_by_one<true>(s, dt, break_strain);
+    CHECK(bond_pass<true, true>(s, dt, break_strain).result.status_changes > s.bonds.size() / 20);
+  }
 }
