@@ -26,6 +26,9 @@ find_package(fmt REQUIRED CONFIG)
 # Warnings and optimisation flags shared by every target of the project.
 add_library(aerobpm_flags INTERFACE)
 target_compile_options(aerobpm_flags INTERFACE -Wall -Wextra -Wpedantic)
+# The bond loop's 64-byte packs (kernel/simd.hpp) only pass between always-inline functions of one binary, so
+# GCC's note that their calling convention differs without AVX-512 does not apply.
+target_compile_options(aerobpm_flags INTERFACE -Wno-psabi)
 # Arithmetic as written: GCC contracts a*b+c into FMA in C++ even in ISO mode, differently depending on what got
 # inlined where, so the same expression could round differently in two places (the kernel and a test checking
 # it, the pack and the one-by-one bond loops). Off, every result is reproducible from the source alone.

@@ -1,7 +1,8 @@
 // What a time step costs as the specimen grows, what each effect costs when on, and the memory per particle and
 // per bond (docs/performance.md). Whole steps on the compression scene squeezed by 2 %, as in bench_kernel.
 //   bench_effects --benchmark_filter=Size       throughput for 1k to 100k particles on 1 and 2 threads
-//   bench_effects --benchmark_filter=Effect     20k particles, one thread, effects on and off
+//   bench_effects --benchmark_filter=Effect     20k particles, one thread, effects on and off, squeezed by 2 %
+//                                               and by 20 % (where every particle has contacts)
 #include <benchmark/benchmark.h>
 #include <malloc.h>
 #include <omp.h>
@@ -21,7 +22,7 @@ struct Built {
 };
 
 // The benchmark scene with these effects, and the heap its state and its solver take.
-Built squeezed(std::size_t n, const Effects& effects) {
+Built squeezed(std::size_t n, const Effects& effects, double strain = 0.02) {
   ModelSpec m;
   m.effects = effects;
   m.break_strain = 1e9;  // breakage checked on every bond, never triggered: the cost of the check alone
@@ -35,14 +36,14 @@ Built squeezed(std::size_t n, const Effects& effects) {
   const std::size_t h2 = heap_in_use();
   b.particle_bytes = double(h1 - h0), b.bond_bytes = double(h2 - h1);
   b.sim = std::make_unique<Simulation>(std::move(s));
-  bench::squeeze(*b.sim, lo, hi);
+  bench::squeeze(*b.sim, lo, hi, strain);
   b.solver_bytes = double(heap_in_use() - h2);
   return b;
 }
 
-void run(benchmark::State& state, std::size_t n, int threads, const Effects& effects) {
+void run(benchmark::State& state, std::size_t n, int threads, const Effects& effects, double strain = 0.02) {
   omp_set_num_threads(threads);
-  Built b = squeezed(n, effects);
+  Built b = squeezed(n, effects, strain);
   std::uint64_t steps = 0;
   for (auto _ : state) {
     b.sim->step();
@@ -65,6 +66,7 @@ void BM_Size(benchmark::State& state) {
 
 // range(0): 0 all effects of the experiment; 1 no rolling resistance; 2 no particle contacts (walls only);
 // 3 with the tensile-breakage check; 4 no local damping; 5 bonds only (no contacts at all, no damping).
+// range(1): the squeeze in percent.
 void BM_Effect(benchmark::State& state) {
   Effects e = ModelSpec::quasi_static_effects();
   static const char* names[] = {"experiment", "no_rolling", "no_particle_contacts", "with_breakage",
@@ -78,7 +80,7 @@ void BM_Effect(benchmark::State& state) {
     default: break;
   }
   state.SetLabel(names[state.range(0)]);
-  run(state, 20000, 1, e);
+  run(state, 20000, 1, e, 0.01 * double(state.range(1)));
 }
 }  // namespace
 
@@ -88,6 +90,9 @@ BENCHMARK(BM_Size)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0)
     ->UseRealTime();
-BENCHMARK(BM_Effect)->DenseRange(0, 5)->ArgName("effects")->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_Effect)
+    ->ArgsProduct({benchmark::CreateDenseRange(0, 5, 1), {2, 20}})
+    ->ArgNames({"effects", "squeeze_percent"})
+    ->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
 BENCHMARK_MAIN();

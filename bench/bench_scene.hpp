@@ -38,10 +38,11 @@ inline Scene compression_scene(const ModelSpec& m, std::size_t n, double& lo, do
   return s;
 }
 
-// Squeezes a simulation of that scene by 2 %, then sets the punch to the experiment's 0.5 m/s.
-inline void squeeze(Simulation& sim, double lo, double hi) {
+// Squeezes a simulation of that scene by `strain` (2 %: few contacts yet), then sets the punch to the
+// experiment's 0.5 m/s.
+inline void squeeze(Simulation& sim, double lo, double hi, double strain = 0.02) {
   sim.wall(1).velocity = Vec3(0, 0, -5.0);
-  while (sim.scene().walls[1].point.z() > hi - 0.02 * (hi - lo)) sim.step();
+  while (sim.scene().walls[1].point.z() > hi - strain * (hi - lo)) sim.step();
   sim.wall(1).velocity = Vec3(0, 0, -0.5);
 }
 

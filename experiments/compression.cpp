@@ -104,7 +104,8 @@ class CompressionProtocol {
         next_energy += loading ? spec_.energy_every : -spec_.energy_every;
         const double ratio = kinetic_ratio();
         if (loading && after > 0.01) max_kinetic_ratio_ = std::max(max_kinetic_ratio_, ratio);
-        const double done = loading ? 0.5 * after / spec_.max_strain
+        const double load_share = spec_.unload ? 0.5 : 1.0;  // of the whole run, for the time left
+        const double done = loading ? load_share * after / spec_.max_strain
                                     : 0.5 + 0.5 * (spec_.max_strain - after) / spec_.max_strain;
         progress.update(task, done, fmt::format("strain {:.3f} stress {:.4g} MPa Ekin/Eel {:.2g}", after,
                                                 stress * 1e-6, ratio));

@@ -34,8 +34,14 @@ Ensemble<Run> run_ensemble(const std::vector<Specimen>& specimens, RunOne&& run_
   std::size_t largest = 0;
   for (const auto& s : specimens) largest = std::max(largest, s.particles.size());
   out.parallel_specimens = specimens.size() > 1 && omp_get_max_threads() > 1 && largest < kParallelSpecimensBelow;
-#pragma omp parallel for schedule(dynamic, 1) if (out.parallel_specimens)
-  for (std::size_t k = 0; k < specimens.size(); ++k) out.runs[k] = run_one(specimens[k], k);
+  if (out.parallel_specimens) {
+#pragma omp parallel for schedule(dynamic, 1)
+    for (std::size_t k = 0; k < specimens.size(); ++k) out.runs[k] = run_one(specimens[k], k);
+  } else {
+    // Not inside an `omp parallel ... if (false)`: the runs' own loops would then be nested regions, which
+    // libgomp runs on one thread (and creates threads for) unless nesting is enabled.
+    for (std::size_t k = 0; k < specimens.size(); ++k) out.runs[k] = run_one(specimens[k], k);
+  }
   std::vector<Curve> curves;
   for (const auto& r : out.runs) curves.push_back(r.curve);
   out.mean = average_curves(curves);

@@ -37,6 +37,7 @@ aerobpm_test_program(calibrate_tests
 aerobpm_test_program(experiment_tests
   experiments/test_bending.cpp
   experiments/test_compression.cpp
+  experiments/test_ensemble.cpp
 )
 
 add_test(NAME "calibration: killed and restarted, it resumes and ends like an uninterrupted run"
