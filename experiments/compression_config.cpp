@@ -7,7 +7,7 @@ namespace aerobpm {
 namespace {
 constexpr std::array kCompression{
     ParamSpec{"max_strain", 1.0, 0.4, 1e-4, 0.95, "strain at which the punch turns back (paper: 0.4)"},
-    ParamSpec{"punch_speed_mm_s", 1e-3, 500.0, 1e-6, 1e6,
+    ParamSpec{"punch_speed_mm_s", 1e-3, 250.0, 1e-6, 1e6,
               "punch speed (default from the convergence study in docs/compression.md)"},
     ParamSpec{"strain_spacing", 1.0, 0.002, 1e-6, 0.1, "strain grid of the recorded curve"},
     ParamSpec{"release_strain", 1.0, 0.01, 0.0, 0.5,

@@ -242,7 +242,7 @@ BondPassResult compute_bond_forces(const typename Law::Coeffs& law, Bonds& bonds
     const detail::BondMotion<Pack> m(d, dd, ends3(w, first), ends3(w, second), own3(bonds.tangential_force),
                                      own3(bonds.bending_moment), own1(bonds.length0), dt);
 
-    alignas(sizeof(Pack)) double sigma[kLanes];
+    double sigma[kLanes];
     bool live[kLanes];
     for (std::size_t l = 0; l < kLanes; ++l) {
       const std::size_t b = bond(l);
@@ -266,9 +266,7 @@ BondPassResult compute_bond_forces(const typename Law::Coeffs& law, Bonds& bonds
       bonds.max_compression[b] = c_max;
     }
 
-    Pack sig;
-    __builtin_memcpy(&sig, sigma, sizeof sig);
-    const detail::BeamUpdate<Pack> u(m, sig, own1(k.area), own1(k.shear), own1(k.bending), own1(k.torsion),
+    const detail::BeamUpdate<Pack> u(m, simd::load(sigma), own1(k.area), own1(k.shear), own1(k.bending), own1(k.torsion),
                                      own1(bonds.torsion_moment), dt);
     bool all_live = full;
     for (std::size_t l = 0; l < kLanes; ++l) all_live = all_live && live[l];
