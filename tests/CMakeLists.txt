@@ -45,3 +45,9 @@ add_test(NAME "calibration: killed and restarted, it resumes and ends like an un
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/calibrate_resume.toml)
 set_tests_properties("calibration: killed and restarted, it resumes and ends like an uninterrupted run"
                      PROPERTIES TIMEOUT 600)
+
+add_test(NAME "study: a row per setting, errors against the reference, resumes without rerunning, partial report"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibrate/study_test.sh $<TARGET_FILE:aerobpm>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/study_small.toml)
+set_tests_properties("study: a row per setting, errors against the reference, resumes without rerunning, partial report"
+                     PROPERTIES TIMEOUT 600)

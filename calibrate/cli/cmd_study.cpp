@@ -61,7 +61,8 @@ StudyConfig read_study(const std::string& path, const std::string& output) {
   StudyConfig c;
   c.base_config = resolve_path(base, t.string("base"));
   c.specimen_config = resolve_path(base, t.string("full_scale_specimen"));
-  c.output = output.empty() ? t.string("directory", "results/study") : output;
+  const std::string directory = t.string("directory", "results/study");  // read even when -o overrides it
+  c.output = output.empty() ? directory : output;
   c.baseline = read_setting(t.table("baseline"), Setting{});
   c.reference = read_setting(t.table("reference"), c.baseline);
   auto vary = [&](const char* key, auto member) {
@@ -180,54 +181,75 @@ const char* kHeader =
     "setting,particles,speed_mm_s,time_step_safety,specimens,loading_only,wall_seconds,peak_memory_MB,"
     "relative_error,relative_error_load\n";
 
-void run_study(const std::string& config, const std::string& output) {
-  const StudyConfig c = read_study(config, output);
-  fs::create_directories(c.output);
-  const std::string aerobpm = fs::read_symlink("/proc/self/exe").string();
+// The table of the finished settings, with their errors against the reference (the first setting: both
+// branches, and the loading branch alone), and its plot. Written after every setting, so a long study shows its
+// results as they arrive and a stopped one keeps them.
+void write_report(const StudyConfig& c, const std::map<std::string, std::pair<double, double>>& done) {
   const std::string table = (fs::path(c.output) / "study.csv").string();
-  auto done = read_finished(table);
-  // Run what is missing; after each setting the finished ones are on disk, so an interruption loses one at most.
-  for (const Setting& s : c.settings) {
-    if (done.count(s.name())) {
-      spdlog::info("study: {} done earlier ({:.1f} s)", s.name(), done[s.name()].first);
-      continue;
-    }
-    spdlog::info("study: running {} ...", s.name());
-    const Outcome o = run_setting(aerobpm, c, s);
-    done[s.name()] = {o.wall_seconds, o.peak_mb};
-    spdlog::info("study: {} took {:.1f} s, {:.0f} MB", s.name(), o.wall_seconds, o.peak_mb);
-    std::string partial = "# aerobpm fidelity study: finished settings (errors follow when all are done)\n";
-    partial += kHeader;
-    for (const Setting& f : c.settings)
-      if (done.count(f.name())) partial += row(f, done[f.name()].first, done[f.name()].second) + ",,\n";
-    write_text_file(table, partial);
-  }
-  // Errors against the reference (the first setting): both branches, and the loading branch alone.
   const Setting& ref = c.settings.front();
+  std::vector<Setting> finished;
+  for (const Setting& s : c.settings)
+    if (done.count(s.name())) finished.push_back(s);
+  std::string text = fmt::format("# aerobpm fidelity study; {} of {} settings finished; reference {}; baseline {}\n",
+                                 finished.size(), c.settings.size(), ref.name(), c.baseline.name());
+  text += kHeader;
+  if (!done.count(ref.name())) {  // no errors without the reference curve
+    for (const Setting& s : finished) text += row(s, done.at(s.name()).first, done.at(s.name()).second) + ",,\n";
+    write_text_file(table, text);
+    return;
+  }
   const Curve reference = read_measured_curve((fs::path(c.output) / ref.name() / "compression.csv").string()).curve;
   Curve reference_load = reference;
   reference_load.unload = CurveBranch{};
   const double area = curve_area(reference), area_load = curve_area(reference_load);
-  std::string text = fmt::format("# aerobpm fidelity study; reference {}; baseline {}\n", ref.name(), c.baseline.name());
-  text += kHeader;
-  for (const Setting& s : c.settings) {
+  for (const Setting& s : finished) {
     const Curve curve = read_measured_curve((fs::path(c.output) / s.name() / "compression.csv").string()).curve;
     const CostTerms t = curve_distance(reference, curve);
     const double load = t.load / area_load;
     const double both = s.loading_only ? load : t.total() / area;
-    text += row(s, done[s.name()].first, done[s.name()].second) + fmt::format(",{:.6g},{:.6g}\n", both, load);
+    text += row(s, done.at(s.name()).first, done.at(s.name()).second) + fmt::format(",{:.6g},{:.6g}\n", both, load);
     spdlog::info("  {}: error {:.3f} % (loading branch {:.3f} %)", s.name(), 100 * both, 100 * load);
   }
   write_text_file(table, text);
   const std::string script = std::string(AEROBPM_SOURCE_DIR) + "/scripts/plot_study.py";
   if (std::system(fmt::format("/usr/bin/python3 '{}' '{}' '{}' 2>&1", script, table, c.output).c_str()) != 0)
     spdlog::warn("no study plot written");
-  spdlog::info("wrote {}, {}/study.md and {}/pareto.png", table, c.output, c.output);
+  spdlog::info("wrote {}, {}/study.md and {}/pareto.png ({} of {} settings)", table, c.output, c.output,
+               finished.size(), c.settings.size());
+}
+
+// Runs what is missing (unless report_only); after each setting the finished ones are on disk, so an
+// interruption loses one at most.
+void run_study(const std::string& config, const std::string& output, bool report_only) {
+  const StudyConfig c = read_study(config, output);
+  fs::create_directories(c.output);
+  const std::string aerobpm = fs::read_symlink("/proc/self/exe").string();
+  auto done = read_finished((fs::path(c.output) / "study.csv").string());
+  for (const Setting& s : c.settings) {
+    if (done.count(s.name())) {
+      spdlog::info("study: {} done earlier ({:.1f} s)", s.name(), done[s.name()].first);
+      continue;
+    }
+    if (report_only) {
+      spdlog::info("study: {} not run yet", s.name());
+      continue;
+    }
+    spdlog::info("study: running {} ...", s.name());
+    const Outcome o = run_setting(aerobpm, c, s);
+    done[s.name()] = {o.wall_seconds, o.peak_mb};
+    spdlog::info("study: {} took {:.1f} s, {:.0f} MB", s.name(), o.wall_seconds, o.peak_mb);
+    write_report(c, done);
+  }
+  write_report(c, done);
 }
 }  // namespace
 
 void add_study_command(CLI::App& app) {
-  auto opt = std::make_shared<std::pair<std::string, std::string>>();
+  struct Options {
+    std::string config, output;
+    bool report_only = false;
+  };
+  auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "study",
       "The fidelity study: runs the compression of the [study] base config over particle counts (coarse "
@@ -235,9 +257,11 @@ void add_study_command(CLI::App& app) {
       "around a baseline, plus [[study.extra]] settings), each as a child process; records wall time, peak "
       "memory and the Eq. 3 distance to the highest-fidelity reference curve (relative to its area). Resumes from "
       "study.csv. Writes study.csv, study.md and pareto.png (error against wall time with the Pareto front).");
-  cmd->add_option("CONFIG", opt->first, "study config (TOML), e.g. configs/study/reduced.toml")->required()->check(CLI::ExistingFile);
-  cmd->add_option("-o,--output", opt->second, "output folder (default: [study] directory)");
-  cmd->callback([opt] { run_study(opt->first, opt->second); });
+  cmd->add_option("CONFIG", opt->config, "study config (TOML), e.g. configs/study/reduced.toml")->required()->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", opt->output, "output folder (default: [study] directory)");
+  cmd->add_flag("--report", opt->report_only,
+                "run nothing: write the table and plot of the settings finished so far (e.g. of a study still running)");
+  cmd->callback([opt] { run_study(opt->config, opt->output, opt->report_only); });
 }
 
 }  // namespace aerobpm::cli
