@@ -1,13 +1,16 @@
 // What a time step costs as the specimen grows, what each effect costs when on, and the memory per particle and
 // per bond (docs/performance.md). Whole steps on the compression scene squeezed by 2 %, as in bench_kernel.
 //   bench_effects --benchmark_filter=Size       throughput for 1k to 100k particles on 1 and 2 threads
-//   bench_effects --benchmark_filter=Effect     20k particles, one thread, effects on and off, squeezed by 2 %
-//                                               and by 20 % (where every particle has contacts)
+//   bench_effects --benchmark_filter=Effect     20k particles, one thread, effects on and off, from one state
+//                                               squeezed by 2 % and one by 20 % (where every particle has contacts)
 #include <benchmark/benchmark.h>
 #include <malloc.h>
 #include <omp.h>
 
+#include <limits>
+#include <map>
 #include <memory>
+#include <utility>
 
 #include "bench_scene.hpp"
 
@@ -41,9 +44,20 @@ Built squeezed(std::size_t n, const Effects& effects, double strain = 0.02) {
   return b;
 }
 
-void run(benchmark::State& state, std::size_t n, int threads, const Effects& effects, double strain = 0.02) {
-  omp_set_num_threads(threads);
-  Built b = squeezed(n, effects, strain);
+// The experiment's scene squeezed by `strain`, once per size and squeeze: every effects case then starts from
+// this same state (squeezing by 20 % takes minutes) with its own effects, so the cases differ only in the
+// effects and each costs one squeeze less.
+const Scene& squeezed_experiment(std::size_t n, double strain) {
+  static std::map<std::pair<std::size_t, double>, std::unique_ptr<Scene>> cache;
+  auto& scene = cache[{n, strain}];
+  if (!scene) {
+    omp_set_num_threads(omp_get_num_procs());  // the squeeze on every core: its result does not depend on them
+    scene = std::make_unique<Scene>(squeezed(n, ModelSpec::quasi_static_effects(), strain).sim->scene());
+  }
+  return *scene;
+}
+
+void time_steps(benchmark::State& state, const Built& b) {
   std::uint64_t steps = 0;
   for (auto _ : state) {
     b.sim->step();
@@ -55,13 +69,16 @@ void run(benchmark::State& state, std::size_t n, int threads, const Effects& eff
   state.counters["particles"] = np;
   state.counters["bonds"] = nb;
   state.counters["contacts"] = double(b.sim->active_contacts());
-  state.counters["B_per_particle"] = b.particle_bytes / np;
-  state.counters["B_per_bond"] = b.bond_bytes / nb;
-  state.counters["solver_B_per_particle"] = b.solver_bytes / np;
 }
 
 void BM_Size(benchmark::State& state) {
-  run(state, std::size_t(state.range(0)), int(state.range(1)), ModelSpec::quasi_static_effects());
+  omp_set_num_threads(int(state.range(1)));
+  const Built b = squeezed(std::size_t(state.range(0)), ModelSpec::quasi_static_effects());
+  time_steps(state, b);
+  const double np = double(b.sim->particles().size()), nb = double(b.sim->bonds().size());
+  state.counters["B_per_particle"] = b.particle_bytes / np;
+  state.counters["B_per_bond"] = b.bond_bytes / nb;
+  state.counters["solver_B_per_particle"] = b.solver_bytes / np;
 }
 
 // range(0): 0 all effects of the experiment; 1 no rolling resistance; 2 no particle contacts (walls only);
@@ -80,7 +97,13 @@ void BM_Effect(benchmark::State& state) {
     default: break;
   }
   state.SetLabel(names[state.range(0)]);
-  run(state, 20000, 1, e, 0.01 * double(state.range(1)));
+  Scene scene = squeezed_experiment(20000, 0.01 * double(state.range(1)));
+  omp_set_num_threads(1);
+  scene.effects = e;
+  scene.break_strain = e.tensile_breakage ? 1e9 : std::numeric_limits<double>::infinity();  // checked, never met
+  Built b;
+  b.sim = std::make_unique<Simulation>(std::move(scene));
+  time_steps(state, b);
 }
 }  // namespace
 

@@ -52,7 +52,7 @@ std::optional<double> MeasuredCurve::number(const std::string& key) const {
   }
 }
 
-MeasuredCurve parse_measured_curve(const std::string& text, const std::string& source) {
+MeasuredCurve parse_measured_curve(const std::string& text, const std::string& source, RequiredBranches required) {
   MeasuredCurve m;
   m.path = source;
   std::stringstream in(text);
@@ -101,17 +101,17 @@ MeasuredCurve parse_measured_curve(const std::string& text, const std::string& s
   }
   if (!header) fail(source, n, "no header line 'strain,stress_MPa,stress_std_MPa,branch' found");
   if (m.curve.load.size() < 2) fail(source, n, "the loading branch ('load' rows) is missing or has fewer than 2 points");
-  if (m.curve.unload.size() < 2)
+  if (required == RequiredBranches::both && m.curve.unload.size() < 2)
     fail(source, n, "the unloading branch ('unload' rows) is missing or has fewer than 2 points");
   return m;
 }
 
-MeasuredCurve read_measured_curve(const std::string& path) {
+MeasuredCurve read_measured_curve(const std::string& path, RequiredBranches required) {
   std::ifstream f(path);
   if (!f) throw std::runtime_error(fmt::format("{}: cannot open the curve file", path));
   std::stringstream buf;
   buf << f.rdbuf();
-  return parse_measured_curve(buf.str(), path);
+  return parse_measured_curve(buf.str(), path, required);
 }
 
 }  // namespace aerobpm

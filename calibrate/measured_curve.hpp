@@ -4,7 +4,8 @@
 //   strain,stress_MPa[,stress_std_MPa],branch
 //   0.000,0.0000,0.0000,load
 // Strain must be >= 0, increase along the loading branch and decrease along the unloading branch; both branches
-// must be present; every value finite. Errors name the file and the line.
+// must be present (the loading branch alone for curves of loading-only runs); every value finite. Errors name
+// the file and the line.
 #include <map>
 #include <optional>
 #include <string>
@@ -20,7 +21,12 @@ struct MeasuredCurve {
   std::optional<double> number(const std::string& key) const;
 };
 
-MeasuredCurve read_measured_curve(const std::string& path);
-MeasuredCurve parse_measured_curve(const std::string& text, const std::string& source_name);
+// The branches a curve file must have: both (measured curves, calibration targets), or the loading branch alone
+// (the curve of a loading-only run).
+enum class RequiredBranches { both, loading };
+
+MeasuredCurve read_measured_curve(const std::string& path, RequiredBranches required = RequiredBranches::both);
+MeasuredCurve parse_measured_curve(const std::string& text, const std::string& source_name,
+                                   RequiredBranches required = RequiredBranches::both);
 
 }  // namespace aerobpm

@@ -71,19 +71,28 @@ def main(src, out):
     fig.savefig(os.path.join(out, "pareto.png"))
 
 
+FACTORS = (("particles", "particles"), ("speed_mm_s", "punch speed"), ("time_step_safety", "dt safety"),
+           ("specimens", "specimens"))
+
+
+def changed(r, base):
+    """The factors in which a setting differs from the baseline."""
+    return [name for key, name in FACTORS if r[key] != base[key]]
+
+
 def kind(r, base):
+    """The plot group of a setting: the factors it changes (loading-only settings apart)."""
     if r["setting"] == base["setting"]:
         return "baseline"
-    for key, name in (("particles", "particles"), ("speed_mm_s", "punch speed"), ("time_step_safety", "dt safety"),
-                      ("specimens", "specimens")):
-        if r[key] != base[key]:
-            return name
-    return "other"
+    if r["loading_only"] == "1":
+        return "loading branch only"
+    return " and ".join(changed(r, base)) or "other"
 
 
 def label(r, base):
-    return {"particles": f"{r['particles']}", "punch speed": f"{float(r['speed_mm_s']):g} mm/s",
-            "dt safety": f"x{float(r['time_step_safety']):g}", "specimens": f"K={r['specimens']}"}.get(kind(r, base), r["setting"])
+    text = {"particles": f"{r['particles']}", "punch speed": f"{float(r['speed_mm_s']):g} mm/s",
+            "dt safety": f"x{float(r['time_step_safety']):g}", "specimens": f"K={r['specimens']}"}
+    return ", ".join(text[n] for n in changed(r, base)) or f"{r['particles']}, {float(r['speed_mm_s']):g} mm/s"
 
 
 if __name__ == "__main__":

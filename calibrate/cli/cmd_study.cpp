@@ -203,7 +203,9 @@ void write_report(const StudyConfig& c, const std::map<std::string, std::pair<do
   reference_load.unload = CurveBranch{};
   const double area = curve_area(reference), area_load = curve_area(reference_load);
   for (const Setting& s : finished) {
-    const Curve curve = read_measured_curve((fs::path(c.output) / s.name() / "compression.csv").string()).curve;
+    const auto branches = s.loading_only ? RequiredBranches::loading : RequiredBranches::both;
+    const Curve curve =
+        read_measured_curve((fs::path(c.output) / s.name() / "compression.csv").string(), branches).curve;
     const CostTerms t = curve_distance(reference, curve);
     const double load = t.load / area_load;
     const double both = s.loading_only ? load : t.total() / area;
@@ -225,6 +227,7 @@ void run_study(const std::string& config, const std::string& output, bool report
   fs::create_directories(c.output);
   const std::string aerobpm = fs::read_symlink("/proc/self/exe").string();
   auto done = read_finished((fs::path(c.output) / "study.csv").string());
+  bool ran = false;
   for (const Setting& s : c.settings) {
     if (done.count(s.name())) {
       spdlog::info("study: {} done earlier ({:.1f} s)", s.name(), done[s.name()].first);
@@ -239,8 +242,9 @@ void run_study(const std::string& config, const std::string& output, bool report
     done[s.name()] = {o.wall_seconds, o.peak_mb};
     spdlog::info("study: {} took {:.1f} s, {:.0f} MB", s.name(), o.wall_seconds, o.peak_mb);
     write_report(c, done);
+    ran = true;
   }
-  write_report(c, done);
+  if (!ran) write_report(c, done);  // nothing new: the table of what is there
 }
 }  // namespace
 

@@ -54,3 +54,15 @@ TEST_CASE("bad curve files are refused with file and line", "[curves]") {
   CHECK_THROWS_WITH(parse_measured_curve("e,s\n0,0\n", "f.csv"), Contains("f.csv:1") && Contains("header"));
   CHECK_THROWS_WITH(read_measured_curve("/nonexistent.csv"), Contains("cannot open"));
 }
+
+TEST_CASE("a loading-only curve is read when only the loading branch is required", "[curves]") {
+  using Catch::Contains;
+  const char* loading_only = "strain,stress_MPa,branch\n0,0,load\n0.1,1,load\n0.2,1.5,load\n";
+  const MeasuredCurve m = parse_measured_curve(loading_only, "run.csv", RequiredBranches::loading);
+  CHECK(m.curve.load.size() == 3);
+  CHECK(m.curve.unload.empty());
+  CHECK(m.curve.load.stress.back() == 1.5e6);
+  // The loading branch stays required.
+  CHECK_THROWS_WITH(parse_measured_curve("strain,stress_MPa,branch\n0,0,unload\n", "run.csv", RequiredBranches::loading),
+                    Contains("loading branch") && Contains("missing"));
+}
