@@ -181,6 +181,12 @@ const char* kHeader =
     "setting,particles,speed_mm_s,time_step_safety,specimens,loading_only,wall_seconds,peak_memory_MB,"
     "relative_error,relative_error_load\n";
 
+// The simulated curve of a finished setting (loading-only settings have no unloading branch).
+Curve setting_curve(const StudyConfig& c, const Setting& s) {
+  const auto branches = s.loading_only ? RequiredBranches::loading : RequiredBranches::both;
+  return read_measured_curve((fs::path(c.output) / s.name() / "compression.csv").string(), branches).curve;
+}
+
 // The table of the finished settings, with their errors against the reference (the first setting: both
 // branches, and the loading branch alone), and its plot. Written after every setting, so a long study shows its
 // results as they arrive and a stopped one keeps them.
@@ -198,15 +204,12 @@ void write_report(const StudyConfig& c, const std::map<std::string, std::pair<do
     write_text_file(table, text);
     return;
   }
-  const Curve reference = read_measured_curve((fs::path(c.output) / ref.name() / "compression.csv").string()).curve;
+  const Curve reference = setting_curve(c, ref);
   Curve reference_load = reference;
   reference_load.unload = CurveBranch{};
   const double area = curve_area(reference), area_load = curve_area(reference_load);
   for (const Setting& s : finished) {
-    const auto branches = s.loading_only ? RequiredBranches::loading : RequiredBranches::both;
-    const Curve curve =
-        read_measured_curve((fs::path(c.output) / s.name() / "compression.csv").string(), branches).curve;
-    const CostTerms t = curve_distance(reference, curve);
+    const CostTerms t = curve_distance(reference, setting_curve(c, s));
     const double load = t.load / area_load;
     const double both = s.loading_only ? load : t.total() / area;
     text += row(s, done.at(s.name()).first, done.at(s.name()).second) + fmt::format(",{:.6g},{:.6g}\n", both, load);
