@@ -48,6 +48,7 @@ target_compile_definitions(aerobpm_flags INTERFACE AEROBPM_VERSION="${PROJECT_VE
 add_subdirectory(kernel)
 add_subdirectory(experiments)
 add_subdirectory(calibrate)
+add_subdirectory(app)
 
 if(AEROBPM_TESTS)
   enable_testing()

@@ -1,10 +1,11 @@
 #pragma once
-// The two-step calibration of MODEL.md section 6.
+// The two-step calibration of docs/model.md section 6.
 //   Step 1: scale the bond and particle moduli until the simulated Young's modulus (least-squares slope of the
 //           loading branch, 1 % to 4 %) matches the measured one within a tolerance. These runs are short (to
 //           4 % strain) and switch off what they do not need: a linear elastic bond law (no plasticity
-//           bookkeeping, no unloading) and no particle contacts (the particles do not touch before ~17 % bond
-//           strain). In that regime E_sim is proportional to E_b, so one run and one check usually suffice.
+//           bookkeeping, no unloading) and no particle contacts (bonded particles touch at ~11 % bond strain on
+//           average, docs/specimen.md, far beyond the 4 % of these runs). In that regime E_sim is proportional
+//           to E_b, so one run and one check usually suffice.
 //   Step 2: NLopt's Nelder-Mead simplex (LN_NELDERMEAD) over the bond law parameters (eps_y, beta, alpha) with
 //           bounds, minimising the Eq. 3 cost of the full load/unload curve averaged over K specimens with fixed
 //           seeds. The initial simplex is fminsearch's: x0 and x0 with one coordinate multiplied by 1.05.

@@ -37,6 +37,7 @@ PredictionItem predict_one(const std::vector<Specimen>& specimens, const ModelSp
     item.cost = curve_distance(m.curve, item.run.mean);
     item.measured_area = curve_area(m.curve);
     item.measured_modulus = youngs_modulus(m.curve);
+    item.measured_residual_strain = m.curve.unload.strain.back();
   }
   return item;
 }

@@ -1,5 +1,5 @@
 #pragma once
-// Prediction across crosslinking degrees (MODEL.md section 6): from a model calibrated at density rho_ref, the
+// Prediction across crosslinking degrees (docs/model.md section 6): from a model calibrated at density rho_ref, the
 // bond and particle moduli are scaled by E(rho)/E(rho_ref) of the Eq. 1 power law; the bond law parameters stay as
 // calibrated (eps_y, beta, alpha; or sigma_y, beta, alpha for the stress-based yield). Each target runs the
 // compression (its punch speed scaled by sqrt(E(rho)/E(rho_ref)), so that every density is equally quasi-static)
@@ -27,6 +27,7 @@ struct PredictionItem {
   EnsembleRun run;
   double simulated_modulus = 0.0, measured_modulus = 0.0;  // Pa (measured: 0 without a curve)
   double residual_strain = 0.0;                            // mean over the specimens
+  double measured_residual_strain = 0.0;                   // where the measured unloading ends (with a curve)
   std::optional<CostTerms> cost;
   double measured_area = 0.0;
 };

@@ -7,36 +7,9 @@
 #include <filesystem>
 
 #include "experiments/outputs.hpp"
+#include "experiments/subprocess.hpp"
 
 namespace aerobpm {
-
-namespace {
-// A value in the config's unit whose reading back (x_unit * to_si) gives the SI value bit for bit. The DEM run
-// is chaotic: a model rounded to ten digits reproduced the calibrated cost only to 2.5 %.
-std::string exact(double si, double to_si) {
-  double v = si / to_si;
-  for (int k = 0; k < 8 && v * to_si != si; ++k) v = std::nextafter(v, (v * to_si < si) ? HUGE_VAL : -HUGE_VAL);
-  return fmt::format("{}", v);  // shortest representation that reads back as v
-}
-}  // namespace
-
-std::string model_toml(const ModelSpec& m) {
-  const auto& info = bond_law_info(m.bond_law.kind);
-  std::string s = fmt::format(
-      "[model]\nbond_law = \"{}\"\nbond_youngs_modulus_MPa = {}\nparticle_youngs_ratio = {}\n"
-      "poisson_ratio = {}\nparticle_density_kg_m3 = {}\n",
-      info.name, exact(m.bond_youngs, 1e6), exact(m.particle_youngs_ratio, 1.0), exact(m.poisson, 1.0),
-      exact(m.particle_density, 1.0));
-  if (!info.params.empty()) {
-    s += fmt::format("\n[model.{}]\n", info.name);
-    for (std::size_t k = 0; k < info.params.size(); ++k)
-      s += fmt::format("{} = {}\n", info.params[k].key, exact(m.bond_law.values.si[k], info.params[k].to_si));
-  }
-  s += fmt::format("\n[model.contact]\nsliding_friction = {}\nrolling_friction = {}\nrestitution = {}\n",
-                   exact(m.contact.sliding_friction, 1.0), exact(m.contact.rolling_friction, 1.0),
-                   exact(m.contact.restitution, 1.0));
-  return s;
-}
 
 namespace {
 std::string params_text(const std::vector<std::string>& names, const std::vector<double>& v) {
@@ -89,21 +62,12 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
   write_text_file(o.fitted_toml, fitted);
   write_text_file(o.history_csv, history_csv(log, r.names));
 
-  std::vector<Curve> curves;
-  std::vector<FinalState> states;
-  RunRecord record{"calibration fit", config_text, seeds, {}};
-  for (const auto& run : r.fitted_runs) {
-    curves.push_back(run.curve);
-    states.push_back(run.final_state);
-    record.summaries.push_back(summary_fields(run.summary));
-  }
-  const ResultPaths fit = write_results(dir, "fit", r.fitted_curve, curves, states, record);
+  const ResultPaths fit = write_results(dir, "fit", r.fitted_curve, r.fitted_runs,
+                                        {"calibration fit", config_text, seeds, {}});
   o.fit_csv = fit.csv, o.fit_png = fit.png;
   plot_curves(fit.png, {{"measured", p.measured.path}, {"fitted (mean of specimens)", fit.csv}},
               fmt::format("calibration: {}", params_text(r.names, r.fitted)));
-  const std::string script = std::string(AEROBPM_SOURCE_DIR) + "/scripts/plot_history.py";
-  if (std::system(fmt::format("/usr/bin/python3 '{}' '{}' '{}' 2>&1", script, o.history_csv, o.cost_png).c_str()) != 0)
-    o.cost_png.clear();
+  if (!run_python_script("plot_history.py", {o.history_csv, o.cost_png})) o.cost_png.clear();
 
   std::string md = fmt::format("# Calibration report\n\nConfig `{}`, measured curve `{}`, {} specimen(s) (seeds:",
                                config_path, p.measured.path, p.specimens.size());

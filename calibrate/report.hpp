@@ -8,15 +8,13 @@
 #include <string>
 
 #include "calibrate/calibration.hpp"
+#include "experiments/model_file.hpp"
 
 namespace aerobpm {
 
 struct CalibrationOutputs {
   std::string fitted_toml, history_csv, fit_csv, fit_png, cost_png, report_md;
 };
-
-// The [model] table of a model, as TOML text (round-trips through read_model).
-std::string model_toml(const ModelSpec& m);
 
 CalibrationOutputs write_calibration_outputs(const std::string& dir, const CalibrationResult& r,
                                              const CalibrationProblem& p, const EvaluationLog& log,

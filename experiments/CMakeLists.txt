@@ -2,12 +2,19 @@
 add_library(aerobpm_experiments
   bending.cpp
   bending_config.cpp
+  bending_job.cpp
   compression.cpp
   compression_config.cpp
+  compression_job.cpp
   curve.cpp
+  experiment_config.cpp
   model.cpp
+  model_file.cpp
   outputs.cpp
   progress.cpp
+  run_log.cpp
+  run_result.cpp
   specimen_source.cpp
+  subprocess.cpp
 )
 target_link_libraries(aerobpm_experiments PUBLIC aerobpm_kernel spdlog::spdlog)

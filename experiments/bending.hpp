@@ -1,12 +1,17 @@
 #pragma once
-// Three-point bending (MODEL.md section 5): a horizontal cylinder lies on two cylindrical supports (axes across
+// Three-point bending (docs/model.md section 5): a horizontal cylinder lies on two cylindrical supports (axes across
 // the specimen) a span apart; a cylindrical punch at mid-span moves down at constant speed, then optionally back.
 // Records the punch force against its displacement, the force on each support and, with tensile breakage on, the
 // number of broken bonds; all averaged over the intervals of a fixed displacement grid.
 #include <cstdint>
 #include <vector>
 
-#include "experiments/compression.hpp"
+#include "experiments/curve.hpp"
+#include "experiments/ensemble.hpp"
+#include "experiments/model.hpp"
+#include "experiments/progress.hpp"
+#include "experiments/run_result.hpp"
+#include "kernel/specimen/specimen.hpp"
 
 namespace aerobpm {
 

@@ -135,36 +135,6 @@ class CompressionProtocol {
 };
 }  // namespace
 
-FinalState final_state(const Simulation& sim) {
-  FinalState f;
-  const Particles& p = sim.particles();
-  const Bonds& b = sim.bonds();
-  f.position = p.position;
-  f.radius = p.radius;
-  f.bond_first = b.first;
-  f.bond_second = b.second;
-  f.bond_status.resize(b.size());
-  f.bond_strain.resize(b.size());
-  for (std::size_t q = 0; q < b.size(); ++q) {
-    f.bond_status[q] = static_cast<std::uint8_t>(b.status[q]);
-    f.bond_strain[q] = (p.position[b.second[q]] - p.position[b.first[q]]).norm() / b.length0[q] - 1.0;
-  }
-  return f;
-}
-
-RunSummary simulation_summary(const Simulation& sim, double wall_seconds, double dt_min, double dt_max) {
-  RunSummary s;
-  s.particles = sim.particles().size();
-  s.bonds = sim.bonds().size();
-  s.steps = sim.step_count();
-  s.wall_seconds = wall_seconds;
-  s.simulated_seconds = sim.time();
-  s.dt_min = dt_min, s.dt_max = dt_max;
-  s.bonds_collapsed = sim.count_bonds(BondStatus::collapsed);
-  s.bonds_broken = sim.count_bonds(BondStatus::broken);
-  return s;
-}
-
 CompressionRun run_compression(const Specimen& specimen, const ModelSpec& model, const CompressionSpec& spec,
                                Progress& progress, std::size_t task) {
   if (!(spec.max_strain > 0.0 && spec.max_strain < 1.0)) throw std::invalid_argument("max_strain must be in (0, 1)");

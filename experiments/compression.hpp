@@ -1,15 +1,15 @@
 #pragma once
-// Uniaxial load/unload compression (MODEL.md section 5): the specimen stands on a fixed platform; a flat punch
+// Uniaxial load/unload compression (docs/model.md section 5): the specimen stands on a fixed platform; a flat punch
 // moves down at constant speed to the target strain, then up until its force stays zero.
 // Stress = punch force / initial cross-section, strain = punch travel / initial height; both branches on a fixed
 // strain grid, the force averaged over each grid interval.
-#include <cstdint>
 #include <vector>
 
 #include "experiments/curve.hpp"
 #include "experiments/ensemble.hpp"
 #include "experiments/model.hpp"
 #include "experiments/progress.hpp"
+#include "experiments/run_result.hpp"
 #include "kernel/simulation.hpp"
 #include "kernel/specimen/specimen.hpp"
 
@@ -34,29 +34,6 @@ struct CompressionSpec {
   double slow_transition_strain = 0.02;  // ... from which the speed rises linearly (in strain) to the full one
 };
 
-// What the run did, for the log and the outputs.
-struct RunSummary {
-  std::size_t particles = 0, bonds = 0;
-  std::uint64_t steps = 0;
-  double wall_seconds = 0.0, simulated_seconds = 0.0;
-  double dt_min = 0.0, dt_max = 0.0;
-  std::size_t bonds_collapsed = 0, bonds_broken = 0;
-  double max_kinetic_ratio = 0.0;   // largest kinetic / elastic energy seen after 1 % strain
-  double final_kinetic_ratio = 0.0; // at the end of loading
-  double residual_strain = 0.0;     // compression: where the unloading force vanished
-  double peak_force = 0.0;          // bending: largest punch force (N)
-  double height = 0.0, area = 0.0;  // initial height and cross-section
-};
-
-// Final configuration (paper's Figure 6): positions, bond states and residual bond strains.
-struct FinalState {
-  std::vector<Vec3> position;
-  std::vector<double> radius;
-  std::vector<std::uint32_t> bond_first, bond_second;
-  std::vector<std::uint8_t> bond_status;
-  std::vector<double> bond_strain;  // (L - L0) / L0
-};
-
 struct CompressionRun {
   Curve curve;
   RunSummary summary;
@@ -72,10 +49,5 @@ using EnsembleRun = Ensemble<CompressionRun>;
 // several and they are small enough that this beats threads inside one run (see docs/compression.md).
 EnsembleRun run_compression_ensemble(const std::vector<Specimen>& specimens, const ModelSpec& model,
                                      const CompressionSpec& spec, Progress& progress = Progress::silent());
-
-FinalState final_state(const Simulation& sim);
-
-// The parts of a run's summary every experiment fills the same way: sizes, steps, times, bond states.
-RunSummary simulation_summary(const Simulation& sim, double wall_seconds, double dt_min, double dt_max);
 
 }  // namespace aerobpm

@@ -4,10 +4,10 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
+#include "experiments/subprocess.hpp"
 #include "kernel/io/hdf5_file.hpp"
 #include "kernel/io/xdmf.hpp"
 
@@ -118,35 +118,11 @@ ResultPaths write_results(const std::string& dir, const std::string& stem, const
 
 bool plot_curves(const std::string& png, const std::vector<std::pair<std::string, std::string>>& series,
                  const std::string& title, const std::vector<std::string>& extra_args) {
-  const std::string script = std::string(AEROBPM_SOURCE_DIR) + "/scripts/plot_curves.py";
-  std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}'", script, png);
-  for (const auto& [label, path] : series) cmd += fmt::format(" '{}={}'", label, path);
-  cmd += fmt::format(" --title '{}'", title);
-  for (const auto& a : extra_args) cmd += fmt::format(" '{}'", a);
-  cmd += " 2>&1";
-  if (std::system(cmd.c_str()) != 0) {
-    spdlog::warn("no plot written ({}): is /usr/bin/python3 with matplotlib installed (scripts/setup.sh)?", png);
-    return false;
-  }
-  return true;
-}
-
-std::vector<std::pair<std::string, double>> summary_fields(const RunSummary& s) {
-  return {{"particles", double(s.particles)},
-          {"bonds", double(s.bonds)},
-          {"steps", double(s.steps)},
-          {"wall_seconds", s.wall_seconds},
-          {"simulated_seconds", s.simulated_seconds},
-          {"dt_min_s", s.dt_min},
-          {"dt_max_s", s.dt_max},
-          {"bonds_collapsed", double(s.bonds_collapsed)},
-          {"bonds_broken", double(s.bonds_broken)},
-          {"max_kinetic_over_elastic", s.max_kinetic_ratio},
-          {"kinetic_over_elastic_at_max_strain", s.final_kinetic_ratio},
-          {"residual_strain", s.residual_strain},
-          {"peak_force_N", s.peak_force},
-          {"height_m", s.height},
-          {"area_m2", s.area}};
+  std::vector<std::string> args = {png};
+  for (const auto& [label, path] : series) args.push_back(label + "=" + path);
+  args.insert(args.end(), {"--title", title});
+  args.insert(args.end(), extra_args.begin(), extra_args.end());
+  return run_python_script("plot_curves.py", args);
 }
 
 }  // namespace aerobpm

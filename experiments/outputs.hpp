@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "experiments/compression.hpp"
+#include "experiments/run_result.hpp"
 #include "experiments/curve.hpp"
 
 namespace aerobpm {
@@ -29,6 +29,21 @@ ResultPaths write_results(const std::string& dir, const std::string& stem, const
                           const std::vector<Curve>& per_specimen, const std::vector<FinalState>& states,
                           const RunRecord& record, const CurveColumns& columns = {});
 
+// The same for the runs of an ensemble (anything with a curve, a summary and a final state): their curves, final
+// states and summaries under record.
+template <class Run>
+ResultPaths write_results(const std::string& dir, const std::string& stem, const Curve& mean,
+                          const std::vector<Run>& runs, RunRecord record, const CurveColumns& columns = {}) {
+  std::vector<Curve> curves;
+  std::vector<FinalState> states;
+  for (const Run& r : runs) {
+    curves.push_back(r.curve);
+    states.push_back(r.final_state);
+    record.summaries.push_back(summary_fields(r.summary));
+  }
+  return write_results(dir, stem, mean, curves, states, record, columns);
+}
+
 // Writes text to path atomically.
 void write_text_file(const std::string& path, const std::string& text);
 
@@ -36,7 +51,5 @@ void write_text_file(const std::string& path, const std::string& text);
 // or matplotlib is missing, so that a missing plot never fails a run.
 bool plot_curves(const std::string& png, const std::vector<std::pair<std::string, std::string>>& series,
                  const std::string& title, const std::vector<std::string>& extra_args = {});
-
-std::vector<std::pair<std::string, double>> summary_fields(const RunSummary& s);
 
 }  // namespace aerobpm

@@ -15,6 +15,7 @@ add_library(aerobpm_kernel
   walls.cpp
   io/config.cpp
   io/hdf5_file.cpp
+  io/toml_document.cpp
   io/xdmf.cpp
   ${AEROBPM_SPECIMEN_SOURCES}
 )

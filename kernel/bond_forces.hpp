@@ -1,7 +1,7 @@
 #pragma once
 // Phase 1 for bonds: every bond computes its force and moments into its own slot (no atomics). The normal force
 // follows the bond law `Law`; tangential force, bending and torsion are the incremental elastic beam of
-// MODEL.md section 3, their stored vectors turned with the bond axis every step.
+// docs/model.md section 3, their stored vectors turned with the bond axis every step.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// Normal-force laws of the solid bond (MODEL.md section 3). Only the normal force is elasto-plastic; the beam's
+// Normal-force laws of the solid bond (docs/model.md section 3). Only the normal force is elasto-plastic; the beam's
 // tangential force, bending and torsion are elastic (beam_bond.hpp). Every law is a small struct with the same
 // interface, so a variant is a new struct plus one line in the registry below:
 //   name, params               declaration (config keys, ranges, meaning)

@@ -1,5 +1,5 @@
 #pragma once
-// Visco-elastic Hertz-Mindlin contact (MODEL.md section 4): Hertz normal force with Tsuji-type damping
+// Visco-elastic Hertz-Mindlin contact (docs/model.md section 4): Hertz normal force with Tsuji-type damping
 // c_n = eta sqrt(k_n m*) (k_n = 2 E* a, so the damping grows like overlap^(1/4) and the restitution does not
 // depend on the impact speed), Mindlin tangential spring k_t = 8 G* a with the same damping ratio and a Coulomb
 // cap mu_s F_n, and constant-torque rolling resistance mu_r F_n r opposing the relative rolling.
@@ -34,7 +34,8 @@ inline double effective_shear(double e1, double nu1, double e2, double nu2) {
 }
 
 // The eta for which a Hertz contact with damping eta sqrt(k_n m*) restitutes e (found by integrating the
-// dimensionless collision once; see docs/contacts.md). The common 2 sqrt(5/6) zeta formula is only close to it.
+// dimensionless collision once; see docs/contacts.md). The common 2 sqrt(5/6) zeta formula holds
+// only without the clipping of the normal force at zero, which makes the spheres leave faster.
 double hertz_damping_for_restitution(double e);
 // The restitution a given eta produces (the forward map, used to invert and to test).
 double hertz_restitution_for_damping(double eta);

@@ -8,7 +8,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 "$root/scripts/setup.sh" "$root/build" aerobpm  # the tests and benchmarks are not needed here
-aerobpm="$root/build/calibrate/aerobpm"
+aerobpm="$root/build/app/aerobpm"
 out=${AEROBPM_RESULTS:-results/main}
 "$aerobpm" calibrate configs/calibration/alginate_5gL_cg1k.toml -o "$out/calibration"
 "$aerobpm" predict configs/prediction/alginate_cg1k.toml --model "$out/calibration/fitted.toml" -o "$out/prediction"

@@ -5,7 +5,7 @@
 #   scripts/speed_study.sh configs/compression/alginate_5gL_cg1k.toml 8000 4000 2000 1000 500
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-aerobpm="$root/build/calibrate/aerobpm"
+aerobpm="$root/build/app/aerobpm"
 config=$1
 shift
 out=${AEROBPM_RESULTS:-results}/speed_study/$(basename "$config" .toml)

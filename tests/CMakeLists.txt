@@ -17,17 +17,17 @@ aerobpm_test_program(kernel_tests
   kernel/test_hard_cases.cpp
   kernel/test_hertz_mindlin.cpp
   kernel/test_neighbor_list.cpp
+  kernel/test_toml_document.cpp
   kernel/test_walls.cpp
 )
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kernel/test_specimen.cpp)  # TEMP until the generator lands
 aerobpm_test_program(specimen_tests
   kernel/test_specimen.cpp
 )
-endif()
 
 aerobpm_test_program(calibrate_tests
   calibrate/test_cost.cpp
   calibrate/test_evaluation_log.cpp
+  calibrate/test_jobs.cpp
   calibrate/test_measured_curve.cpp
   calibrate/test_prediction.cpp
   calibrate/test_report.cpp
@@ -38,6 +38,7 @@ aerobpm_test_program(experiment_tests
   experiments/test_bending.cpp
   experiments/test_compression.cpp
   experiments/test_ensemble.cpp
+  experiments/test_experiment_jobs.cpp
 )
 
 add_test(NAME "calibration: killed and restarted, it resumes and ends like an uninterrupted run"

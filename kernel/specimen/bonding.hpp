@@ -1,5 +1,5 @@
 #pragma once
-// Second stage of MODEL.md section 2: a bond between every pair of particles closer than a threshold.
+// Second stage of docs/model.md section 2: a bond between every pair of particles closer than a threshold.
 #include <cstdint>
 #include <span>
 #include <utility>

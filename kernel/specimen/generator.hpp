@@ -1,6 +1,6 @@
 #pragma once
 // Top level of the specimen generator: spec -> force-biased packing -> shrink -> bonds by distance -> Morton order
-// -> statistics. Plain data in and out (DESIGN.md "the way data flows").
+// -> statistics. Plain data in and out.
 #include <cstddef>
 #include <string>
 

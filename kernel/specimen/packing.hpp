@@ -1,5 +1,5 @@
 #pragma once
-// Force-biased packing of equal spheres in a cylinder (first stage of MODEL.md section 2): random placement, then
+// Force-biased packing of equal spheres in a cylinder (first stage of docs/model.md section 2): random placement, then
 // every sphere is shifted along the sum of its overlap "forces" until the largest overlap is below a tolerance.
 #include <cstddef>
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// A specimen: the bonded-particle structure of a cylindrical sample (MODEL.md section 2), with the parameters
+// A specimen: the bonded-particle structure of a cylindrical sample (docs/model.md section 2), with the parameters
 // and seed that generated it and its statistics. Material values are filled from SpecimenMaterial.
 #include <cstddef>
 #include <cstdint>

@@ -1,4 +1,4 @@
-// The aerogel bond law (MODEL.md section 3) along a prescribed path, through the whole simulation pipeline.
+// The aerogel bond law (docs/model.md section 3) along a prescribed path, through the whole simulation pipeline.
 #include <catch2/catch.hpp>
 
 #include <algorithm>

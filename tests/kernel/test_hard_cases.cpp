@@ -31,7 +31,7 @@ bool all_finite(const Simulation& sim) {
   return true;
 }
 
-// Every bond's normal force against the closed form of its state (MODEL.md section 3); returns the worst error
+// Every bond's normal force against the closed form of its state (docs/model.md section 3); returns the worst error
 // relative to the bond's yield force.
 double worst_law_error(const Simulation& sim) {
   const Bonds& b = sim.bonds();

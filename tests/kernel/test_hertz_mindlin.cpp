@@ -64,7 +64,7 @@ TEST_CASE("the damping mapping inverts the restitution of the dimensionless Hert
   }
   CHECK(hertz_damping_for_restitution(1.0) == 0.0);
   CHECK_THROWS(hertz_damping_for_restitution(0.0));
-  // The common formula 2 sqrt(5/6) zeta is measurably off for Hertz contacts (documented in docs/contacts.md).
+  // The common formula 2 sqrt(5/6) zeta is measurably off once the normal force is clipped at zero (docs/contacts.md).
   const double e = 0.5, ln = std::log(e);
   const double eta_common = 2.0 * std::sqrt(5.0 / 6.0) * (-ln / std::sqrt(M_PI * M_PI + ln * ln));
   CHECK(std::abs(hertz_restitution_for_damping(eta_common) - e) > 0.02);

@@ -9,7 +9,7 @@
 #include <sstream>
 #include <string>
 
-#include "calibrate/cli/commands.hpp"
+#include "app/commands.hpp"
 #include "kernel/io/xdmf.hpp"
 #include "kernel/specimen/generator.hpp"
 #include "kernel/specimen/specimen_config.hpp"

@@ -7,7 +7,7 @@
 
 #include "calibrate/cost.hpp"
 #include "calibrate/measured_curve.hpp"
-#include "calibrate/cli/commands.hpp"
+#include "app/commands.hpp"
 
 namespace aerobpm::cli {
 

@@ -4,7 +4,7 @@
 
 #include <exception>
 
-#include "calibrate/cli/commands.hpp"
+#include "app/commands.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"aerobpm " AEROBPM_VERSION

@@ -1,0 +1,15 @@
+# The `aerobpm` executable: it parses options, reads the config, calls one library function per command and
+# prints what it did. Every command's logic lives in the libraries (kernel, experiments, calibrate).
+add_executable(aerobpm
+  main.cpp
+  common.cpp
+  cmd_bend.cpp
+  cmd_calibrate.cpp
+  cmd_compress.cpp
+  cmd_distance.cpp
+  cmd_generate.cpp
+  cmd_predict.cpp
+  cmd_profile.cpp
+  cmd_study.cpp
+)
+target_link_libraries(aerobpm PRIVATE aerobpm_calibrate CLI11::CLI11 spdlog::spdlog)

@@ -1,0 +1,69 @@
+#include "calibrate/calibration_job.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "experiments/compression_config.hpp"
+#include "experiments/run_log.hpp"
+
+namespace aerobpm {
+
+namespace {
+std::string file_text(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+}  // namespace
+
+std::string CalibrationJob::log_path() const {
+  return (std::filesystem::path(config.output.directory) / "log.csv").string();
+}
+
+CalibrationJob read_calibration_job(const std::string& path, const CalibrationOverrides& o) {
+  CalibrationJob job{read_experiment_config(path, {o.start_model, o.output}), {}, {}, {}, {}, o.restart};
+  const ConfigTable& root = job.config.root;
+  job.compression = read_compression_spec(root);
+  job.calibration = read_calibration_config(root, job.config.model.bond_law, job.config.base_dir);
+  if (o.initial_step > 0.0) job.calibration.spec.initial_step = o.initial_step;
+  root.finish();
+  job.measured = read_measured_curve(job.calibration.measured_curve);
+  if (!o.start_model.empty()) job.start_model_text = file_text(o.start_model);
+  return job;
+}
+
+std::string calibration_fingerprint(const CalibrationJob& job) {
+  return fingerprint(job.config.root.text() + file_text(job.calibration.measured_curve) +
+                     job.config.specimens.config_text + AEROBPM_VERSION + job.start_model_text +
+                     fmt::format("{}", job.calibration.spec.initial_step));
+}
+
+CalibrationJobResult run_calibration_job(const CalibrationJob& job) {
+  const ExperimentConfig& c = job.config;
+  const std::string log_path = job.log_path();
+  if (job.restart) std::filesystem::remove(log_path);
+  CalibrationProblem problem{job.measured, {}, c.model, job.compression};
+  const CalibrationSpec& spec = job.calibration.spec;
+  const std::vector<std::string> columns = log_columns(problem.model.bond_law, spec);
+  EvaluationLog log(log_path, calibration_fingerprint(job), columns);
+  if (!log.entries().empty())
+    spdlog::info("resuming from {} ({} finished evaluations)", log_path, log.entries().size());
+
+  log_model(problem.model);
+  problem.specimens = make_specimens_logged(c.specimens);
+  spdlog::info("calibrating against {} with {} specimen(s); punch {} mm/s; simplex over {} parameter(s)",
+               job.calibration.measured_curve, problem.specimens.size(), problem.compression.punch_speed * 1e3,
+               columns.size() - 1);
+  CalibrationJobResult out;
+  out.result = calibrate(problem, spec, log);
+  out.files = write_calibration_outputs(c.output.directory, out.result, problem, log, c.path, c.root.text(),
+                                        c.specimens.seeds);
+  return out;
+}
+
+}  // namespace aerobpm

@@ -1,0 +1,45 @@
+#pragma once
+// `aerobpm calibrate`: a calibration config read whole, its evaluation log opened (resuming what it holds), the
+// two-step fit run and its outputs written.
+#include <string>
+
+#include "calibrate/calibration.hpp"
+#include "calibrate/calibration_config.hpp"
+#include "calibrate/report.hpp"
+#include "experiments/experiment_config.hpp"
+
+namespace aerobpm {
+
+struct CalibrationOverrides {
+  std::string start_model;     // a model file (e.g. a coarser calibration's fitted.toml) as the starting point
+  std::string output;          // the output folder instead of [output] directory
+  double initial_step = 0.0;   // > 0: replaces [calibration] initial_step
+  bool restart = false;        // discard the evaluation log
+};
+
+struct CalibrationJob {
+  ExperimentConfig config;     // its model is the starting point
+  CalibrationConfig calibration;
+  CompressionSpec compression;
+  MeasuredCurve measured;
+  std::string start_model_text;  // the --start file, verbatim (part of the fingerprint)
+  bool restart = false;
+  std::string log_path() const;  // <output>/log.csv
+};
+
+CalibrationJob read_calibration_job(const std::string& path, const CalibrationOverrides& overrides = {});
+
+// A hash of everything that determines the costs of the evaluations: the config, the measured curve, the
+// specimen config, the version, the start model and the initial step. A log with another fingerprint is not
+// replayed.
+std::string calibration_fingerprint(const CalibrationJob& job);
+
+struct CalibrationJobResult {
+  CalibrationResult result;
+  CalibrationOutputs files;
+};
+
+// Opens (or, with restart, replaces) the log, makes the specimens, calibrates and writes the outputs.
+CalibrationJobResult run_calibration_job(const CalibrationJob& job);
+
+}  // namespace aerobpm

@@ -1,0 +1,156 @@
+#include "calibrate/prediction_job.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cctype>
+#include <filesystem>
+
+#include "calibrate/measured_curve.hpp"
+#include "experiments/compression_config.hpp"
+#include "experiments/model_file.hpp"
+#include "experiments/run_log.hpp"
+
+namespace aerobpm {
+
+namespace {
+namespace fs = std::filesystem;
+
+double density_from_curve(const std::string& path) {
+  const auto d = read_measured_curve(path).number("density_kg_m3");
+  return d ? *d : 0.0;
+}
+
+// The density in the header of the curve the model was calibrated on ([fit] measured_curve of fitted.toml).
+double calibration_density(const std::string& model_file) {
+  const ConfigTable fit = ConfigTable::load(model_file).table("fit");
+  return fit.has("measured_curve") ? density_from_curve(fit.string("measured_curve")) : 0.0;
+}
+
+PowerLaw read_power_law(const ConfigTable& t, const std::string& base, std::string& data_path) {
+  PowerLaw law;
+  if (t.has("data")) {
+    data_path = resolve_path(base, t.string("data"));
+    const DensityModulusData d = read_density_modulus(data_path);
+    return fit_power_law(d.density, d.modulus_MPa);
+  }
+  law.a = t.number("a", law.a);
+  law.b = t.number("b", law.b);
+  return law;
+}
+
+PredictionTarget read_target(const ConfigTable& g, const std::string& base) {
+  PredictionTarget p;
+  p.name = g.string("name");
+  if (g.has("measured_curve")) p.measured_curve = resolve_path(base, g.string("measured_curve"));
+  p.density = g.has("density_kg_m3") ? g.number("density_kg_m3")
+                                      : (p.measured_curve.empty() ? 0.0 : density_from_curve(p.measured_curve));
+  if (!(p.density > 0.0)) g.fail("density_kg_m3", "give the density (or a measured curve with a density header)");
+  return p;
+}
+}  // namespace
+
+PredictionConfig read_prediction_config(const ConfigTable& root, const std::string& base,
+                                        const std::string& model_override) {
+  const ConfigTable t = root.table("prediction");
+  PredictionConfig c;
+  if (model_override.empty() && !t.has("model"))
+    t.fail("model", "no calibrated model: give [prediction] model = \"fitted.toml\" or --model");
+  c.model_file = model_override.empty() ? resolve_path(base, t.string("model")) : model_override;
+  if (!model_override.empty() && t.has("model")) (void)t.string("model");  // --model wins
+  if (!fs::exists(c.model_file))
+    t.fail("model", fmt::format("calibrated model '{}' does not exist (run `aerobpm calibrate` first)", c.model_file));
+  c.law = read_power_law(t.table("power_law"), base, c.power_law_data);
+  c.reference_density = t.has("reference_density_kg_m3") ? t.number("reference_density_kg_m3")
+                                                         : calibration_density(c.model_file);
+  if (!(c.reference_density > 0.0))
+    t.fail("reference_density_kg_m3", "not given, and the calibrated model's curve has no density_kg_m3 header");
+  c.yield_stress_exponent = t.number("yield_stress_exponent", c.yield_stress_exponent);
+  for (const ConfigTable& g : t.tables("target")) c.targets.push_back(read_target(g, base));
+  if (c.targets.empty()) t.fail("target", "no [[prediction.target]] tables: nothing to predict");
+  return c;
+}
+
+PredictionJob read_prediction_job(const std::string& path, const ExperimentOverrides& overrides) {
+  PredictionJob job{read_experiment_config(path, {"", overrides.output}), {}, {}};
+  const ConfigTable& root = job.config.root;
+  job.compression = read_compression_spec(root);
+  job.prediction = read_prediction_config(root, job.config.base_dir, overrides.model_file);
+  root.finish();
+  job.config.model = with_model_file(job.config.model, job.prediction.model_file);
+  return job;
+}
+
+std::string file_stem(const std::string& name) {
+  std::string s;
+  for (char ch : name) s += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
+  return s;
+}
+
+std::string prediction_report(const PredictionConfig& c, const std::vector<PredictionItem>& items) {
+  std::string md = fmt::format(
+      "# Prediction across densities\n\nModel `{}` calibrated at rho_ref = {:.4g} kg/m^3; moduli scaled by "
+      "E(rho)/E(rho_ref), bond law parameters unchanged.\n\n",
+      c.model_file, c.reference_density);
+  if (c.power_law_data.empty())
+    md += fmt::format("Eq. 1 (given): ln E = {:.4f} + {:.4f} ln rho.\n\n", c.law.a, c.law.b);
+  else
+    md += fmt::format("Eq. 1 fitted to {} points (`{}`): ln E = **{:.4f}** (+- {:.4f}) + **{:.4f}** (+- {:.4f}) ln rho, "
+                      "R^2 = {:.4f} (E in MPa, rho in kg/m^3; the paper: -11.25 + 3.11 ln rho).\n\n",
+                      c.law.points, c.power_law_data, c.law.a, c.law.se_a, c.law.b, c.law.se_b, c.law.r2);
+  md += "| target | density (kg/m^3) | E / E_ref | E predicted (MPa) | E measured (MPa) | residual strain "
+        "predicted | residual strain measured | Eq. 3 distance (MPa) | / area |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const PredictionItem& item : items) {
+    std::string measured_residual, distance, rel, e_meas;
+    if (item.cost) {
+      measured_residual = fmt::format("{:.4f}", item.measured_residual_strain);
+      distance = fmt::format("{:.4g}", item.cost->total() * 1e-6);
+      rel = fmt::format("{:.3f}", item.cost->total() / item.measured_area);
+      e_meas = fmt::format("{:.4g}", item.measured_modulus * 1e-6);
+    }
+    md += fmt::format("| {} | {:.4g} | {:.4f} | {:.4g} | {} | {:.4f} | {} | {} | {} |\n", item.target.name,
+                      item.target.density, item.modulus_ratio, item.simulated_modulus * 1e-6, e_meas,
+                      item.residual_strain, measured_residual, distance, rel);
+  }
+  return md + "\n![measured and predicted curves](prediction.png)\n";
+}
+
+PredictionJobResult run_prediction_job(const PredictionJob& job) {
+  const ExperimentConfig& c = job.config;
+  const PredictionConfig& pc = job.prediction;
+  if (pc.power_law_data.empty())
+    spdlog::info("Eq. 1: ln E = {:.4f} + {:.4f} ln rho (given)", pc.law.a, pc.law.b);
+  else
+    spdlog::info("Eq. 1 fitted to {} points of {}: ln E = {:.4f} (+- {:.4f}) + {:.4f} (+- {:.4f}) ln rho, R^2 = {:.4f}",
+                 pc.law.points, pc.power_law_data, pc.law.a, pc.law.se_a, pc.law.b, pc.law.se_b, pc.law.r2);
+  spdlog::info("calibrated at rho_ref = {:.4g} kg/m^3", pc.reference_density);
+  log_model(c.model);
+  const std::vector<Specimen> specimens = make_specimens_logged(c.specimens);
+
+  PredictionJobResult out;
+  std::vector<std::pair<std::string, std::string>> series;
+  for (const auto& target : pc.targets) {
+    Progress progress("predict " + target.name, specimens.size());
+    PredictionItem item = predict_one(specimens, c.model, pc.law, pc.reference_density, target, job.compression,
+                                      progress, pc.yield_stress_exponent);
+    progress.finish();
+    out.paths.push_back(write_results(c.output.directory, "predicted_" + file_stem(target.name), item.run.mean,
+                                      item.run.runs, {"prediction " + target.name, c.root.text(), c.specimens.seeds, {}}));
+    if (!target.measured_curve.empty()) series.push_back({"measured " + target.name, target.measured_curve});
+    series.push_back({"predicted " + target.name, out.paths.back().csv});
+    spdlog::info("{}: rho = {:.4g} kg/m^3, E ratio {:.4f}, predicted E = {:.4g} MPa, residual strain {:.4f}{}",
+                 target.name, target.density, item.modulus_ratio, item.simulated_modulus * 1e-6, item.residual_strain,
+                 item.cost ? fmt::format(", Eq. 3 distance to the measured curve {:.4g} MPa ({:.3f} of its area)",
+                                         item.cost->total() * 1e-6, item.cost->total() / item.measured_area)
+                           : "");
+    item.run.runs.clear();  // the curves and states are on disk; keep the memory of one target at a time
+    out.items.push_back(std::move(item));
+  }
+  out.figure = (fs::path(c.output.directory) / "prediction.png").string();
+  plot_curves(out.figure, series, "prediction across crosslinking degrees (Eq. 1)");
+  out.report = (fs::path(c.output.directory) / "prediction.md").string();
+  write_text_file(out.report, prediction_report(pc, out.items));
+  return out;
+}
+
+}  // namespace aerobpm

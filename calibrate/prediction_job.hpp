@@ -1,0 +1,53 @@
+#pragma once
+// `aerobpm predict`: the [prediction] schema (calibrated model, Eq. 1 data or coefficients, reference density,
+// targets), the prediction of every target and the report.
+//   [prediction] model = "fitted.toml", reference_density_kg_m3 (default: from the calibration curve's header),
+//                yield_stress_exponent (aerogel_stress_yield only)
+//   [prediction.power_law] data = "modulus_vs_density.csv" (fitted) or a, b (given; default: the paper's)
+//   [[prediction.target]] name, density_kg_m3 (default: from its curve's header), measured_curve
+#include <string>
+#include <vector>
+
+#include "calibrate/prediction.hpp"
+#include "experiments/experiment_config.hpp"
+#include "experiments/outputs.hpp"
+
+namespace aerobpm {
+
+struct PredictionConfig {
+  std::string model_file;
+  PowerLaw law;
+  std::string power_law_data;          // empty: a and b given
+  double reference_density = 0.0;      // kg/m^3
+  double yield_stress_exponent = 0.0;  // stress-based yield only: sigma_y ~ (E ratio)^this
+  std::vector<PredictionTarget> targets;
+};
+
+// [prediction] of root; model_override (from --model) wins over its `model`.
+PredictionConfig read_prediction_config(const ConfigTable& root, const std::string& base_dir,
+                                        const std::string& model_override);
+
+struct PredictionJob {
+  ExperimentConfig config;  // its model is the calibrated one
+  CompressionSpec compression;
+  PredictionConfig prediction;
+};
+
+PredictionJob read_prediction_job(const std::string& path, const ExperimentOverrides& overrides = {});
+
+struct PredictionJobResult {
+  std::vector<PredictionItem> items;
+  std::vector<ResultPaths> paths;  // per target
+  std::string figure, report;      // prediction.png, prediction.md
+};
+
+// Runs every target, writes predicted_<name>.* per target, one figure with every curve and prediction.md.
+PredictionJobResult run_prediction_job(const PredictionJob& job);
+
+// prediction.md: Eq. 1, the model, and a row per target (densities, moduli, residual strains, distances).
+std::string prediction_report(const PredictionConfig& c, const std::vector<PredictionItem>& items);
+
+// A file-name-safe form of a target name ("0.5 g/L" -> "0_5_g_L").
+std::string file_stem(const std::string& name);
+
+}  // namespace aerobpm

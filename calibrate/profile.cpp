@@ -1,0 +1,92 @@
+#include "calibrate/profile.hpp"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+
+#include "calibrate/measured_curve.hpp"
+#include "experiments/compression_config.hpp"
+#include "experiments/run_log.hpp"
+#include "experiments/subprocess.hpp"
+
+namespace aerobpm {
+
+std::vector<double> default_profile_steps() { return {-0.3, -0.2, -0.1, -0.05, 0.0, 0.05, 0.1, 0.2, 0.3}; }
+
+void check_profile_steps(const ModelSpec& optimum, const std::vector<std::size_t>& fit, const std::vector<double>& steps) {
+  const auto& info = bond_law_info(optimum.bond_law.kind);
+  for (std::size_t k : fit)
+    for (double step : steps) {
+      const ParamSpec& p = info.params[k];
+      const double v = optimum.bond_law.values[k] * (1.0 + step) / p.to_si;
+      if (!(v >= p.min && v <= p.max))
+        throw std::invalid_argument(fmt::format("--steps: step {} moves {} to {:.6g}, outside its range [{}, {}] ({})",
+                                                step, p.key, v, p.min, p.max, p.meaning));
+    }
+}
+
+std::vector<ProfilePoint> cost_profile(const ModelSpec& optimum, const std::vector<std::size_t>& fit,
+                                       const std::vector<double>& steps, const ModelCost& cost, Progress& progress) {
+  check_profile_steps(optimum, fit, steps);
+  const auto& info = bond_law_info(optimum.bond_law.kind);
+  std::vector<ProfilePoint> points;
+  std::optional<CostTerms> at_optimum;
+  for (std::size_t k : fit)
+    for (double step : steps) {
+      ModelSpec m = optimum;
+      m.bond_law.values.si[k] *= 1.0 + step;
+      const bool centre = step == 0.0;
+      if (centre && !at_optimum) at_optimum = cost(m);
+      const CostTerms t = centre ? *at_optimum : cost(m);
+      points.push_back({std::string(info.params[k].key), step, m.bond_law.values[k] / info.params[k].to_si, t});
+      progress.update(0, double(points.size()) / double(fit.size() * steps.size()),
+                      fmt::format("{} {:+.0f} %: cost {:.4g} MPa", info.params[k].key, 100 * step, t.total() * 1e-6));
+    }
+  return points;
+}
+
+std::string profile_csv(const std::vector<ProfilePoint>& points, double area, const std::string& around) {
+  std::string csv = fmt::format("# cost profile around {}: each parameter x (1 + step), the others fixed\n"
+                                "parameter,step,value,cost_MPa,cost_load_MPa,cost_unload_MPa,relative_cost\n",
+                                around);
+  for (const ProfilePoint& p : points)
+    csv += fmt::format("{},{:.3f},{:.10g},{:.10g},{:.10g},{:.10g},{:.6g}\n", p.parameter, p.step, p.value,
+                       p.cost.total() * 1e-6, p.cost.load * 1e-6, p.cost.unload * 1e-6, p.cost.total() / area);
+  return csv;
+}
+
+ProfileJob read_profile_job(const std::string& path, const ExperimentOverrides& overrides, std::vector<double> steps) {
+  ProfileJob job{read_experiment_config(path, overrides),
+                 overrides.model_file.empty() ? path : overrides.model_file, {}, {}, std::move(steps)};
+  const ConfigTable& root = job.config.root;
+  job.compression = read_compression_spec(root);
+  job.calibration = read_calibration_config(root, job.config.model.bond_law, job.config.base_dir);
+  root.finish();
+  check_profile_steps(job.config.model, job.calibration.spec.fit, job.steps);
+  return job;
+}
+
+ProfileJobResult run_profile_job(const ProfileJob& job) {
+  const ExperimentConfig& c = job.config;
+  const MeasuredCurve measured = read_measured_curve(job.calibration.measured_curve);
+  const std::vector<Specimen> specimens = make_specimens_logged(c.specimens);
+  log_model(c.model);
+  const CalibrationSpec& spec = job.calibration.spec;
+  const ModelCost cost = [&](const ModelSpec& m) {
+    return curve_distance(measured.curve, run_compression_ensemble(specimens, m, job.compression).mean, spec.cost_grid);
+  };
+  Progress progress("profile", 1);
+  ProfileJobResult out;
+  out.points = cost_profile(c.model, spec.fit, job.steps, cost, progress);
+  progress.finish();
+  const std::filesystem::path dir(c.output.directory);
+  std::filesystem::create_directories(dir);
+  out.csv = (dir / "profile.csv").string(), out.png = (dir / "profile.png").string();
+  write_text_file(out.csv, profile_csv(out.points, curve_area(measured.curve), job.optimum_file));
+  run_python_script("plot_profile.py", {out.csv, out.png});
+  return out;
+}
+
+}  // namespace aerobpm

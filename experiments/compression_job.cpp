@@ -1,0 +1,44 @@
+#include "experiments/compression_job.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+
+#include "experiments/compression_config.hpp"
+#include "experiments/run_log.hpp"
+
+namespace aerobpm {
+
+CompressionJob read_compression_job(const std::string& path, const ExperimentOverrides& overrides,
+                                    std::optional<double> punch_speed_mm_s) {
+  CompressionJob job{read_experiment_config(path, overrides), {}};
+  job.spec = read_compression_spec(job.config.root);
+  job.config.root.finish();
+  if (punch_speed_mm_s) job.spec.punch_speed = *punch_speed_mm_s * 1e-3;
+  return job;
+}
+
+CompressionJobResult run_compression_job(const CompressionJob& job) {
+  const ExperimentConfig& c = job.config;
+  log_model(c.model);
+  spdlog::info("compression to strain {} at {} mm/s, grid {}", job.spec.max_strain, job.spec.punch_speed * 1e3,
+               job.spec.strain_spacing);
+  const std::vector<Specimen> specimens = make_specimens_logged(c.specimens);
+  Progress progress("compress", specimens.size());
+  CompressionJobResult out{run_compression_ensemble(specimens, c.model, job.spec, progress), {}};
+  progress.finish();
+
+  for (const auto& r : out.run.runs) log_summary(r.summary);
+  spdlog::info("{} specimen(s) in {:.1f} s wall time ({})", out.run.runs.size(), out.run.wall_seconds,
+               out.run.parallel_specimens ? "specimens in parallel, one thread each" : "threads inside each run");
+  out.paths = write_results(c.output.directory, "compression", out.run.mean, out.run.runs,
+                            {"compression", c.root.text(), c.specimens.seeds, {}});
+  std::vector<std::pair<std::string, std::string>> series = {{"simulated (mean of specimens)", out.paths.csv}};
+  if (!c.output.measured_curve.empty()) series.insert(series.begin(), {"measured", c.output.measured_curve});
+  plot_curves(out.paths.png, series,
+              fmt::format("uniaxial compression, {}", std::filesystem::path(c.path).stem().string()));
+  return out;
+}
+
+}  // namespace aerobpm

@@ -1,0 +1,30 @@
+#pragma once
+// `aerobpm compress`: a compression config read whole, its specimens run and averaged, the results written.
+#include <optional>
+#include <string>
+
+#include "experiments/compression.hpp"
+#include "experiments/experiment_config.hpp"
+#include "experiments/outputs.hpp"
+
+namespace aerobpm {
+
+struct CompressionJob {
+  ExperimentConfig config;
+  CompressionSpec spec;
+};
+
+// Reads every table of the config (unknown keys are refused); punch_speed_mm_s, when given, replaces
+// [compression] punch_speed_mm_s and is checked against the same range.
+CompressionJob read_compression_job(const std::string& path, const ExperimentOverrides& overrides = {},
+                                    std::optional<double> punch_speed_mm_s = std::nullopt);
+
+struct CompressionJobResult {
+  EnsembleRun run;
+  ResultPaths paths;
+};
+
+// Makes the specimens, runs them (progress on stderr), writes <output>/compression.{csv,h5,xdmf,png}.
+CompressionJobResult run_compression_job(const CompressionJob& job);
+
+}  // namespace aerobpm

@@ -1,0 +1,33 @@
+#include "experiments/run_log.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+namespace aerobpm {
+
+void log_model(const ModelSpec& m) {
+  const auto& info = bond_law_info(m.bond_law.kind);
+  std::string params;
+  for (std::size_t k = 0; k < info.params.size(); ++k)
+    params += fmt::format(" {}={:.6g}", info.params[k].key, m.bond_law.values[k] / info.params[k].to_si);
+  spdlog::info("bond law {}:{}; E_b = {:.6g} MPa, particle E = {:.6g} MPa; effects: {}", info.name, params,
+               m.bond_youngs * 1e-6, m.particle_youngs() * 1e-6, m.effects.describe());
+}
+
+std::vector<Specimen> make_specimens_logged(const SpecimenSource& source) {
+  std::vector<Specimen> s = make_specimens(source);
+  for (std::size_t k = 0; k < s.size(); ++k)
+    spdlog::info("specimen {} (seed {}): {} particles, {} bonds, {:.2f} bonds/particle, generated in {:.1f} s", k + 1,
+                 s[k].spec.seed, s[k].stats.particles, s[k].stats.bonds, s[k].stats.bonds_per_particle,
+                 s[k].stats.seconds);
+  return s;
+}
+
+void log_summary(const RunSummary& s) {
+  spdlog::info("run: {} particles, {} bonds; {} steps (dt {:.3g} .. {:.3g} s), {:.1f} s wall; {} bonds collapsed; "
+               "kinetic/elastic energy max {:.3g} (at max strain {:.3g}); residual strain {:.4f}",
+               s.particles, s.bonds, s.steps, s.dt_min, s.dt_max, s.wall_seconds, s.bonds_collapsed,
+               s.max_kinetic_ratio, s.final_kinetic_ratio, s.residual_strain);
+}
+
+}  // namespace aerobpm

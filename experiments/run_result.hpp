@@ -1,0 +1,42 @@
+#pragma once
+// What every virtual experiment run produces besides its curve: a summary of the run and the final state of
+// the specimen. Compression and bending fill them the same way.
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "kernel/simulation.hpp"
+
+namespace aerobpm {
+
+// What the run did, for the log and the outputs.
+struct RunSummary {
+  std::size_t particles = 0, bonds = 0;
+  std::uint64_t steps = 0;
+  double wall_seconds = 0.0, simulated_seconds = 0.0;
+  double dt_min = 0.0, dt_max = 0.0;
+  std::size_t bonds_collapsed = 0, bonds_broken = 0;
+  double max_kinetic_ratio = 0.0;   // largest kinetic / elastic energy seen after 1 % strain
+  double final_kinetic_ratio = 0.0; // at the end of loading
+  double residual_strain = 0.0;     // compression: where the unloading force vanished
+  double peak_force = 0.0;          // bending: largest punch force (N)
+  double height = 0.0, area = 0.0;  // initial height and cross-section
+};
+
+// Final configuration (paper's Figure 6): positions, bond states and residual bond strains.
+struct FinalState {
+  std::vector<Vec3> position;
+  std::vector<double> radius;
+  std::vector<std::uint32_t> bond_first, bond_second;
+  std::vector<std::uint8_t> bond_status;
+  std::vector<double> bond_strain;  // (L - L0) / L0
+};
+
+// The parts of a run's summary every experiment fills the same way: sizes, steps, times, bond states.
+RunSummary simulation_summary(const Simulation& sim, double wall_seconds, double dt_min, double dt_max);
+FinalState final_state(const Simulation& sim);
+// The summary as (name with unit, value) pairs, for the HDF5 attributes of the results.
+std::vector<std::pair<std::string, double>> summary_fields(const RunSummary& s);
+
+}  // namespace aerobpm

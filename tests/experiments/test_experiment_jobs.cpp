@@ -1,0 +1,109 @@
+// The pieces the experiment commands share: child processes without a shell, the model-file rule, the [output]
+// table, and the support-force table of bending.
+#include <catch2/catch.hpp>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "experiments/bending_job.hpp"
+#include "experiments/experiment_config.hpp"
+#include "experiments/model_file.hpp"
+#include "experiments/subprocess.hpp"
+
+using namespace aerobpm;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / fmt::format("aerobpm_test_{}_{}", name, ::getpid());
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+std::string read(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+}  // namespace
+
+TEST_CASE("a child process gets its arguments verbatim: spaces, quotes and $ are not interpreted", "[process]") {
+  const fs::path d = scratch("process");
+  const std::vector<std::string> args = {"a b", "it's", "$HOME", "x\"y", "--title", "5 g/L; rm -rf x"};
+  std::vector<std::string> argv = {"/usr/bin/printf", "%s|"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const ProcessResult r = run_process(argv, (d / "out.log").string());
+  CHECK(r.ok());
+  CHECK(read(d / "out.log") == "a b|it's|$HOME|x\"y|--title|5 g/L; rm -rf x|");
+  CHECK(r.peak_memory_mb > 0.0);
+  CHECK(run_process({"/bin/false"}).exit_code == 1);
+  CHECK(run_process({(d / "no_such_program").string()}).exit_code == -1);
+  fs::remove_all(d);
+}
+
+TEST_CASE("a model file replaces the material, the experiment keeps its effects and solver", "[model]") {
+  const fs::path d = scratch("model_file");
+  ModelSpec experiment;
+  experiment.effects.damping = false;
+  experiment.solver.time_step_safety = 0.4;
+  ModelSpec fitted;
+  fitted.bond_youngs = 17.25e6;
+  fitted.particle_youngs_ratio = 0.3;
+  fitted.poisson = 0.25;
+  fitted.particle_density = 150.0;
+  fitted.contact.restitution = 0.7;
+  fitted.bond_law = {BondLawKind::aerogel, ParamValues{{0.041, -0.55, 44.0}}};
+  write(d / "fitted.toml", model_toml(fitted) + "\n[fit]\ncost_MPa = 1.0\n");
+  const ModelSpec m = with_model_file(experiment, (d / "fitted.toml").string());
+  CHECK(m.bond_youngs == fitted.bond_youngs);
+  CHECK(m.particle_youngs_ratio == 0.3);
+  CHECK(m.poisson == 0.25);
+  CHECK(m.particle_density == 150.0);
+  CHECK(m.contact.restitution == 0.7);
+  CHECK(m.bond_law.values.si == fitted.bond_law.values.si);
+  CHECK(!m.effects.damping);
+  CHECK(m.solver.time_step_safety == 0.4);
+
+  write(d / "no_model.toml", "[fit]\ncost_MPa = 1.0\n");
+  CHECK_THROWS_WITH(with_model_file(experiment, (d / "no_model.toml").string()),
+                    Catch::Contains("no_model.toml") && Catch::Contains("no [model] table"));
+  write(d / "typo.toml", "[model]\nbond_youngs_modulus_MPa = 10.0\nbond_youngs_modulus = 3\n");
+  CHECK_THROWS_WITH(with_model_file(experiment, (d / "typo.toml").string()), Catch::Contains("unknown key"));
+  fs::remove_all(d);
+}
+
+TEST_CASE("[output]: -o wins over directory, which defaults to results/<config name>", "[output]") {
+  const ConfigTable none = ConfigTable::parse("", "run.toml");
+  CHECK(read_output_spec(none, ".", "configs/x/run.toml", "").directory == "results/run");
+  const ConfigTable given = ConfigTable::parse("[output]\ndirectory = \"here\"\n", "run.toml");
+  CHECK(read_output_spec(given, ".", "run.toml", "").directory == "here");
+  CHECK(read_output_spec(given, ".", "run.toml", "there").directory == "there");
+  const ConfigTable missing = ConfigTable::parse("[output]\nmeasured_curve = \"nope.csv\"\n", "run.toml");
+  CHECK_THROWS_WITH(read_output_spec(missing, ".", "run.toml", ""),
+                    Catch::Contains("measured_curve") && Catch::Contains("does not exist"));
+}
+
+TEST_CASE("supports.csv is the mean over the specimens, over the displacements every run reached", "[bending]") {
+  BendingEnsemble e;
+  e.runs.resize(2);
+  for (int k = 0; k < 2; ++k) {
+    BendingRun& r = e.runs[k];
+    const std::size_t n = k == 0 ? 3 : 2;  // the second run is one grid point shorter
+    for (std::size_t i = 0; i < n; ++i) {
+      const double x = 1e-5 * double(i + 1), s = double(k + 1);
+      r.curve.load.strain.push_back(x), r.curve.load.stress.push_back(10.0 * s);
+      r.support_a.strain.push_back(x), r.support_a.stress.push_back(4.0 * s);
+      r.support_b.strain.push_back(x), r.support_b.stress.push_back(6.0 * s);
+      r.broken.strain.push_back(x), r.broken.stress.push_back(double(k));
+    }
+  }
+  const std::string csv = support_forces_csv(e);
+  CHECK(csv.find("displacement_mm,punch_force_N,support_a_N,support_b_N,broken_bonds\n") != std::string::npos);
+  CHECK(csv.find("\n0.01,15,6,9,0.5\n0.02,15,6,9,0.5\n") != std::string::npos);
+  CHECK(csv.find("0.03,") == std::string::npos);
+}
