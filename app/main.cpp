@@ -5,8 +5,12 @@
 #include <exception>
 
 #include "app/commands.hpp"
+#include "app/log_sinks.hpp"
 
+// Exit codes (README): 0 done; 1 an error in a config, an input file, an output or a run (the message on stderr
+// names the file, key or option); CLI11's codes (100 and above) for a malformed command line.
 int main(int argc, char** argv) {
+  aerobpm::cli::log_to_stdout_and_stderr();
   CLI::App app{"aerobpm " AEROBPM_VERSION
                ": bonded-particle model of biopolymer aerogels - generate specimens, run virtual experiments, "
                "calibrate and predict"};

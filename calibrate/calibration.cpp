@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <exception>
 #include <cmath>
 #include <limits>
 
@@ -75,6 +76,7 @@ struct Objective {
   Clock::time_point start = Clock::now();
   double simulated_seconds = 0.0;
   int simulated = 0;
+  std::exception_ptr error;  // what stopped the optimiser, if the objective threw
 
   double operator()(const std::vector<double>& x) {
     ++evaluations;
@@ -112,8 +114,16 @@ struct Objective {
   }
 };
 
+// NLopt turns an exception thrown by the objective into a bare "nlopt failure": keep ours (a full disk, a
+// failed run) and stop the optimiser, so that calibrate() can rethrow it with its message.
 double nlopt_objective(const std::vector<double>& x, std::vector<double>&, void* data) {
-  return (*static_cast<Objective*>(data))(x);
+  Objective& obj = *static_cast<Objective*>(data);
+  try {
+    return obj(x);
+  } catch (...) {
+    obj.error = std::current_exception();
+    throw nlopt::forced_stop();
+  }
 }
 
 const char* result_name(nlopt::result r) {
@@ -184,6 +194,9 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
       out.stop_reason = result_name(opt.optimize(x, best));
     } catch (const nlopt::roundoff_limited&) {
       out.stop_reason = "round-off limited";
+    } catch (const nlopt::forced_stop&) {
+      if (obj.error) std::rethrow_exception(obj.error);
+      throw;
     }
     x = obj.best_x;
     if (round > 0) out.stop_reason += fmt::format(" after {} restart(s)", round);

@@ -9,6 +9,7 @@
 
 #include "experiments/compression_config.hpp"
 #include "experiments/run_log.hpp"
+#include "kernel/io/folder_lock.hpp"
 
 namespace aerobpm {
 
@@ -18,6 +19,17 @@ std::string file_text(const std::string& path) {
   std::stringstream s;
   s << f.rdbuf();
   return s.str();
+}
+
+// Nelder-Mead evaluates the n + 1 vertices of its first simplex before it moves: a budget that does not go beyond
+// them cannot improve on the start.
+void check_evaluation_budget(const ConfigTable& t, const CalibrationSpec& spec) {
+  const int n = int(spec.fit.size()), minimum = n + 2;
+  if (spec.max_evaluations > 0 && spec.max_evaluations < minimum)
+    t.fail("max_evaluations",
+           fmt::format("{} is too small for {} fitted parameters: the first simplex alone takes {} evaluations; give "
+                       "at least {} (or 0 for the default of 200 per parameter)",
+                       spec.max_evaluations, n, n + 1, minimum));
 }
 }  // namespace
 
@@ -31,6 +43,7 @@ CalibrationJob read_calibration_job(const std::string& path, const CalibrationOv
   job.compression = read_compression_spec(root);
   job.calibration = read_calibration_config(root, job.config.model.bond_law, job.config.base_dir);
   if (o.initial_step > 0.0) job.calibration.spec.initial_step = o.initial_step;
+  check_evaluation_budget(root.table("calibration"), job.calibration.spec);
   root.finish();
   job.measured = read_measured_curve(job.calibration.measured_curve);
   if (!o.start_model.empty()) job.start_model_text = file_text(o.start_model);
@@ -45,6 +58,7 @@ std::string calibration_fingerprint(const CalibrationJob& job) {
 
 CalibrationJobResult run_calibration_job(const CalibrationJob& job) {
   const ExperimentConfig& c = job.config;
+  const FolderLock lock(c.output.directory, "aerobpm calibrate " + c.path);
   const std::string log_path = job.log_path();
   if (job.restart) std::filesystem::remove(log_path);
   CalibrationProblem problem{job.measured, {}, c.model, job.compression};

@@ -4,11 +4,14 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "kernel/io/atomic_file.hpp"
 
 namespace aerobpm {
 
@@ -98,10 +101,13 @@ void EvaluationLog::append(const Evaluation& e) {
   for (double p : e.params) line += fmt::format(",{:.17g}", p);
   line += fmt::format(",{:.17g},{:.17g},{:.17g},{:.3f}\n", e.cost, e.cost_load, e.cost_unload, e.wall_seconds);
   const int fd = ::open(path_.c_str(), O_WRONLY | O_APPEND);
-  if (fd < 0) throw std::runtime_error(fmt::format("{}: cannot append to the calibration log", path_));
+  if (fd < 0) throw_system_error(path_, "cannot append to the calibration log");
   const bool ok = ::write(fd, line.data(), line.size()) == static_cast<ssize_t>(line.size()) && ::fsync(fd) == 0;
+  const int err = errno;
   ::close(fd);
-  if (!ok) throw std::runtime_error(fmt::format("{}: writing the calibration log failed", path_));
+  errno = err ? err : EIO;
+  // The evaluation is lost, the log as it was (a torn last line is dropped when it is read back).
+  if (!ok) throw_system_error(path_, "writing the calibration log failed");
   index_[{e.stage, e.params}] = entries_.size();
   entries_.push_back(e);
 }

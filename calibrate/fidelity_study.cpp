@@ -16,6 +16,7 @@
 #include "experiments/subprocess.hpp"
 #include "kernel/io/config.hpp"
 #include "kernel/io/toml_document.hpp"
+#include "kernel/io/folder_lock.hpp"
 
 namespace aerobpm {
 
@@ -73,8 +74,8 @@ StudyCost run_setting(const std::string& aerobpm, const StudyConfig& c, const St
   const std::string dir = setting_dir(c, s);
   fs::create_directories(dir);
   const std::string specimen = dir + "/specimen.toml", config = dir + "/compress.toml";
-  write_text_file(specimen, setting_specimen_config(c, s));
-  write_text_file(config, setting_compression_config(c, s, specimen));
+  write_file_atomically(specimen, setting_specimen_config(c, s));
+  write_file_atomically(config, setting_compression_config(c, s, specimen));
   const ProcessResult r = run_process({aerobpm, "compress", config, "-o", dir}, dir + "/compress.log");
   if (!r.ok())
     throw std::runtime_error(fmt::format("study: setting {} failed ({}); see {}/compress.log", s.name(),
@@ -85,7 +86,7 @@ StudyCost run_setting(const std::string& aerobpm, const StudyConfig& c, const St
 
 void write_report(const StudyConfig& c, const FinishedSettings& done) {
   const std::string table = (fs::path(c.output) / "study.csv").string();
-  write_text_file(table, study_table(c, done));
+  write_file_atomically(table, study_table(c, done));
   if (!done.count(c.settings.front().name())) return;  // no errors, no plot without the reference
   run_python_script("plot_study.py", {table, c.output});
   spdlog::info("wrote {}, {}/study.md and {}/pareto.png ({} of {} settings)", table, c.output, c.output, done.size(),
@@ -190,7 +191,7 @@ FinishedSettings parse_finished_settings(const std::string& csv_text) {
 }
 
 void run_study(const StudyConfig& c, const std::string& aerobpm, bool report_only) {
-  fs::create_directories(c.output);
+  const FolderLock lock(c.output, "aerobpm study");
   const std::string table = (fs::path(c.output) / "study.csv").string();
   FinishedSettings done = fs::exists(table) ? parse_finished_settings(file_text(table)) : FinishedSettings{};
   bool ran = false;

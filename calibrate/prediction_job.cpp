@@ -10,6 +10,7 @@
 #include "experiments/compression_config.hpp"
 #include "experiments/model_file.hpp"
 #include "experiments/run_log.hpp"
+#include "kernel/io/folder_lock.hpp"
 
 namespace aerobpm {
 
@@ -118,6 +119,7 @@ std::string prediction_report(const PredictionConfig& c, const std::vector<Predi
 PredictionJobResult run_prediction_job(const PredictionJob& job) {
   const ExperimentConfig& c = job.config;
   const PredictionConfig& pc = job.prediction;
+  const FolderLock lock(c.output.directory, "aerobpm predict " + c.path);
   if (pc.power_law_data.empty())
     spdlog::info("Eq. 1: ln E = {:.4f} + {:.4f} ln rho (given)", pc.law.a, pc.law.b);
   else
@@ -149,7 +151,7 @@ PredictionJobResult run_prediction_job(const PredictionJob& job) {
   out.figure = (fs::path(c.output.directory) / "prediction.png").string();
   plot_curves(out.figure, series, "prediction across crosslinking degrees (Eq. 1)");
   out.report = (fs::path(c.output.directory) / "prediction.md").string();
-  write_text_file(out.report, prediction_report(pc, out.items));
+  write_file_atomically(out.report, prediction_report(pc, out.items));
   return out;
 }
 

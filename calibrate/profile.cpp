@@ -10,6 +10,7 @@
 #include "experiments/compression_config.hpp"
 #include "experiments/run_log.hpp"
 #include "experiments/subprocess.hpp"
+#include "kernel/io/folder_lock.hpp"
 
 namespace aerobpm {
 
@@ -70,6 +71,7 @@ ProfileJob read_profile_job(const std::string& path, const ExperimentOverrides& 
 
 ProfileJobResult run_profile_job(const ProfileJob& job) {
   const ExperimentConfig& c = job.config;
+  const FolderLock lock(c.output.directory, "aerobpm profile " + c.path);
   const MeasuredCurve measured = read_measured_curve(job.calibration.measured_curve);
   const std::vector<Specimen> specimens = make_specimens_logged(c.specimens);
   log_model(c.model);
@@ -82,9 +84,8 @@ ProfileJobResult run_profile_job(const ProfileJob& job) {
   out.points = cost_profile(c.model, spec.fit, job.steps, cost, progress);
   progress.finish();
   const std::filesystem::path dir(c.output.directory);
-  std::filesystem::create_directories(dir);
   out.csv = (dir / "profile.csv").string(), out.png = (dir / "profile.png").string();
-  write_text_file(out.csv, profile_csv(out.points, curve_area(measured.curve), job.optimum_file));
+  write_file_atomically(out.csv, profile_csv(out.points, curve_area(measured.curve), job.optimum_file));
   run_python_script("plot_profile.py", {out.csv, out.png});
   return out;
 }

@@ -59,8 +59,8 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
       "measured_modulus_MPa = {:.10g}\nsimulated_modulus_MPa = {:.10g}\nevaluations = {}\nstop_reason = \"{}\"\n",
       p.measured.path, r.best_cost.total() * 1e-6, r.start_cost.total() * 1e-6, r.best_cost.total() / r.measured_area,
       r.measured_modulus * 1e-6, r.simulated_modulus * 1e-6, r.evaluations, r.stop_reason);
-  write_text_file(o.fitted_toml, fitted);
-  write_text_file(o.history_csv, history_csv(log, r.names));
+  write_file_atomically(o.fitted_toml, fitted);
+  write_file_atomically(o.history_csv, history_csv(log, r.names));
 
   const ResultPaths fit = write_results(dir, "fit", r.fitted_curve, r.fitted_runs,
                                         {"calibration fit", config_text, seeds, {}});
@@ -92,7 +92,7 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
       r.replayed, r.stop_reason, r.wall_seconds);
   md += "Files: `fitted.toml` (the model), `history.csv` (every evaluation), `fit.csv` / `fit.h5` / `fit.xdmf` (the "
         "fitted curve and final states), `log.csv` (the resumable evaluation log).\n";
-  write_text_file(o.report_md, md);
+  write_file_atomically(o.report_md, md);
   return o;
 }
 

@@ -8,6 +8,7 @@
 
 #include "experiments/bending_config.hpp"
 #include "experiments/run_log.hpp"
+#include "kernel/io/folder_lock.hpp"
 
 namespace aerobpm {
 
@@ -39,6 +40,7 @@ std::string support_forces_csv(const BendingEnsemble& e) {
 BendingJobResult run_bending_job(const BendingJob& job) {
   const ExperimentConfig& c = job.config;
   const BendingSpec& spec = job.spec;
+  const FolderLock lock(c.output.directory, "aerobpm bend " + c.path);
   log_model(c.model);
   spdlog::info("three-point bending: span {:.6g} mm, supports and punch {:.6g} / {:.6g} mm, punch {:.6g} mm/s to {:.6g} mm",
                spec.span * 1e3, 2e3 * spec.support_radius, 2e3 * spec.punch_radius, spec.punch_speed * 1e3,
@@ -56,7 +58,7 @@ BendingJobResult run_bending_job(const BendingJob& job) {
   out.paths = write_results(c.output.directory, "bending", out.run.mean, out.run.runs,
                             {"three-point bending", c.root.text(), c.specimens.seeds, {}}, columns);
   out.supports_csv = (std::filesystem::path(c.output.directory) / "supports.csv").string();
-  write_text_file(out.supports_csv, support_forces_csv(out.run));
+  write_file_atomically(out.supports_csv, support_forces_csv(out.run));
   std::vector<std::pair<std::string, std::string>> series = {{"simulated (mean of specimens)", out.paths.csv}};
   if (!c.output.measured_curve.empty()) series.insert(series.begin(), {"measured", c.output.measured_curve});
   plot_curves(out.paths.png, series, "three-point bending",

@@ -7,6 +7,7 @@
 
 #include "experiments/compression_config.hpp"
 #include "experiments/run_log.hpp"
+#include "kernel/io/folder_lock.hpp"
 
 namespace aerobpm {
 
@@ -21,6 +22,7 @@ CompressionJob read_compression_job(const std::string& path, const ExperimentOve
 
 CompressionJobResult run_compression_job(const CompressionJob& job) {
   const ExperimentConfig& c = job.config;
+  const FolderLock lock(c.output.directory, "aerobpm compress " + c.path);
   log_model(c.model);
   spdlog::info("compression to strain {} at {} mm/s, grid {}", job.spec.max_strain, job.spec.punch_speed * 1e3,
                job.spec.strain_spacing);

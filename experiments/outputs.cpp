@@ -8,20 +8,11 @@
 #include <fstream>
 
 #include "experiments/subprocess.hpp"
+#include "kernel/io/atomic_file.hpp"
 #include "kernel/io/hdf5_file.hpp"
 #include "kernel/io/xdmf.hpp"
 
 namespace aerobpm {
-
-void write_text_file(const std::string& path, const std::string& text) {
-  h5::AtomicFile out(path);
-  {
-    std::ofstream f(out.temp_path());
-    f << text;
-    if (!f) throw std::runtime_error(fmt::format("{}: cannot write", out.temp_path()));
-  }
-  out.commit();
-}
 
 namespace {
 void write_branch(h5::File& f, const std::string& group, const CurveBranch& b) {
@@ -85,12 +76,11 @@ ResultPaths write_results(const std::string& dir, const std::string& stem, const
                                                    for (auto v : record.seeds) s += fmt::format(" {}", v);
                                                    return s;
                                                  }())};
-  write_text_file(paths.csv, curve_csv(mean, header, columns));
+  write_file_atomically(paths.csv, curve_csv(mean, header, columns));
 
   std::vector<xdmf::Grid> grids;
   {
-    h5::AtomicFile out(paths.h5);
-    h5::File f = h5::File::create(out.temp_path());
+    h5::File f = h5::File::create(paths.h5);
     f.set_attribute("/", "format", std::string("aerobpm-result"));
     f.set_attribute("/", "kind", record.kind);
     f.set_attribute("/", "aerobpm_version", std::string(AEROBPM_VERSION));
@@ -110,7 +100,7 @@ ResultPaths write_results(const std::string& dir, const std::string& stem, const
       grids.push_back(particle_grid(g, states[k].position.size()));
       grids.push_back(bond_grid(g, states[k].position.size(), states[k].bond_first.size()));
     }
-    out.commit();
+    f.close();
   }
   xdmf::write(paths.xdmf, std::filesystem::path(paths.h5).filename().string(), grids);
   return paths;

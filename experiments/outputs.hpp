@@ -11,6 +11,7 @@
 
 #include "experiments/run_result.hpp"
 #include "experiments/curve.hpp"
+#include "kernel/io/atomic_file.hpp"
 
 namespace aerobpm {
 
@@ -43,9 +44,6 @@ ResultPaths write_results(const std::string& dir, const std::string& stem, const
   }
   return write_results(dir, stem, mean, curves, states, record, columns);
 }
-
-// Writes text to path atomically.
-void write_text_file(const std::string& path, const std::string& text);
 
 // Plots CSV curves (label, path) into png with scripts/plot_curves.py; returns false (and logs why) when Python
 // or matplotlib is missing, so that a missing plot never fails a run.

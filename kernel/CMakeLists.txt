@@ -13,7 +13,9 @@ add_library(aerobpm_kernel
   simulation.cpp
   time_step.cpp
   walls.cpp
+  io/atomic_file.cpp
   io/config.cpp
+  io/folder_lock.cpp
   io/hdf5_file.cpp
   io/toml_document.cpp
   io/xdmf.cpp

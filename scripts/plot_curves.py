@@ -14,6 +14,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from atomic_save import save_figure
+
 
 def read(path):
     rows = [r for r in csv.reader(line for line in open(path) if not line.startswith("#"))]
@@ -65,7 +67,7 @@ def main(argv):
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(out)
+    save_figure(fig, out)
 
 
 if __name__ == "__main__":

@@ -11,6 +11,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from atomic_save import save_figure
+
 
 def main(src, out):
     rows = list(csv.DictReader(line for line in open(src) if not line.startswith("#")))
@@ -23,7 +25,7 @@ def main(src, out):
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out)
+    save_figure(fig, out)
 
 
 if __name__ == "__main__":

@@ -13,6 +13,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from atomic_save import save_figure, save_text
+
 
 def pareto(points):
     """Indices of the points no other point beats in both wall time and error."""
@@ -49,8 +51,7 @@ def main(src, out):
             f"{r['specimens']}{' (loading only)' if r['loading_only'] == '1' else ''} | {float(r['wall_seconds']):.1f} | "
             f"{float(r['peak_memory_MB']):.0f} | {100 * float(r['relative_error']):.2f} | "
             f"{100 * float(r['relative_error_load']):.2f} | {'yes' if i in front else ''} |")
-    with open(os.path.join(out, "study.md"), "w") as f:
-        f.write("\n".join(lines) + "\n")
+    save_text(os.path.join(out, "study.md"), "\n".join(lines) + "\n")
 
     fig, ax = plt.subplots(figsize=(6.4, 4.4), dpi=150)
     groups = {}
@@ -68,7 +69,7 @@ def main(src, out):
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "pareto.png"))
+    save_figure(fig, os.path.join(out, "pareto.png"))
 
 
 FACTORS = (("particles", "particles"), ("speed_mm_s", "punch speed"), ("time_step_safety", "dt safety"),

@@ -52,3 +52,9 @@ add_test(NAME "study: a row per setting, errors against the reference, resumes w
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/study_small.toml)
 set_tests_properties("study: a row per setting, errors against the reference, resumes without rerunning, partial report"
                      PROPERTIES TIMEOUT 600)
+
+add_test(NAME "outputs: a failed overwrite keeps the old file, one run per folder, outputs checked before the run"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/experiments/output_safety_test.sh $<TARGET_FILE:aerobpm>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties("outputs: a failed overwrite keeps the old file, one run per folder, outputs checked before the run"
+                     PROPERTIES TIMEOUT 600)

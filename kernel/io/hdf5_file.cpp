@@ -1,5 +1,7 @@
 #include "kernel/io/hdf5_file.hpp"
 
+#include "kernel/io/atomic_file.hpp"
+
 #include <H5Cpp.h>
 #include <fmt/format.h>
 #include <unistd.h>
@@ -14,6 +16,7 @@ namespace aerobpm::h5 {
 struct File::Impl {
   std::string path;
   H5::H5File file;
+  bool in_memory = false;  // created: written to path by close()
 };
 
 namespace {
@@ -77,10 +80,14 @@ File File::create(const std::string& path) {
   quiet();
   auto impl = std::make_unique<Impl>();
   impl->path = path;
+  impl->in_memory = true;
   try {
-    impl->file = H5::H5File(path, H5F_ACC_TRUNC);
+    // The core driver without a backing store: the file lives in memory until close() writes its image.
+    H5::FileAccPropList access;
+    access.setCore(std::size_t(1) << 20, false);
+    impl->file = H5::H5File(path, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
   } catch (const H5::Exception& e) {
-    fail(path, "/", "cannot create the HDF5 file; is its folder writable? (" + e.getDetailMsg() + ")");
+    fail(path, "/", "cannot create the HDF5 file (" + e.getDetailMsg() + ")");
   }
   return File(std::move(impl));
 }
@@ -99,6 +106,27 @@ File File::open(const std::string& path) {
 }
 
 const std::string& File::path() const { return impl_->path; }
+
+void File::close() {
+  if (!impl_->in_memory) {
+    impl_->file.close();
+    return;
+  }
+  std::vector<char> image;
+  try {
+    impl_->file.flush(H5F_SCOPE_GLOBAL);
+    const ssize_t size = H5Fget_file_image(impl_->file.getId(), nullptr, 0);
+    if (size < 0) throw H5::FileIException("H5Fget_file_image", "cannot take the file image");
+    image.resize(std::size_t(size));
+    if (H5Fget_file_image(impl_->file.getId(), image.data(), image.size()) != size)
+      throw H5::FileIException("H5Fget_file_image", "cannot take the file image");
+    impl_->file.close();
+  } catch (const H5::Exception& e) {
+    fail(impl_->path, "/", "cannot finish the HDF5 file (" + e.getDetailMsg() + ")");
+  }
+  impl_->in_memory = false;
+  write_file_atomically(impl_->path, std::string_view(image.data(), image.size()));
+}
 
 bool File::exists(const std::string& object) const {
   if (object == "/") return true;
@@ -320,21 +348,6 @@ std::uint64_t File::uint_attribute(const std::string& o, const std::string& n) c
 }
 std::string File::string_attribute(const std::string& o, const std::string& n) const {
   return get_attribute<std::string>(*this, impl_->file, o, n);
-}
-
-AtomicFile::AtomicFile(std::string final_path)
-    : final_(std::move(final_path)), temp_(fmt::format("{}.tmp{}", final_, static_cast<long>(::getpid()))) {}
-
-AtomicFile::~AtomicFile() {
-  if (!committed_) std::remove(temp_.c_str());
-}
-
-void AtomicFile::commit() {
-  std::error_code ec;
-  std::filesystem::rename(temp_, final_, ec);
-  if (ec)
-    throw std::runtime_error(fmt::format("{}: cannot move the finished file into place: {}", final_, ec.message()));
-  committed_ = true;
 }
 
 }  // namespace aerobpm::h5

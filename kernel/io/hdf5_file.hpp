@@ -21,13 +21,18 @@ namespace aerobpm::h5 {
 
 class File {
  public:
-  static File create(const std::string& path);  // creates or truncates, read-write
+  // A new file, built in memory: close() writes it to path atomically (atomic_file.hpp), replacing a previous
+  // file only when the whole image is on the disk. Without close() nothing is written.
+  static File create(const std::string& path);
   static File open(const std::string& path);    // existing file, read-only
   File(File&&) noexcept;
   File& operator=(File&&) noexcept;
   ~File();
 
   const std::string& path() const;
+  // A created file: writes it to its path (throws, naming the path and the system's reason, when that fails;
+  // the previous file at the path is then untouched). An opened file: closes it.
+  void close();
   bool exists(const std::string& object) const;  // a group or dataset at this absolute path
 
   // Row-major data; columns == 1 writes a 1-D dataset, otherwise (size / columns) x columns.
@@ -70,21 +75,5 @@ extern template std::vector<std::uint32_t> File::read<std::uint32_t>(const std::
 extern template std::vector<std::uint8_t> File::read<std::uint8_t>(const std::string&, std::optional<std::size_t>,
                                                                    std::size_t) const;
 
-// Writes a result atomically: write to temp_path(), then commit() renames it onto the final path. If commit() is
-// never reached (an exception), the destructor removes the temporary file, so no half-written result remains.
-class AtomicFile {
- public:
-  explicit AtomicFile(std::string final_path);
-  AtomicFile(const AtomicFile&) = delete;
-  AtomicFile& operator=(const AtomicFile&) = delete;
-  ~AtomicFile();
-  const std::string& temp_path() const { return temp_; }
-  const std::string& final_path() const { return final_; }
-  void commit();
-
- private:
-  std::string final_, temp_;
-  bool committed_ = false;
-};
 
 }  // namespace aerobpm::h5

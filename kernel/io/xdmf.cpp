@@ -3,9 +3,9 @@
 #include <fmt/format.h>
 
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
 
+#include "kernel/io/atomic_file.hpp"
 #include "kernel/io/hdf5_file.hpp"
 
 namespace aerobpm::xdmf {
@@ -67,15 +67,7 @@ std::string render(const std::string& h5_name, std::span<const Grid> grids) {
 }
 
 void write(const std::string& xdmf_path, const std::string& h5_name, std::span<const Grid> grids) {
-  const std::string text = render(h5_name, grids);
-  h5::AtomicFile out(xdmf_path);
-  {
-    std::ofstream f(out.temp_path(), std::ios::binary);
-    f << text;
-    f.close();
-    if (!f) throw std::runtime_error(fmt::format("{}: cannot write the XDMF file", xdmf_path));
-  }
-  out.commit();
+  write_file_atomically(xdmf_path, render(h5_name, grids));
 }
 
 std::string path_beside(const std::string& h5_path) {

@@ -217,22 +217,17 @@ void check_writable_folder(const std::string& path) {
 
 void save_specimen(const std::string& path, const Specimen& s) {
   check_writable_folder(path);
-  {
-    h5::AtomicFile out(path);
-    {
-      h5::File f = h5::File::create(out.temp_path());
-      f.set_attribute("/", "format", std::string(kFormat));
-      f.set_attribute("/", "format_version", kFormatVersion);
-      f.set_attribute("/", "aerobpm_version", s.version);
-      f.set_attribute("/", "seed", static_cast<std::uint64_t>(s.spec.seed));
-      f.write_string("/config", s.config_text);
-      visit_spec(s.spec, attribute_writer(f, "/generator"));
-      visit_stats(s.stats, attribute_writer(f, "/stats"));
-      write_particles(f, s.particles);
-      write_bonds(f, s.bonds);
-    }  // closed before the rename
-    out.commit();
-  }
+  h5::File f = h5::File::create(path);
+  f.set_attribute("/", "format", std::string(kFormat));
+  f.set_attribute("/", "format_version", kFormatVersion);
+  f.set_attribute("/", "aerobpm_version", s.version);
+  f.set_attribute("/", "seed", static_cast<std::uint64_t>(s.spec.seed));
+  f.write_string("/config", s.config_text);
+  visit_spec(s.spec, attribute_writer(f, "/generator"));
+  visit_stats(s.stats, attribute_writer(f, "/stats"));
+  write_particles(f, s.particles);
+  write_bonds(f, s.bonds);
+  f.close();
   const auto grids = xdmf_grids(s.particles.size(), s.bonds.size());
   xdmf::write(xdmf::path_beside(path), std::filesystem::path(path).filename().string(), grids);
 }

@@ -507,6 +507,7 @@ TEST_CASE("loading refuses missing or inconsistent data, naming file and dataset
     b.length0.pop_back();
     write_bonds(f, b, "/short");
     f.write("/not_vectors/position", std::span<const double>(s.particles.radius));
+    f.close();
   }
   const h5::File f = h5::File::open(path);
   CHECK_THAT(message_of([&] { read_bonds(f, s.particles.size()); }),
@@ -537,6 +538,7 @@ TEST_CASE("HDF5 helpers: shapes, kinds and attributes are checked", "[specimen][
     f.set_attribute("/a/b/matrix", "unit", std::string("count"));
     f.set_attribute("/c", "big", std::uint64_t{1} << 60);
     f.write_string("/text", "");
+    f.close();
   }
   const h5::File f = h5::File::open(path);
   CHECK(f.read<std::uint32_t>("/a/b/matrix", 2, 3) == std::vector<std::uint32_t>{1, 2, 3, 4, 5, 6});

@@ -1,0 +1,42 @@
+#pragma once
+// Where the executable's log lines go: progress and results (info) to stdout as before, warnings and errors to
+// stderr, so that a pipeline that keeps stdout still sees what went wrong.
+#include <spdlog/sinks/base_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+
+#include <memory>
+#include <mutex>
+
+namespace aerobpm::cli {
+
+class SplitSink : public spdlog::sinks::base_sink<std::mutex> {
+ protected:
+  void sink_it_(const spdlog::details::log_msg& msg) override {
+    if (msg.level >= spdlog::level::warn)
+      err_.log(msg);
+    else
+      out_.log(msg);
+  }
+  void flush_() override {
+    out_.flush();
+    err_.flush();
+  }
+  void set_pattern_(const std::string& pattern) override {
+    out_.set_pattern(pattern);
+    err_.set_pattern(pattern);
+  }
+  void set_formatter_(std::unique_ptr<spdlog::formatter> f) override {
+    err_.set_formatter(f->clone());
+    out_.set_formatter(std::move(f));
+  }
+
+ private:
+  spdlog::sinks::stdout_color_sink_st out_;
+  spdlog::sinks::stderr_color_sink_st err_;
+};
+
+inline void log_to_stdout_and_stderr() {
+  spdlog::set_default_logger(std::make_shared<spdlog::logger>("aerobpm", std::make_shared<SplitSink>()));
+}
+
+}  // namespace aerobpm::cli
