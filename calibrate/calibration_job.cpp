@@ -9,6 +9,7 @@
 
 #include "experiments/compression_config.hpp"
 #include "experiments/run_log.hpp"
+#include "kernel/io/toml_document.hpp"
 #include "kernel/io/folder_lock.hpp"
 
 namespace aerobpm {
@@ -33,6 +34,15 @@ void check_evaluation_budget(const ConfigTable& t, const CalibrationSpec& spec) 
 }
 }  // namespace
 
+void check_covers_curve(const ConfigTable& root, const CompressionSpec& c, const MeasuredCurve& m) {
+  const double largest = m.curve.load.strain.back();
+  if (c.max_strain + 0.5 * c.strain_spacing < largest)
+    root.table("compression")
+        .fail("max_strain", fmt::format("{} is below the largest strain {} of the measured curve {}: the simulated "
+                                        "test would turn back before the end of the curve it is compared with",
+                                        c.max_strain, largest, m.path));
+}
+
 std::string CalibrationJob::log_path() const {
   return (std::filesystem::path(config.output.directory) / "log.csv").string();
 }
@@ -46,12 +56,17 @@ CalibrationJob read_calibration_job(const std::string& path, const CalibrationOv
   check_evaluation_budget(root.table("calibration"), job.calibration.spec);
   root.finish();
   job.measured = read_measured_curve(job.calibration.measured_curve);
+  check_covers_curve(root, job.compression, job.measured);
   if (!o.start_model.empty()) job.start_model_text = file_text(o.start_model);
   return job;
 }
 
 std::string calibration_fingerprint(const CalibrationJob& job) {
-  return fingerprint(job.config.root.text() + file_text(job.calibration.measured_curve) +
+  // The stop criteria do not change any cost, only where the simplex stops: without them in the fingerprint, a
+  // calibration stopped by its budget continues, exactly, when the budget is raised.
+  TomlDocument config = TomlDocument::parse(job.config.root.text(), job.config.path);
+  for (const char* key : {"max_evaluations", "xtol_rel", "ftol_rel"}) config.erase("calibration", key);
+  return fingerprint(config.text() + file_text(job.calibration.measured_curve) +
                      job.config.specimens.config_text + AEROBPM_VERSION + job.start_model_text +
                      fmt::format("{}", job.calibration.spec.initial_step));
 }

@@ -29,6 +29,10 @@ struct CalibrationJob {
 
 CalibrationJob read_calibration_job(const std::string& path, const CalibrationOverrides& overrides = {});
 
+// The cost compares the curves up to the measured curve's largest strain: refuses (naming [compression]
+// max_strain) a simulated test that turns back before it, whose curve would be held at its end value there.
+void check_covers_curve(const ConfigTable& root, const CompressionSpec& compression, const MeasuredCurve& measured);
+
 // A hash of everything that determines the costs of the evaluations: the config, the measured curve, the
 // specimen config, the version, the start model and the initial step. A log with another fingerprint is not
 // replayed.

@@ -36,6 +36,18 @@ std::vector<std::string> split(const std::string& line) {
   for (std::string c; std::getline(ss, c, ',');) out.push_back(c);
   return out;
 }
+// A row that parses but cannot have been written by a calibration (an edited log) is refused, not replayed: the
+// simplex would follow costs that no run produced. The total of a simplex row is written as the sum of its two
+// parts and read back exactly, so the check is exact.
+void check_row(const Evaluation& e, const std::string& path, std::size_t line) {
+  const bool simplex = e.stage == "simplex";
+  if (!simplex && e.stage != "modulus")
+    throw std::runtime_error(fmt::format("{}:{}: stage '{}' is neither 'modulus' nor 'simplex'", path, line, e.stage));
+  if (simplex && e.cost != e.cost_load + e.cost_unload)
+    throw std::runtime_error(fmt::format("{}:{}: cost {} is not the sum of cost_load {} and cost_unload {}: the log "
+                                         "was edited. Delete that row (it is then run again) or pass --restart.",
+                                         path, line, e.cost, e.cost_load, e.cost_unload));
+}
 }  // namespace
 
 EvaluationLog::EvaluationLog(std::string path, std::string fp, std::vector<std::string> names)
@@ -73,6 +85,7 @@ EvaluationLog::EvaluationLog(std::string path, std::string fp, std::vector<std::
       } catch (const std::exception&) {
         continue;
       }
+      check_row(e, path_, n);
       index_[{e.stage, e.params}] = entries_.size();
       entries_.push_back(e);
     }

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -11,6 +12,8 @@
 namespace aerobpm {
 
 namespace {
+constexpr double kMaxStress = 1e10;  // Pa
+
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r");
   if (b == std::string::npos) return "";
@@ -55,7 +58,10 @@ std::optional<double> MeasuredCurve::number(const std::string& key) const {
 MeasuredCurve parse_measured_curve(const std::string& text, const std::string& source, RequiredBranches required) {
   MeasuredCurve m;
   m.path = source;
-  std::stringstream in(text);
+  // Spreadsheet programs often start a UTF-8 CSV with a byte-order mark; it is not part of the header.
+  constexpr std::string_view bom = "\xEF\xBB\xBF";
+  const std::string_view body = std::string_view(text).substr(text.starts_with(bom) ? bom.size() : 0);
+  std::stringstream in{std::string(body)};
   std::string line;
   std::size_t n = 0;
   bool header = false, has_std = false;
@@ -89,6 +95,10 @@ MeasuredCurve parse_measured_curve(const std::string& text, const std::string& s
     const double stress = number(cells[1], "stress_MPa", source, n) * 1e6;
     const double sd = has_std ? number(cells[2], "stress_std_MPa", source, n) * 1e6 : 0.0;
     if (strain < 0.0) fail(source, n, fmt::format("negative strain {}", strain));
+    if (strain >= 1.0) fail(source, n, fmt::format("strain {} is not a compressive strain (below 1)", strain));
+    // Far above any aerogel (and any solid), yet small enough that the areas of the cost stay finite.
+    if (std::abs(stress) > kMaxStress)
+      fail(source, n, fmt::format("stress_MPa {} is outside [-{:g}, {:g}] MPa", cells[1], kMaxStress * 1e-6, kMaxStress * 1e-6));
     CurveBranch& b = loading ? m.curve.load : m.curve.unload;
     if (!b.empty()) {
       const double prev = b.strain.back();
@@ -103,6 +113,8 @@ MeasuredCurve parse_measured_curve(const std::string& text, const std::string& s
   if (m.curve.load.size() < 2) fail(source, n, "the loading branch ('load' rows) is missing or has fewer than 2 points");
   if (required == RequiredBranches::both && m.curve.unload.size() < 2)
     fail(source, n, "the unloading branch ('unload' rows) is missing or has fewer than 2 points");
+  if (std::all_of(m.curve.load.stress.begin(), m.curve.load.stress.end(), [](double v) { return v == 0.0; }))
+    fail(source, n, "every stress of the loading branch is zero: there is no curve to compare with");
   return m;
 }
 

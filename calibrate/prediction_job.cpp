@@ -67,7 +67,13 @@ PredictionConfig read_prediction_config(const ConfigTable& root, const std::stri
   if (!(c.reference_density > 0.0))
     t.fail("reference_density_kg_m3", "not given, and the calibrated model's curve has no density_kg_m3 header");
   c.yield_stress_exponent = t.number("yield_stress_exponent", c.yield_stress_exponent);
-  for (const ConfigTable& g : t.tables("target")) c.targets.push_back(read_target(g, base));
+  for (const ConfigTable& g : t.tables("target")) {
+    c.targets.push_back(read_target(g, base));
+    for (std::size_t k = 0; k + 1 < c.targets.size(); ++k)
+      if (file_stem(c.targets[k].name) == file_stem(c.targets.back().name))
+        g.fail("name", fmt::format("\"{}\" would write the same files as target \"{}\": give every target its own name",
+                                   c.targets.back().name, c.targets[k].name));
+  }
   if (c.targets.empty()) t.fail("target", "no [[prediction.target]] tables: nothing to predict");
   return c;
 }

@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "calibrate/calibration_job.hpp"
 #include "calibrate/measured_curve.hpp"
 #include "experiments/compression_config.hpp"
 #include "experiments/run_log.hpp"
@@ -65,6 +66,7 @@ ProfileJob read_profile_job(const std::string& path, const ExperimentOverrides& 
   job.compression = read_compression_spec(root);
   job.calibration = read_calibration_config(root, job.config.model.bond_law, job.config.base_dir);
   root.finish();
+  check_covers_curve(root, job.compression, read_measured_curve(job.calibration.measured_curve));
   check_profile_steps(job.config.model, job.calibration.spec.fit, job.steps);
   return job;
 }

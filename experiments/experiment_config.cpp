@@ -29,6 +29,11 @@ ExperimentConfig read_experiment_config(const std::string& path, const Experimen
   c.model = read_model(c.root);
   if (!overrides.model_file.empty()) c.model = with_model_file(c.model, overrides.model_file);
   c.output = read_output_spec(c.root, c.base_dir, path, overrides.output);
+  // Every experiment loads the specimen through walls (platform, punch, supports), so it cannot run without them.
+  if (!c.model.effects.wall_contacts)
+    c.root.table("model").table("effects").fail(
+        "wall_contacts", "the experiments load the specimen through walls (platform, punch, supports): wall contacts "
+                         "cannot be off");
   return c;
 }
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "kernel/specimen/generator.hpp"
@@ -36,6 +37,8 @@ SpecimenSource read_specimen_source(const ConfigTable& root, const std::string& 
   for (double v : t.numbers("seeds")) {
     if (v < 0 || v != static_cast<double>(static_cast<std::uint64_t>(v)))
       t.fail("seeds", fmt::format("{} is not a non-negative integer seed", v));
+    if (std::find(s.seeds.begin(), s.seeds.end(), static_cast<std::uint64_t>(v)) != s.seeds.end())
+      t.fail("seeds", fmt::format("seed {} is listed twice: the mean would count that specimen twice", v));
     s.seeds.push_back(static_cast<std::uint64_t>(v));
   }
   if (s.seeds.empty()) t.fail("seeds", "the list is empty: give at least one seed");

@@ -27,6 +27,7 @@ aerobpm_test_program(specimen_tests
 aerobpm_test_program(calibrate_tests
   calibrate/test_cost.cpp
   calibrate/test_evaluation_log.cpp
+  calibrate/test_inputs.cpp
   calibrate/test_jobs.cpp
   calibrate/test_measured_curve.cpp
   calibrate/test_prediction.cpp

@@ -15,6 +15,19 @@
 namespace aerobpm {
 
 namespace {
+// Temporaries of outputs (atomic_file.hpp) that a killed run left: "<name>.tmp<pid>". Only the holder of the lock
+// writes into the folder, so once it is ours every such file is stale.
+void remove_stale_temporaries(const std::string& folder) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    const auto at = name.rfind(".tmp");
+    if (at == std::string::npos || at + 4 == name.size()) continue;
+    if (name.find_first_not_of("0123456789", at + 4) != std::string::npos) continue;
+    std::filesystem::remove(entry.path(), ec);
+  }
+}
+
 std::string read_holder(int fd) {
   char buf[512];
   const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
@@ -49,6 +62,7 @@ FolderLock::FolderLock(const std::string& folder, const std::string& what) : fol
     ::close(fd_);
     throw_system_error(folder, "cannot write into the output folder");
   }
+  remove_stale_temporaries(folder);
 }
 
 FolderLock::~FolderLock() {

@@ -42,9 +42,11 @@ cat "$work/second.log"
 grep -q "in use by aerobpm compress" "$work/second.log" || fail "the second run does not name the holder"
 grep -q "pid $first" "$work/second.log" || fail "the second run does not name the holder's pid"
 kill -9 "$first"; wait "$first" 2>/dev/null || true
+echo partial > "$work/run/compression.csv.tmp999999"  # as a run killed while writing leaves it
 "$aerobpm" compress "$src/tests/data/compress_small.toml" -o "$work/run" > "$work/third.log" 2>&1 \
   || { cat "$work/third.log"; fail "the lock of a killed run was not taken over"; }
 [ -s "$work/run/compression.csv" ] || fail "no curve after the takeover"
+[ ! -e "$work/run/compression.csv.tmp999999" ] || fail "the killed run's temporary file was not removed"
 
 # 3. An output that is a file, refused before any specimen is made.
 touch "$work/a_file"
