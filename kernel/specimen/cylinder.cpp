@@ -43,4 +43,11 @@ Vec3 project_into(const CylinderShape& d, double offset, const Vec3& x) {
   return rad + a * cylinder_axis(d);
 }
 
+Vec3 mirror_through_mantle(const CylinderShape& d, const Vec3& x) {
+  const Vec3 radial = radial_offset(d, x);
+  const double rho = radial.norm();
+  if (rho <= d.radius) return x;
+  return x + radial * ((2.0 * d.radius - rho) / rho - 1.0);
+}
+
 }  // namespace aerobpm

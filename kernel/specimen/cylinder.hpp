@@ -28,5 +28,8 @@ CylinderShape centre_domain(const CylinderShape& c, double r);
 // Moves x onto the nearest point of the domain if it lies outside (the domain of centre_domain, whose
 // axial range is [offset, offset + length]).
 Vec3 project_into(const CylinderShape& domain, double axial_offset, const Vec3& x);
+// Mirrors a point outside the mantle of the domain back inside by as much as it lies outside (a point at distance
+// R + o from the axis goes to R - o); points within the mantle's radius are returned unchanged.
+Vec3 mirror_through_mantle(const CylinderShape& domain, const Vec3& x);
 
 }  // namespace aerobpm

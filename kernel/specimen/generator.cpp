@@ -85,20 +85,6 @@ void validate_iteration(const GeneratorSpec& s) {
   if (!(s.coarse_graining > 0.0)) refuse(fmt::format("coarse graining factor {} must be > 0", s.coarse_graining));
 }
 
-PackingProblem packing_problem(const GeneratorSpec& s) {
-  PackingProblem p;
-  p.container = s.shape;
-  p.count = particle_count(s);
-  p.radius = inflated_radius(s);
-  p.wall_radius = s.particle_radius;
-  p.overlap_tolerance = s.overlap_tolerance;
-  p.max_iterations = s.max_iterations;
-  p.relaxation = s.relaxation;
-  p.momentum = s.momentum;
-  p.seed = s.seed;
-  return p;
-}
-
 Particles make_particles(const GeneratorSpec& s, const std::vector<Vec3>& x) {
   Particles p;
   p.reserve(x.size());
@@ -147,6 +133,20 @@ double inflated_radius(const GeneratorSpec& s) {
     r = std::cbrt(s.packing_fraction_initial * cylinder_volume(enlarged_cylinder(s, r)) /
                   (n * sphere_volume(1.0)));
   return r;
+}
+
+PackingProblem packing_problem(const GeneratorSpec& s) {
+  PackingProblem p;
+  p.container = s.shape;
+  p.count = particle_count(s);
+  p.radius = inflated_radius(s);
+  p.wall_radius = s.particle_radius;
+  p.overlap_tolerance = s.overlap_tolerance;
+  p.max_iterations = s.max_iterations;
+  p.relaxation = s.relaxation;
+  p.momentum = s.momentum;
+  p.seed = s.seed;
+  return p;
 }
 
 void validate(const GeneratorSpec& s) {
@@ -209,8 +209,9 @@ Specimen generate(const GeneratorSpec& spec) {
   if (!packed.converged)
     throw std::runtime_error(fmt::format(
         "specimen generator: the packing did not converge: the largest overlap is still {:.3g} of the inflated "
-        "radius after {} iterations (tolerance {:.3g}); raise max_iterations or lower packing_fraction_initial",
-        packed.max_overlap, packed.iterations, spec.overlap_tolerance));
+        "radius after {} iterations ({} with an absorbing wall, then as many with a mirroring mantle; tolerance "
+        "{:.3g}); raise max_iterations or lower packing_fraction_initial",
+        packed.max_overlap, packed.iterations, spec.max_iterations, spec.overlap_tolerance));
   Specimen s;
   s.spec = spec;
   s.version = AEROBPM_VERSION;
@@ -241,8 +242,11 @@ std::string format_stats(const Specimen& s) {
                      t.bond_length_mean * 1e6, t.bond_length_min * 1e6, t.bond_length_max * 1e6);
   out += fmt::format("packing fraction       {:.4f} before the shrink (radius {:.2f} um), {:.4f} after\n",
                      t.packing_fraction_initial, t.inflated_radius * 1e6, t.packing_fraction_final);
-  out += fmt::format("residual overlap       {:.3g} of the inflated radius after {} iterations ({} shakes)\n",
-                     t.max_residual_overlap, t.iterations, t.shakes);
+  // A first pass that converges stops within max_iterations, so more sweeps mean the mirroring pass ran.
+  const bool mirrored = t.iterations > s.spec.max_iterations;
+  out += fmt::format("residual overlap       {:.3g} of the inflated radius after {} iterations ({} shakes{})\n",
+                     t.max_residual_overlap, t.iterations, t.shakes,
+                     mirrored ? "; the absorbing wall jammed, converged with a mirroring mantle" : "");
   out += fmt::format("smallest gap           {:.2f} um between final particles\n", t.min_gap * 1e6);
   out += fmt::format("near the surface       {:.1f} % of the particles (closer than the bond distance); "
                      "{:.3f} bonds per particle in the interior\n",

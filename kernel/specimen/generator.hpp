@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <string>
 
+#include "kernel/specimen/packing.hpp"
 #include "kernel/specimen/specimen.hpp"
 
 namespace aerobpm {
@@ -24,6 +25,9 @@ std::size_t particle_count(const GeneratorSpec& spec);
 double inflated_radius(const GeneratorSpec& spec);
 // The cylinder the inflated spheres of radius r_inf occupy (see above).
 CylinderShape enlarged_cylinder(const GeneratorSpec& spec, double r_inf);
+
+// The force-biased stage of the spec: its count, the inflated radius for the pairs, the final radius at the wall.
+PackingProblem packing_problem(const GeneratorSpec& spec);
 
 // Coarse graining (docs/specimen.md): the same cylinder and packing fractions with larger particles,
 // r = s r_full; the bond radius and the bond distance scale with r, so the structure is self-similar (same bonds

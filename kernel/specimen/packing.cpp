@@ -50,12 +50,16 @@ double measure(std::span<const Vec3> x, double radius, const CellGrid& grid, std
   return worst;
 }
 
+// How the mantle treats a centre that a move carries through it (the end faces always absorb: see pack_spheres).
+enum class Mantle { absorbing, mirroring };
+
 // Moves every sphere by its relaxed shift plus the heavy-ball momentum of its last move. Plain Jacobi shifts
 // converge slowly near a jammed network (thousands of sweeps at packing fraction 0.6); the momentum term cuts
 // that to a few hundred. The wall is a hard constraint: a centre that leaves its domain is put back onto it,
-// which is the shift along the wall force by the wall overlap.
+// which is the shift along the wall force by the wall overlap; with a mirroring mantle a centre that overshoots
+// the mantle is first mirrored back inside by its overshoot.
 void move(std::vector<Vec3>& x, std::vector<Vec3>& last_move, const std::vector<Vec3>& shift,
-          const PackingProblem& p, const CylinderShape& domain) {
+          const PackingProblem& p, const CylinderShape& domain, Mantle mantle) {
   const std::int64_t n = static_cast<std::int64_t>(x.size());
   const bool parallel = x.size() >= kParallelThreshold;
   const double cap = p.radius;  // the first sweeps see deep random overlaps: limit a step to half a diameter
@@ -64,7 +68,9 @@ void move(std::vector<Vec3>& x, std::vector<Vec3>& last_move, const std::vector<
     Vec3 s = p.relaxation * shift[i] + p.momentum * last_move[i];
     const double len = s.norm();
     if (len > cap) s *= cap / len;
-    const Vec3 moved = project_into(domain, p.wall_radius, x[i] + s);
+    const Vec3 target = x[i] + s;
+    const Vec3 inside = mantle == Mantle::mirroring ? mirror_through_mantle(domain, target) : target;
+    const Vec3 moved = project_into(domain, p.wall_radius, inside);
     last_move[i] = moved - x[i];
     x[i] = moved;
   }
@@ -115,6 +121,34 @@ void check(const PackingProblem& p) {
   if (!(p.overlap_tolerance > 0.0)) throw std::invalid_argument("pack_spheres: overlap tolerance must be > 0");
 }
 
+// The force-biased loop from the seeded random placement: one shift per sweep until the largest overlap is below
+// the tolerance or max_iterations sweeps are done.
+PackingResult relax(const PackingProblem& p, Mantle mantle) {
+  PackingResult r;
+  r.position = random_centres(p.container, p.wall_radius, p.count, p.seed);
+  const CylinderShape domain = centre_domain(p.container, p.wall_radius);
+  std::vector<Vec3> shift(p.count), last_move(p.count, Vec3::Zero());
+  CellGrid grid;
+  StallWatch stall{p.stall_window};
+  std::mt19937_64 shake_rng(p.seed ^ 0x9e3779b97f4a7c15ULL);  // its own stream: placement stays unchanged
+  const double tolerance = p.overlap_tolerance * p.radius;
+  for (r.iterations = 1;; ++r.iterations) {
+    grid.build(r.position, 2.0 * p.radius);
+    const double worst = measure(r.position, p.radius, grid, shift);
+    r.max_overlap = worst / p.radius;
+    r.converged = worst <= tolerance;
+    // The result is the last measured state, so its reported overlap is exact.
+    if (r.converged || r.iterations >= p.max_iterations) break;
+    if (stall.stalled(shift)) {
+      shake(r.position, shift, last_move, p, domain, shake_rng);
+      ++r.shakes;
+      continue;
+    }
+    move(r.position, last_move, shift, p, domain, mantle);
+  }
+  return r;
+}
+
 }  // namespace
 
 std::vector<Vec3> random_centres(const CylinderShape& container, double wall_radius, std::size_t count,
@@ -141,29 +175,21 @@ double largest_overlap(std::span<const Vec3> x, double radius, CellGrid& grid) {
 
 PackingResult pack_spheres(const PackingProblem& p) {
   check(p);
-  PackingResult r;
-  r.position = random_centres(p.container, p.wall_radius, p.count, p.seed);
-  const CylinderShape domain = centre_domain(p.container, p.wall_radius);
-  std::vector<Vec3> shift(p.count), last_move(p.count, Vec3::Zero());
-  CellGrid grid;
-  StallWatch stall{p.stall_window};
-  std::mt19937_64 shake_rng(p.seed ^ 0x9e3779b97f4a7c15ULL);  // its own stream: placement stays unchanged
-  const double tolerance = p.overlap_tolerance * p.radius;
-  for (r.iterations = 1;; ++r.iterations) {
-    grid.build(r.position, 2.0 * p.radius);
-    const double worst = measure(r.position, p.radius, grid, shift);
-    r.max_overlap = worst / p.radius;
-    r.converged = worst <= tolerance;
-    // The result is the last measured state, so its reported overlap is exact.
-    if (r.converged || r.iterations >= p.max_iterations) break;
-    if (stall.stalled(shift)) {
-      shake(r.position, shift, last_move, p, domain, shake_rng);
-      ++r.shakes;
-      continue;
-    }
-    move(r.position, last_move, shift, p, domain);
-  }
-  return r;
+  PackingResult first = relax(p, Mantle::absorbing);
+  if (first.converged) return first;
+  // Why the absorbing pass can fail in narrow cylinders (measured in docs/specimen.md, "Why coarse packings
+  // jammed"): a centre put onto the mantle never leaves it, since every pair shift of a sphere there points
+  // outward (its neighbours lie on or inside the same curved surface) and the projection cancels that part. The
+  // deep overlaps of the first sweeps press spheres onto the mantle until it can hold more than a monolayer
+  // without overlaps, which no tangential shift resolves. A mirroring mantle leaves the spheres pressed outward
+  // at different depths below it, so a neighbour further out can push one inward and the wall layer sheds its
+  // excess into the interior. Starting it only after the absorbing pass has failed keeps every packing that
+  // converged before bit for bit unchanged.
+  PackingResult second = relax(p, Mantle::mirroring);
+  second.iterations += first.iterations;
+  second.shakes += first.shakes;
+  second.passes = 2;
+  return second;
 }
 
 }  // namespace aerobpm

@@ -1,6 +1,8 @@
 #pragma once
-// Force-biased packing of equal spheres in a cylinder (first stage of MODEL.md section 2): random placement, then
-// every sphere is shifted along the sum of its overlap "forces" until the largest overlap is below a tolerance.
+// Force-biased packing of equal spheres in a cylinder (first stage of the generator, docs/specimen.md): random
+// placement, then every sphere is shifted along the sum of its overlap "forces" until the largest overlap is below
+// a tolerance. If max_iterations sweeps do not get there, a second pass of as many sweeps starts again from the
+// same placement with a mirroring mantle (see pack_spheres in packing.cpp).
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -19,7 +21,7 @@ struct PackingProblem {
   double radius = 0.0;       // m, (inflated) radius of the pair overlaps
   double wall_radius = 0.0;  // m, radius the wall acts on: the final radius, so the shrunk spheres touch it
   double overlap_tolerance = 1e-3;  // stop when every pair overlap is below this fraction of radius
-  int max_iterations = 20000;
+  int max_iterations = 20000;  // sweeps per pass
   double relaxation = 1.0;   // fraction of the summed half-overlaps a sphere moves per iteration
   double momentum = 0.9;     // fraction of its previous move a sphere repeats (heavy-ball acceleration)
   int stall_window = 200;    // sweeps without a 1 % drop of the overlap energy before a shake
@@ -29,9 +31,10 @@ struct PackingProblem {
 
 struct PackingResult {
   std::vector<Vec3> position;
-  int iterations = 0;          // overlap evaluations done
+  int iterations = 0;          // overlap evaluations done, both passes
   double max_overlap = 0.0;    // largest pair overlap of the returned positions, relative to radius
   int shakes = 0;              // random displacements applied to break jammed arches (see packing.cpp)
+  int passes = 1;              // 2: the absorbing wall did not converge, a mirroring-mantle pass followed
   bool converged = false;
 };
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -13,7 +14,9 @@
 #include <numbers>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "kernel/cell_grid.hpp"
@@ -84,6 +87,40 @@ std::string message_of(const std::function<void()>& f) {
   return "(no exception)";
 }
 
+std::string preset_path(const std::string& name) {
+  return std::string(AEROBPM_SOURCE_DIR) + "/configs/specimens/" + name + ".toml";
+}
+
+// Generates seeds 1..last of a preset config; returns the seeds whose packing did not converge.
+std::vector<std::uint64_t> failing_seeds(const std::string& config, std::uint64_t last) {
+  GeneratorSpec spec = load_generator_spec(config);
+  std::vector<std::uint64_t> failed;
+  for (std::uint64_t seed = 1; seed <= last; ++seed) {
+    spec.seed = seed;
+    try {
+      generate(spec);
+    } catch (const std::runtime_error&) {
+      failed.push_back(seed);
+    }
+  }
+  return failed;
+}
+
+// f() run once on 1 and once on 2 OpenMP threads, small loops included (the parallel threshold set to 0).
+template <class F>
+auto on_1_and_2_threads(F&& f) {
+  const int threads = omp_get_max_threads();
+  const std::size_t threshold = kParallelThreshold;
+  kParallelThreshold = 0;
+  omp_set_num_threads(1);
+  auto one = f();
+  omp_set_num_threads(2);
+  auto two = f();
+  omp_set_num_threads(threads);
+  kParallelThreshold = threshold;
+  return std::pair{std::move(one), std::move(two)};
+}
+
 // Specimens generated once and shared by several test cases (generation is the slow part).
 const Specimen& small_specimen() {
   static const Specimen s = generate(small_spec());
@@ -93,14 +130,8 @@ const Specimen& small_specimen() {
 }  // namespace
 
 TEST_CASE("packing removes the overlaps of the inflated spheres down to the tolerance", "[specimen]") {
-  const GeneratorSpec spec = small_spec(3);
-  PackingProblem p;
-  p.container = spec.shape;
-  p.count = particle_count(spec);
-  p.radius = inflated_radius(spec);
-  p.wall_radius = spec.particle_radius;
+  PackingProblem p = packing_problem(small_spec(3));
   p.overlap_tolerance = 1e-3;
-  p.seed = 3;
   const PackingResult r = pack_spheres(p);
   REQUIRE(r.converged);
   // The random start overlaps heavily; the packing must have done real work.
@@ -188,15 +219,7 @@ TEST_CASE("same seed gives a bitwise identical specimen, and so do 1 and 2 OpenM
   // A looser packing (fewer sweeps) keeps this quick; every loop still runs on 1 and on 2 threads.
   GeneratorSpec loose = small_spec();
   loose.packing_fraction_initial = 0.55;
-  const int threads = omp_get_max_threads();
-  const std::size_t threshold = kParallelThreshold;
-  kParallelThreshold = 0;  // small loops too run on several threads here
-  omp_set_num_threads(1);
-  const Specimen one = generate(loose);
-  omp_set_num_threads(2);
-  const Specimen two = generate(loose);
-  omp_set_num_threads(threads);
-  kParallelThreshold = threshold;
+  const auto [one, two] = on_1_and_2_threads([&] { return generate(loose); });
   CHECK(same_particles(one.particles, two.particles));
   CHECK(same_bonds(one.bonds, two.bonds));
   CHECK(one.stats.iterations == two.stats.iterations);
@@ -556,7 +579,31 @@ TEST_CASE("HDF5 helpers: shapes, kinds and attributes are checked", "[specimen][
 TEST_CASE("packing that cannot converge in the allowed sweeps is reported", "[specimen]") {
   GeneratorSpec s = small_spec();
   s.max_iterations = 5;
-  CHECK_THROWS_WITH(generate(s), Catch::Contains("did not converge") && Catch::Contains("after 5 iterations"));
+  // 5 sweeps with the absorbing wall, then 5 with the mirroring mantle.
+  CHECK_THROWS_WITH(generate(s), Catch::Contains("did not converge") && Catch::Contains("after 10 iterations"));
+}
+
+TEST_CASE("an absorbing pass that does not converge is followed by a mirroring pass, the same bits on 1 and 2 "
+          "OpenMP threads",
+          "[specimen]") {
+  GeneratorSpec spec = small_spec();
+  spec.packing_fraction_initial = 0.55;
+  PackingProblem p = packing_problem(spec);
+  p.max_iterations = 30;  // too few to converge: both passes run, and the first sweeps push many centres outward
+  const auto [one, two] = on_1_and_2_threads([&] { return pack_spheres(p); });
+  CHECK(one.passes == 2);
+  CHECK(one.iterations == 60);
+  CHECK_FALSE(one.converged);
+  CHECK(same_bits(one.position, two.position));
+  const CylinderShape domain = centre_domain(p.container, p.wall_radius);
+  for (const Vec3& x : one.position) CHECK((project_into(domain, p.wall_radius, x) - x).norm() == 0.0);
+}
+
+TEST_CASE("a point outside the mantle is mirrored back inside by its overshoot", "[specimen]") {
+  const CylinderShape vertical{2.0, 10.0, false}, horizontal{2.0, 10.0, true};
+  CHECK((mirror_through_mantle(vertical, Vec3(0.0, 2.5, 3.0)) - Vec3(0.0, 1.5, 3.0)).norm() < 1e-15);
+  CHECK((mirror_through_mantle(horizontal, Vec3(4.0, 0.0, -3.0)) - Vec3(4.0, 0.0, -1.0)).norm() < 1e-15);
+  CHECK((mirror_through_mantle(vertical, Vec3(1.0, 1.0, 12.0)) - Vec3(1.0, 1.0, 12.0)).norm() == 0.0);
 }
 
 TEST_CASE("coarse-grained presets 1k and 5k: counts and interior coordination of full scale", "[specimen]") {
@@ -590,5 +637,24 @@ TEST_CASE("coarse-grained 20k presets (compression, bending)", "[specimen][slow]
     const Specimen s = generate(load_generator_spec(dir + name + ".toml"));
     CHECK(static_cast<double>(s.stats.particles) == Approx(20000).epsilon(0.02));
     CHECK(s.stats.interior_bonds_per_particle == Approx(7.89).epsilon(0.03));
+  }
+}
+
+TEST_CASE("seeds 1-20 of the 300- and 500-particle presets all generate", "[specimen]") {
+  for (const char* name : {"cg_300", "cg_500"}) {
+    INFO(name);
+    CHECK(failing_seeds(preset_path(name), 20) == std::vector<std::uint64_t>{});
+  }
+}
+
+TEST_CASE("seeds 1-100 of every shipped preset all generate", "[specimen][slow]") {
+  std::vector<std::filesystem::path> presets;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(AEROBPM_SOURCE_DIR) + "/configs/specimens"))
+    if (e.path().extension() == ".toml") presets.push_back(e.path());
+  std::sort(presets.begin(), presets.end());
+  REQUIRE(presets.size() >= 11);
+  for (const auto& path : presets) {
+    INFO(path.filename().string());
+    CHECK(failing_seeds(path.string(), 100) == std::vector<std::uint64_t>{});
   }
 }
