@@ -87,13 +87,25 @@ std::string message_of(const std::function<void()>& f) {
   return "(no exception)";
 }
 
-std::string preset_path(const std::string& name) {
-  return std::string(AEROBPM_SOURCE_DIR) + "/configs/specimens/" + name + ".toml";
+const std::string kPresetDir = std::string(AEROBPM_SOURCE_DIR) + "/configs/specimens";
+
+std::string preset_path(const std::string& name) { return kPresetDir + "/" + name + ".toml"; }
+
+// The shipped presets, split so that each slow test case stays within its CTest timeout: the full-scale ones take
+// 10-100 s a seed, the coarse-grained ones together about as long as one of them.
+std::vector<std::string> coarse_grained_presets() {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(kPresetDir)) {
+    const std::string name = e.path().stem().string();
+    if (e.path().extension() == ".toml" && name != "full_scale" && name != "bending_full") names.push_back(name);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
-// Generates seeds 1..last of a preset config; returns the seeds whose packing did not converge.
-std::vector<std::uint64_t> failing_seeds(const std::string& config, std::uint64_t last) {
-  GeneratorSpec spec = load_generator_spec(config);
+// Generates seeds 1..last of a preset; returns the seeds whose packing did not converge.
+std::vector<std::uint64_t> failing_seeds(const std::string& preset, std::uint64_t last) {
+  GeneratorSpec spec = load_generator_spec(preset_path(preset));
   std::vector<std::uint64_t> failed;
   for (std::uint64_t seed = 1; seed <= last; ++seed) {
     spec.seed = seed;
@@ -439,25 +451,24 @@ TEST_CASE("config: impossible packing fractions and too many particles are refus
 }
 
 TEST_CASE("every preset config loads", "[specimen]") {
-  const std::string dir = std::string(AEROBPM_SOURCE_DIR) + "/configs/specimens/";
   for (const char* name : {"full_scale", "cg_1k", "cg_5k", "cg_20k", "bending_full", "bending_cg_20k"}) {
     INFO(name);
     std::string text;
-    const GeneratorSpec s = load_generator_spec(dir + name + ".toml", &text);
+    const GeneratorSpec s = load_generator_spec(preset_path(name), &text);
     CHECK_FALSE(text.empty());
     CHECK(s.particle_radius > 0.0);
   }
-  const GeneratorSpec full = load_generator_spec(dir + "full_scale.toml");
+  const GeneratorSpec full = load_generator_spec(preset_path("full_scale"));
   CHECK(full.shape.radius == Approx(6.1e-3));
   CHECK(full.shape.length == Approx(27.8e-3));
   CHECK(full.particle_radius == Approx(152.5e-6));
   CHECK(full.bond_radius == Approx(122.5e-6));
   CHECK_FALSE(full.shape.horizontal);
-  const GeneratorSpec bend = load_generator_spec(dir + "bending_full.toml");
+  const GeneratorSpec bend = load_generator_spec(preset_path("bending_full"));
   CHECK(bend.shape.horizontal);
   CHECK(bend.shape.radius == Approx(7.935e-3));
   CHECK(bend.shape.length == Approx(40e-3));
-  CHECK(static_cast<double>(particle_count(load_generator_spec(dir + "cg_5k.toml"))) == Approx(5000).margin(2));
+  CHECK(static_cast<double>(particle_count(load_generator_spec(preset_path("cg_5k")))) == Approx(5000).margin(2));
 }
 
 TEST_CASE("the key table of docs/specimen.md is the generated one", "[specimen]") {
@@ -607,10 +618,9 @@ TEST_CASE("a point outside the mantle is mirrored back inside by its overshoot",
 }
 
 TEST_CASE("coarse-grained presets 1k and 5k: counts and interior coordination of full scale", "[specimen]") {
-  const std::string dir = std::string(AEROBPM_SOURCE_DIR) + "/configs/specimens/";
   for (const auto& [name, target] : {std::pair{"cg_1k", 1000.0}, std::pair{"cg_5k", 5000.0}}) {
     INFO(name);
-    const Specimen s = generate(load_generator_spec(dir + name + ".toml"));
+    const Specimen s = generate(load_generator_spec(preset_path(name)));
     CHECK(static_cast<double>(s.stats.particles) == Approx(target).epsilon(0.02));
     // Full scale has 7.89 bonds per interior particle (docs/specimen.md).
     CHECK(s.stats.interior_bonds_per_particle == Approx(7.89).epsilon(0.03));
@@ -620,8 +630,7 @@ TEST_CASE("coarse-grained presets 1k and 5k: counts and interior coordination of
 }
 
 TEST_CASE("full scale reproduces Table 1 (counts) within 60 s", "[specimen][slow]") {
-  const std::string dir = std::string(AEROBPM_SOURCE_DIR) + "/configs/specimens/";
-  const Specimen s = generate(load_generator_spec(dir + "full_scale.toml"));
+  const Specimen s = generate(load_generator_spec(preset_path("full_scale")));
   CHECK(static_cast<double>(s.stats.particles) == Approx(99000).epsilon(0.02));
   CHECK(static_cast<double>(s.stats.bonds) == Approx(380000).epsilon(0.03));
   // The paper's 370 um mean bond length is out of reach with a distance threshold at this number density
@@ -631,10 +640,9 @@ TEST_CASE("full scale reproduces Table 1 (counts) within 60 s", "[specimen][slow
 }
 
 TEST_CASE("coarse-grained 20k presets (compression, bending)", "[specimen][slow]") {
-  const std::string dir = std::string(AEROBPM_SOURCE_DIR) + "/configs/specimens/";
   for (const char* name : {"cg_20k", "bending_cg_20k"}) {
     INFO(name);
-    const Specimen s = generate(load_generator_spec(dir + name + ".toml"));
+    const Specimen s = generate(load_generator_spec(preset_path(name)));
     CHECK(static_cast<double>(s.stats.particles) == Approx(20000).epsilon(0.02));
     CHECK(s.stats.interior_bonds_per_particle == Approx(7.89).epsilon(0.03));
   }
@@ -643,18 +651,24 @@ TEST_CASE("coarse-grained 20k presets (compression, bending)", "[specimen][slow]
 TEST_CASE("seeds 1-20 of the 300- and 500-particle presets all generate", "[specimen]") {
   for (const char* name : {"cg_300", "cg_500"}) {
     INFO(name);
-    CHECK(failing_seeds(preset_path(name), 20) == std::vector<std::uint64_t>{});
+    CHECK(failing_seeds(name, 20) == std::vector<std::uint64_t>{});
   }
 }
 
-TEST_CASE("seeds 1-100 of every shipped preset all generate", "[specimen][slow]") {
-  std::vector<std::filesystem::path> presets;
-  for (const auto& e : std::filesystem::directory_iterator(std::string(AEROBPM_SOURCE_DIR) + "/configs/specimens"))
-    if (e.path().extension() == ".toml") presets.push_back(e.path());
-  std::sort(presets.begin(), presets.end());
-  REQUIRE(presets.size() >= 11);
-  for (const auto& path : presets) {
-    INFO(path.filename().string());
-    CHECK(failing_seeds(path.string(), 100) == std::vector<std::uint64_t>{});
+TEST_CASE("seeds 1-100 of every coarse-grained preset all generate", "[specimen][slow]") {
+  const std::vector<std::string> names = coarse_grained_presets();
+  CHECK(names.size() == 9);
+  for (const std::string& name : names) {
+    INFO(name);
+    REQUIRE(load_generator_spec(preset_path(name)).coarse_graining > 1.0);  // no full-scale preset in this list
+    CHECK(failing_seeds(name, 100) == std::vector<std::uint64_t>{});
   }
+}
+
+TEST_CASE("seeds 1-100 of the full-scale compression preset all generate", "[specimen][slow]") {
+  CHECK(failing_seeds("full_scale", 100) == std::vector<std::uint64_t>{});
+}
+
+TEST_CASE("seeds 1-100 of the full-scale bending preset all generate", "[specimen][slow]") {
+  CHECK(failing_seeds("bending_full", 100) == std::vector<std::uint64_t>{});
 }
