@@ -50,7 +50,8 @@ double measure(std::span<const Vec3> x, double radius, const CellGrid& grid, std
   return worst;
 }
 
-// How the mantle treats a centre that a move carries through it (the end faces always absorb: see pack_spheres).
+// How the mantle treats a centre that a move carries through it. The end faces always absorb: on a flat face the
+// overlaps within the wall layer push along the face, not outward, so they do not lock the layer (see pack_spheres).
 enum class Mantle { absorbing, mirroring };
 
 // Moves every sphere by its relaxed shift plus the heavy-ball momentum of its last move. Plain Jacobi shifts
@@ -180,11 +181,11 @@ PackingResult pack_spheres(const PackingProblem& p) {
   // Why the absorbing pass can fail in narrow cylinders (measured in docs/specimen.md, "Why coarse packings
   // jammed"): a centre put onto the mantle never leaves it, since every pair shift of a sphere there points
   // outward (its neighbours lie on or inside the same curved surface) and the projection cancels that part. The
-  // deep overlaps of the first sweeps press spheres onto the mantle until it can hold more than a monolayer
-  // without overlaps, which no tangential shift resolves. A mirroring mantle leaves the spheres pressed outward
-  // at different depths below it, so a neighbour further out can push one inward and the wall layer sheds its
-  // excess into the interior. Starting it only after the absorbing pass has failed keeps every packing that
-  // converged before bit for bit unchanged.
+  // deep overlaps of the first sweeps press spheres onto the mantle until it holds about its densest monolayer,
+  // free of overlaps only if almost perfectly ordered, which tangential shifts rarely reach. A mirroring mantle
+  // leaves the spheres pressed outward at different depths below it, so a neighbour further out can push one
+  // inward and the wall layer sheds its excess into the interior. Starting it only after the absorbing pass has
+  // failed keeps every packing that converged before bit for bit unchanged.
   PackingResult second = relax(p, Mantle::mirroring);
   second.iterations += first.iterations;
   second.shakes += first.shakes;
