@@ -14,9 +14,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-std::vector<std::size_t> fit_indices(const BondLawChoice& law, const CalibrationSpec& spec) {
+std::vector<std::size_t> fit_indices(const BondLaw& law, const CalibrationSpec& spec) {
   if (!spec.fit.empty()) return spec.fit;
-  std::vector<std::size_t> all(law.values.si.size());
+  std::vector<std::size_t> all(parameter_count(law));
   for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
   return all;
 }
@@ -25,7 +25,7 @@ std::vector<std::size_t> fit_indices(const BondLawChoice& law, const Calibration
 double fit_modulus(const CalibrationProblem& p, const CalibrationSpec& spec, EvaluationLog& log, ModelSpec& model,
                    CalibrationResult& out) {
   ModelSpec elastic = model;
-  elastic.bond_law = default_bond_law(LinearElasticLaw::name);
+  elastic.bond_law = LinearElasticLaw{};
   elastic.effects.particle_contacts = elastic.effects.rolling_resistance = elastic.effects.tensile_breakage = false;
   CompressionSpec short_run = p.compression;
   short_run.max_strain = spec.window.to + 2.0 * short_run.strain_spacing;
@@ -34,7 +34,7 @@ double fit_modulus(const CalibrationProblem& p, const CalibrationSpec& spec, Eva
   const double target = out.measured_modulus;
   for (int run = 1; run <= spec.max_modulus_runs; ++run) {
     std::vector<double> key = {model.bond_youngs};  // log key: E_b and the law parameters
-    for (double v : model.bond_law.values.si) key.push_back(v);
+    for (std::size_t k = 0; k < parameter_count(model.bond_law); ++k) key.push_back(parameter(model.bond_law, k));
     double e_sim;
     if (auto logged = log.find("modulus", key)) {
       e_sim = logged->cost;
@@ -89,7 +89,7 @@ struct Objective {
     } else {
       const auto t0 = Clock::now();
       ModelSpec m = model;
-      for (std::size_t k = 0; k < fit.size(); ++k) m.bond_law.values.si[fit[k]] = x[k];
+      for (std::size_t k = 0; k < fit.size(); ++k) set_parameter(m.bond_law, fit[k], x[k]);
       run = run_compression_ensemble(problem->specimens, m, problem->compression);
       terms = curve_distance(problem->measured.curve, run.mean, spec->cost_grid);
       const double secs = seconds_since(t0);
@@ -129,20 +129,19 @@ const char* result_name(nlopt::result r) {
 }
 }  // namespace
 
-std::vector<std::string> log_columns(const BondLawChoice& law, const CalibrationSpec& spec) {
+std::vector<std::string> log_columns(const BondLaw& law, const CalibrationSpec& spec) {
   std::vector<std::string> names = {"bond_youngs_modulus_Pa"};
   const auto fitted = fitted_names(law, spec);
-  if (fitted.size() != law.values.si.size())
+  if (fitted.size() != parameter_count(law))
     throw std::invalid_argument("the evaluation log needs the modulus step and the simplex to vary the same law "
                                 "parameters: fit all of them");
   names.insert(names.end(), fitted.begin(), fitted.end());
   return names;
 }
 
-std::vector<std::string> fitted_names(const BondLawChoice& law, const CalibrationSpec& spec) {
-  const auto& info = bond_law_info(law.kind);
+std::vector<std::string> fitted_names(const BondLaw& law, const CalibrationSpec& spec) {
   std::vector<std::string> names;
-  for (std::size_t k : fit_indices(law, spec)) names.emplace_back(info.params[k].key);
+  for (std::size_t k : fit_indices(law, spec)) names.emplace_back(parameter_spec(law, k).key);
   return names;
 }
 
@@ -161,7 +160,7 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
   const std::size_t n = obj.fit.size();
   obj.max_evaluations = spec.max_evaluations > 0 ? spec.max_evaluations : int(200 * n);
   std::vector<double> x(n);
-  for (std::size_t k = 0; k < n; ++k) x[k] = out.model.bond_law.values[obj.fit[k]];
+  for (std::size_t k = 0; k < n; ++k) x[k] = parameter(out.model.bond_law, obj.fit[k]);
   out.names = obj.names;
   out.start = x;
   for (int round = 0; round <= spec.restarts; ++round) {
@@ -191,7 +190,7 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
     if (round < spec.restarts) spdlog::info("step 2: simplex stopped ({}); restarting from the best point", out.stop_reason);
   }
   out.fitted = obj.best_x;
-  for (std::size_t k = 0; k < n; ++k) out.model.bond_law.values.si[obj.fit[k]] = obj.best_x[k];
+  for (std::size_t k = 0; k < n; ++k) set_parameter(out.model.bond_law, obj.fit[k], obj.best_x[k]);
   out.start_cost = obj.first_terms;
   out.best_cost = obj.best_terms;
   out.evaluations = obj.evaluations;

@@ -28,7 +28,7 @@ struct CalibrationSpec {
   // The elastic runs go this much slower than the punch speed of the full runs: the initial slope needs more
   // quasi-static loading than the whole curve does (docs/calibration.md), and these runs are short anyway.
   double modulus_speed_ratio = 0.25;
-  std::vector<std::size_t> fit;      // indices of the bond law parameters to fit (default: all)
+  std::vector<std::size_t> fit;      // field indices of the bond law parameters to fit (default: all)
   std::vector<double> lower, upper;  // bounds of the fitted parameters (SI)
   double initial_step = 0.05;        // the simplex: each coordinate x (1 + initial_step)
   double xtol_rel = 1e-4, ftol_rel = 1e-4;
@@ -67,8 +67,8 @@ struct CalibrationResult {
 CalibrationResult calibrate(const CalibrationProblem& problem, const CalibrationSpec& spec, EvaluationLog& log);
 
 // The names of the fitted parameters of a spec for a law (outputs).
-std::vector<std::string> fitted_names(const BondLawChoice& law, const CalibrationSpec& spec);
+std::vector<std::string> fitted_names(const BondLaw& law, const CalibrationSpec& spec);
 // The parameter columns of the evaluation log: E_b, then the law's parameters.
-std::vector<std::string> log_columns(const BondLawChoice& law, const CalibrationSpec& spec);
+std::vector<std::string> log_columns(const BondLaw& law, const CalibrationSpec& spec);
 
 }  // namespace aerobpm

@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <array>
 #include <filesystem>
 
@@ -11,77 +10,122 @@
 namespace aerobpm {
 
 namespace {
-constexpr std::array kCalibration{
-    ParamSpec{"initial_step", 1.0, 0.05, 1e-6, 10.0, "initial simplex: each coordinate x (1 + initial_step) (fminsearch)"},
-    ParamSpec{"xtol_rel", 1.0, 1e-4, 0.0, 1.0, "stop when the simplex moves the parameters less than this (relative)"},
-    ParamSpec{"ftol_rel", 1.0, 1e-4, 0.0, 1.0, "stop when the cost improves less than this (relative)"},
-    ParamSpec{"max_evaluations", 1.0, 0, 0, 1e6, "at most this many simplex evaluations (0: 200 per parameter)"},
-    ParamSpec{"modulus_tolerance", 1.0, 0.005, 1e-6, 1.0, "step 1 ends when E_sim is within this of E_measured"},
-    ParamSpec{"max_modulus_runs", 1.0, 3, 1, 100, "at most this many step-1 runs"},
-    ParamSpec{"modulus_speed_ratio", 1.0, 0.25, 1e-3, 1.0, "step-1 elastic runs at this fraction of the punch speed"},
+constexpr std::array<Field<CalibrationSpec>, 10> kCalibration{{
+    {{"initial_step", 1.0, 1e-6, 10.0, "initial simplex: each coordinate x (1 + initial_step) (fminsearch)"},
+     &CalibrationSpec::initial_step},
+    {{"xtol_rel", 1.0, 0.0, 1.0, "stop when the simplex moves the parameters less than this (relative)"},
+     &CalibrationSpec::xtol_rel},
+    {{"ftol_rel", 1.0, 0.0, 1.0, "stop when the cost improves less than this (relative)"}, &CalibrationSpec::ftol_rel},
+    {{"max_evaluations", 1.0, 0, 1e6, "at most this many simplex evaluations (0: 200 per parameter)"},
+     &CalibrationSpec::max_evaluations},
+    {{"restarts", 1.0, 0, 100, "restarts of the simplex from the best point while they improve the cost"},
+     &CalibrationSpec::restarts},
+    {{"restart_step", 1.0, 1e-6, 10.0, "the simplex of a restart: each coordinate x (1 + restart_step)"},
+     &CalibrationSpec::restart_step},
+    {flag("fit_modulus", "step 1: fit E_b to the measured modulus first"), &CalibrationSpec::fit_modulus},
+    {{"modulus_tolerance", 1.0, 1e-6, 1.0, "step 1 ends when E_sim is within this of E_measured"},
+     &CalibrationSpec::modulus_tolerance},
+    {{"max_modulus_runs", 1.0, 1, 100, "at most this many step-1 runs"}, &CalibrationSpec::max_modulus_runs},
+    {{"modulus_speed_ratio", 1.0, 1e-3, 1.0, "step-1 elastic runs at this fraction of the punch speed"},
+     &CalibrationSpec::modulus_speed_ratio},
+}};
+
+// The keys that are not single numbers, each read by its own function below.
+struct KeyDoc {
+  std::string_view key, accepts, meaning;
 };
+constexpr KeyDoc kMeasuredCurve{"measured_curve", "path", "the curve to fit (CSV, see configs/curves/)"};
+constexpr KeyDoc kFit{"fit", "keys", "which bond law parameters the simplex varies"};
+constexpr KeyDoc kLower{"lower", "one per fitted parameter", "lower bounds of the simplex"};
+constexpr KeyDoc kUpper{"upper", "one per fitted parameter", "upper bounds of the simplex"};
+constexpr KeyDoc kModulusWindow{"modulus_window", "strains", "where the modulus is the least-squares slope"};
+
+KeyRow row(const KeyDoc& d, std::string default_text) {
+  return {fmt::format("`{}`", d.key), std::move(default_text), std::string(d.accepts), std::string(d.meaning)};
+}
+
+std::string read_measured_curve_path(const ConfigTable& t, const std::string& base) {
+  const std::string path = resolve_path(base, t.string(kMeasuredCurve.key));
+  if (!std::filesystem::exists(path)) t.fail(kMeasuredCurve.key, fmt::format("file '{}' does not exist", path));
+  return path;
+}
+
+// The indices of the law parameters that `fit` names; all of them when it is absent.
+std::vector<std::size_t> read_fit(const ConfigTable& t, const BondLaw& law) {
+  const std::size_t n = parameter_count(law);
+  std::vector<std::size_t> fit;
+  if (!t.has(kFit.key)) {
+    for (std::size_t k = 0; k < n; ++k) fit.push_back(k);
+    return fit;
+  }
+  for (const auto& key : t.strings(kFit.key)) {
+    std::size_t k = 0;
+    while (k < n && parameter_spec(law, k).key != key) ++k;
+    if (k == n) {
+      std::string known;
+      for (std::size_t j = 0; j < n; ++j) known += fmt::format(" {}", parameter_spec(law, j).key);
+      t.fail(kFit.key, fmt::format("'{}' is not a parameter of bond law '{}' (its parameters:{})", key,
+                                   bond_law_name(law), known));
+    }
+    fit.push_back(k);
+  }
+  return fit;
+}
+
+// One bound (SI) per fitted parameter; the ends of the declared ranges when the key is absent.
+std::vector<double> read_bounds(const ConfigTable& t, const KeyDoc& d, const BondLaw& law,
+                                const std::vector<std::size_t>& fit, bool lower) {
+  std::vector<double> out;
+  if (!t.has(d.key)) {
+    for (std::size_t k : fit) {
+      const ParamSpec& p = parameter_spec(law, k);
+      out.push_back((lower ? p.min : p.max) * p.to_si);
+    }
+    return out;
+  }
+  const auto v = t.numbers(d.key);
+  if (v.size() != fit.size())
+    t.fail(d.key, fmt::format("expected {} values (one per fitted parameter), found {}", fit.size(), v.size()));
+  for (std::size_t k = 0; k < v.size(); ++k) out.push_back(v[k] * parameter_spec(law, fit[k]).to_si);
+  return out;
+}
+
+void read_modulus_window(const ConfigTable& t, ModulusWindow& window) {
+  if (!t.has(kModulusWindow.key)) return;
+  const auto w = t.numbers(kModulusWindow.key);
+  if (w.size() != 2 || !(w[0] >= 0.0 && w[0] < w[1]))
+    t.fail(kModulusWindow.key, "expected [from, to] strains with 0 <= from < to");
+  window = {w[0], w[1]};
+}
 }  // namespace
 
-CalibrationConfig read_calibration_config(const ConfigTable& root, const BondLawChoice& law, const std::string& base) {
+Fields<CalibrationSpec> calibration_params() { return kCalibration; }
+
+CalibrationConfig read_calibration_config(const ConfigTable& root, const BondLaw& law, const std::string& base) {
   const ConfigTable t = root.table("calibration");
   CalibrationConfig c;
-  c.measured_curve = resolve_path(base, t.string("measured_curve"));
-  if (!std::filesystem::exists(c.measured_curve))
-    t.fail("measured_curve", fmt::format("file '{}' does not exist", c.measured_curve));
-  const auto& info = bond_law_info(law.kind);
+  c.measured_curve = read_measured_curve_path(t, base);
   CalibrationSpec& s = c.spec;
-  if (t.has("fit")) {
-    for (const auto& key : t.strings("fit")) {
-      auto it = std::find_if(info.params.begin(), info.params.end(), [&](const ParamSpec& p) { return p.key == key; });
-      if (it == info.params.end()) {
-        std::string known;
-        for (const auto& p : info.params) known += fmt::format(" {}", p.key);
-        t.fail("fit", fmt::format("'{}' is not a parameter of bond law '{}' (its parameters:{})", key, info.name, known));
-      }
-      s.fit.push_back(std::size_t(it - info.params.begin()));
-    }
-  } else {
-    for (std::size_t k = 0; k < info.params.size(); ++k) s.fit.push_back(k);
-  }
-  auto bounds = [&](const char* key, std::vector<double>& out, bool lower) {
-    if (t.has(key)) {
-      const auto v = t.numbers(key);
-      if (v.size() != s.fit.size())
-        t.fail(key, fmt::format("expected {} values (one per fitted parameter), found {}", s.fit.size(), v.size()));
-      for (std::size_t k = 0; k < v.size(); ++k) out.push_back(v[k] * info.params[s.fit[k]].to_si);
-    } else {
-      for (std::size_t k : s.fit)
-        out.push_back((lower ? info.params[k].min : info.params[k].max) * info.params[k].to_si);
-    }
-  };
-  bounds("lower", s.lower, true);
-  bounds("upper", s.upper, false);
+  s.fit = read_fit(t, law);
+  s.lower = read_bounds(t, kLower, law, s.fit, true);
+  s.upper = read_bounds(t, kUpper, law, s.fit, false);
   for (std::size_t k = 0; k < s.fit.size(); ++k)
-    if (!(s.lower[k] < s.upper[k])) t.fail("lower", fmt::format("lower bound {} is not below the upper bound {}", s.lower[k], s.upper[k]));
-  s.initial_step = t.param(kCalibration[0]);
-  s.xtol_rel = t.param(kCalibration[1]);
-  s.ftol_rel = t.param(kCalibration[2]);
-  s.max_evaluations = int(t.param(kCalibration[3]));
-  s.modulus_tolerance = t.param(kCalibration[4]);
-  s.max_modulus_runs = int(t.param(kCalibration[5]));
-  s.modulus_speed_ratio = t.param(kCalibration[6]);
-  s.fit_modulus = t.boolean("fit_modulus", true);
-  if (t.has("modulus_window")) {
-    const auto w = t.numbers("modulus_window");
-    if (w.size() != 2 || !(w[0] >= 0.0 && w[0] < w[1]))
-      t.fail("modulus_window", "expected [from, to] strains with 0 <= from < to");
-    s.window = {w[0], w[1]};
-  }
+    if (!(s.lower[k] < s.upper[k]))
+      t.fail(kLower.key, fmt::format("lower bound {} is not below the upper bound {}", s.lower[k], s.upper[k]));
+  t.read(kCalibration, s);
+  read_modulus_window(t, s.window);
   return c;
 }
 
 std::string describe_calibration_keys() {
-  return "[calibration]\n" + describe(kCalibration) +
-         "| `measured_curve` | (required) | path | the curve to fit (CSV, see configs/curves/) |\n"
-         "| `fit` | all law parameters | keys | which bond law parameters the simplex varies |\n"
-         "| `lower`, `upper` | the declared ranges | one per fitted parameter | bounds of the simplex |\n"
-         "| `fit_modulus` | true | bool | step 1: fit E_b to the measured modulus first |\n"
-         "| `modulus_window` | [0.01, 0.04] | strains | where the modulus is the least-squares slope |\n";
+  const CalibrationSpec defaults;
+  std::vector<KeyRow> rows = key_rows(kCalibration, defaults);
+  rows.push_back(row(kMeasuredCurve, "(required)"));
+  rows.push_back(row(kFit, "all law parameters"));
+  rows.push_back(row(kLower, "the declared minima"));
+  rows.push_back(row(kUpper, "the declared maxima"));
+  rows.push_back(row(kModulusWindow, fmt::format("[{}, {}]", defaults.window.from, defaults.window.to)));
+  return "[calibration]\n" + key_table(rows);
 }
 
 }  // namespace aerobpm

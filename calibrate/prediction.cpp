@@ -13,8 +13,8 @@ ModelSpec model_at_density(const ModelSpec& calibrated, const PowerLaw& law, dou
   if (rho == rho_ref) return calibrated;
   const double ratio = law.ratio(rho, rho_ref);
   ModelSpec m = calibrated.scaled(ratio);
-  if (m.bond_law.kind == BondLawKind::aerogel_stress_yield)
-    m.bond_law.values.si[0] *= std::pow(ratio, yield_stress_exponent);  // sigma_y
+  if (auto* law = std::get_if<AerogelStressYieldLaw>(&m.bond_law))
+    law->sigma_y *= std::pow(ratio, yield_stress_exponent);
   return m;
 }
 

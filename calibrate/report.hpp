@@ -15,7 +15,8 @@ struct CalibrationOutputs {
   std::string fitted_toml, history_csv, fit_csv, fit_png, cost_png, report_md;
 };
 
-// The [model] table of a model, as TOML text (round-trips through read_model).
+// The [model] table of a model with its bond law and contact law tables, as TOML text that reads back
+// (read_model) bit for bit.
 std::string model_toml(const ModelSpec& m);
 
 CalibrationOutputs write_calibration_outputs(const std::string& dir, const CalibrationResult& r,

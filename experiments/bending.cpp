@@ -73,19 +73,19 @@ class BendingProtocol {
       throw std::invalid_argument("bending needs a horizontal specimen (orientation = \"horizontal\")");
     Scene s = make_scene(specimen, model);
     const Extent e = specimen_extent(s.particles);
-    if (spec.span + 2.0 * spec.support_radius >= specimen.spec.shape.length)
+    if (spec.span + 2.0 * spec.support_radius() >= specimen.spec.shape.length)
       throw std::invalid_argument(fmt::format("the span {} mm with its supports does not fit under the {} mm specimen",
                                               spec.span * 1e3, specimen.spec.shape.length * 1e3));
     // Supports and punch: cylinders across the specimen (axis y), each just touching the spheres beneath it.
     const double length = 2.0 * e.width;
     const double xa = e.x_mid - 0.5 * spec.span, xb = e.x_mid + 0.5 * spec.span;
     const Particles& p = s.particles;
-    s.walls.push_back(Wall::cylinder("support_a", Vec3(xa, 0, touching_axis_height(p, xa, spec.support_radius, true)),
-                                     Vec3::UnitY(), spec.support_radius, length));
-    s.walls.push_back(Wall::cylinder("support_b", Vec3(xb, 0, touching_axis_height(p, xb, spec.support_radius, true)),
-                                     Vec3::UnitY(), spec.support_radius, length));
-    top = touching_axis_height(p, e.x_mid, spec.punch_radius, false);
-    s.walls.push_back(Wall::cylinder("punch", Vec3(e.x_mid, 0, top), Vec3::UnitY(), spec.punch_radius, length));
+    s.walls.push_back(Wall::cylinder("support_a", Vec3(xa, 0, touching_axis_height(p, xa, spec.support_radius(), true)),
+                                     Vec3::UnitY(), spec.support_radius(), length));
+    s.walls.push_back(Wall::cylinder("support_b", Vec3(xb, 0, touching_axis_height(p, xb, spec.support_radius(), true)),
+                                     Vec3::UnitY(), spec.support_radius(), length));
+    top = touching_axis_height(p, e.x_mid, spec.punch_radius(), false);
+    s.walls.push_back(Wall::cylinder("punch", Vec3(e.x_mid, 0, top), Vec3::UnitY(), spec.punch_radius(), length));
     s.effects.wall_contacts = true;
     return s;
   }
@@ -94,7 +94,7 @@ class BendingProtocol {
 
   void travel(double v, Progress& progress, std::size_t task) {
     const bool loading = v < 0.0;
-    double next_energy = displacement() + (loading ? spec_.energy_every : -spec_.energy_every);
+    double next_energy = displacement() + (loading ? spec_.energy_every() : -spec_.energy_every());
     const double start = displacement(), ramp = std::max(spec_.ramp_displacement, 1e-12);
     for (;;) {
       const double before = displacement();
@@ -115,7 +115,7 @@ class BendingProtocol {
       }
       dt_min_ = std::min(dt_min_, sim_.time_step()), dt_max_ = std::max(dt_max_, sim_.time_step());
       if (loading ? after >= next_energy : after <= next_energy) {
-        next_energy += loading ? spec_.energy_every : -spec_.energy_every;
+        next_energy += loading ? spec_.energy_every() : -spec_.energy_every();
         const Energy e = sim_.energy();
         const double ratio = e.elastic() > 0.0 ? e.kinetic() / e.elastic() : 0.0;
         if (loading) max_kinetic_ratio_ = std::max(max_kinetic_ratio_, ratio);

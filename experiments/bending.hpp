@@ -11,15 +11,18 @@
 namespace aerobpm {
 
 struct BendingSpec {
-  double span = 26e-3;               // m, between the support axes
-  double support_radius = 1e-3;      // m (2 mm thick)
-  double punch_radius = 1e-3;        // m
-  double max_displacement = 4e-3;    // m, punch travel before it turns back (or stops)
-  double punch_speed = 0.5;          // m/s
-  double ramp_displacement = 0.05e-3; // m, travel over which the punch speed rises from zero (each direction)
-  double spacing = 0.02e-3;          // m, grid of the recorded curve
+  double span = 26.0 * units::mm;              // between the support axes
+  double support_diameter = 2.0 * units::mm;   // the paper's supports are 2 mm thick
+  double punch_diameter = 2.0 * units::mm;
+  double max_displacement = 4.0 * units::mm;   // punch travel before it turns back (or stops)
+  double punch_speed = 500.0 * units::mm_per_s;
+  double ramp_displacement = 0.05 * units::mm; // travel over which the punch speed rises from zero (each direction)
+  double spacing = 0.02 * units::mm;           // grid of the recorded curve
   bool unload = false;
-  double energy_every = 0.1e-3;      // m of travel between energy samples
+
+  double support_radius() const { return 0.5 * support_diameter; }
+  double punch_radius() const { return 0.5 * punch_diameter; }
+  double energy_every() const { return 5.0 * spacing; }  // punch travel between energy samples
 };
 
 struct BendingRun {

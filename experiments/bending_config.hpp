@@ -1,13 +1,11 @@
 #pragma once
-// [bending] table -> BendingSpec; every key declared once.
-#include <span>
-
+// [bending] table -> BendingSpec; every key declared once (key, unit, range, meaning), bound to its member.
 #include "experiments/bending.hpp"
 #include "kernel/io/config.hpp"
 
 namespace aerobpm {
 
-std::span<const ParamSpec> bending_params();
+Fields<BendingSpec> bending_params();
 BendingSpec read_bending_spec(const ConfigTable& root);
 
 }  // namespace aerobpm

@@ -25,7 +25,7 @@ class CompressionProtocol {
  public:
   CompressionProtocol(const Specimen& specimen, const ModelSpec& model, const CompressionSpec& spec)
       : spec_(spec), sim_(make_compression_scene(specimen, model, height_, top_)),
-        area_(std::numbers::pi * specimen.spec.shape.radius * specimen.spec.shape.radius),
+        area_(std::numbers::pi * specimen.spec.shape.radius() * specimen.spec.shape.radius()),
         load_(spec.strain_spacing), unload_(spec.strain_spacing) {}
 
   CompressionRun run(Progress& progress, std::size_t task) {

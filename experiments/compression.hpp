@@ -17,7 +17,7 @@ namespace aerobpm {
 
 struct CompressionSpec {
   double max_strain = 0.4;
-  double punch_speed = 0.25;      // m/s; the default comes from the convergence study (docs/compression.md)
+  double punch_speed = 250.0 * units::mm_per_s;  // the convergence study's (docs/compression.md)
   double strain_spacing = 0.002;  // grid of the recorded curve
   bool unload = true;
   double release_strain = 0.01;   // unloading ends once the punch force has been zero over this much strain

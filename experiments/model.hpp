@@ -10,14 +10,15 @@
 namespace aerobpm {
 
 struct ModelSpec {
-  BondLawChoice bond_law;                // default: the paper's aerogel law with the paper's values
-  double bond_youngs = 100e6;            // Pa, E_b (calibration step 1 scales it)
+  BondLaw bond_law;                      // default: the paper's aerogel law with the paper's values
+  // The moduli, density and Poisson ratio default to a generated specimen's (SpecimenMaterial).
+  double bond_youngs = SpecimenMaterial{}.bond_youngs;  // Pa, E_b (calibration step 1 scales it)
   double particle_youngs_ratio = 1.0;    // particle E = ratio * E_b: the two are scaled together
-  double poisson = 0.2;                  // bonds and particles (Table 1)
-  double particle_density = 147.0;       // kg/m^3 (aerogel density 66 kg/m^3 over a 0.45 packing fraction)
-  ContactLaw contact = ContactLaw::from(default_values(ContactLaw::params));
+  double poisson = SpecimenMaterial{}.bond_poisson;  // bonds and particles (Table 1)
+  double particle_density = SpecimenMaterial{}.particle_density;
+  ContactLaw contact;
   Effects effects = quasi_static_effects();
-  double break_strain = 0.0;             // tensile break strain, used when effects.tensile_breakage
+  double break_strain = 0.05;            // tensile break strain, used when effects.tensile_breakage
   SolverSettings solver;
 
   static Effects quasi_static_effects();
@@ -26,6 +27,10 @@ struct ModelSpec {
   // The same model with bond and particle moduli multiplied by lambda.
   ModelSpec scaled(double lambda) const;
 };
+
+// The declared keys of [model] (the bond law's, [model.contact], [model.effects] and [solver] are declared with
+// their structs).
+Fields<ModelSpec> model_params();
 
 // Reads [model] (bond_law, moduli, [model.<law name>] parameters, [model.contact], [model.effects]) and [solver].
 ModelSpec read_model(const ConfigTable& root);

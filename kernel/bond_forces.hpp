@@ -160,7 +160,7 @@ struct BeamUpdate {
 // stiffest axial eigenvalue it brings (for the time step). Returns the normal stress; false in `live` when the
 // bond is (or just got) broken.
 template <class Law, bool Breakage>
-[[gnu::always_inline]] inline double law_step(const typename Law::Coeffs& law, double c, double e,
+[[gnu::always_inline]] inline double law_step(const Law& law, double c, double e,
                                               double break_strain, double k_normal, const double* axial_weight,
                                               std::size_t b, BondStatus& status, double& c_max,
                                               std::uint32_t& changes, double& max_eig) {
@@ -194,7 +194,7 @@ inline void break_bond(Bonds& bonds, BondSlots& out, std::size_t b) {
 // and lanes past the last bond repeat it without storing anything, so the result does not depend on threads.
 // Bitwise equal to compute_bond_forces_one_by_one (tests/kernel/test_determinism.cpp).
 template <class Law, bool Breakage>
-BondPassResult compute_bond_forces(const typename Law::Coeffs& law, Bonds& bonds, const BondStiffness& k,
+BondPassResult compute_bond_forces(const Law& law, Bonds& bonds, const BondStiffness& k,
                                    const Particles& p, double dt, double break_strain,
                                    const double* axial_weight, BondSlots& out) {
   using detail::V3, simd::Pack, simd::kLanes, simd::gather;
@@ -300,7 +300,7 @@ BondPassResult compute_bond_forces(const typename Law::Coeffs& law, Bonds& bonds
 // The same pass one bond at a time: the reference the pack loop is tested against, and the plain reading of
 // the algorithm.
 template <class Law, bool Breakage>
-BondPassResult compute_bond_forces_one_by_one(const typename Law::Coeffs& law, Bonds& bonds, const BondStiffness& k,
+BondPassResult compute_bond_forces_one_by_one(const Law& law, Bonds& bonds, const BondStiffness& k,
                                               const Particles& p, double dt, double break_strain,
                                               const double* axial_weight, BondSlots& out) {
   using detail::V3, detail::load, detail::store;

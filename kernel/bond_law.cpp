@@ -1,39 +1,48 @@
 #include "kernel/bond_law.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <optional>
 #include <stdexcept>
-#include <string>
 
 namespace aerobpm {
 
-namespace {
-constexpr BondLawInfo kLaws[] = {
-    {BondLawKind::aerogel, AerogelLaw::name, AerogelLaw::params},
-    {BondLawKind::aerogel_stress_yield, AerogelStressYieldLaw::name, AerogelStressYieldLaw::params},
-    {BondLawKind::linear_elastic, LinearElasticLaw::name, LinearElasticLaw::params},
-};
-}  // namespace
-
-std::span<const BondLawInfo> bond_laws() { return kLaws; }
-
-const BondLawInfo& bond_law_info(std::string_view name) {
-  for (const auto& l : kLaws)
-    if (l.name == name) return l;
-  std::string known;
-  for (const auto& l : kLaws) known += fmt::format("{}'{}'", known.empty() ? "" : ", ", l.name);
-  throw std::invalid_argument(fmt::format("unknown bond law '{}' (known: {})", name, known));
+std::string_view bond_law_name(const BondLaw& law) {
+  return std::visit([](const auto& l) { return l.name; }, law);
 }
 
-const BondLawInfo& bond_law_info(BondLawKind kind) {
-  for (const auto& l : kLaws)
-    if (l.kind == kind) return l;
-  throw std::logic_error("unregistered bond law kind");
+std::vector<std::string_view> bond_law_names() {
+  std::vector<std::string_view> names;
+  for_each_bond_law([&](auto law) { names.push_back(law.name); });
+  return names;
 }
 
-BondLawChoice default_bond_law(std::string_view name) {
-  const auto& info = bond_law_info(name);
-  return {info.kind, default_values(info.params)};
+BondLaw bond_law_named(std::string_view name) {
+  std::optional<BondLaw> found;
+  for_each_bond_law([&](auto law) {
+    if (law.name == name) found = law;
+  });
+  if (!found)
+    throw std::invalid_argument(
+        fmt::format("unknown bond law '{}' (known: '{}')", name, fmt::join(bond_law_names(), "', '")));
+  return *found;
+}
+
+std::size_t parameter_count(const BondLaw& law) {
+  return std::visit([](const auto& l) { return l.fields.size(); }, law);
+}
+
+const ParamSpec& parameter_spec(const BondLaw& law, std::size_t k) {
+  return std::visit([k](const auto& l) -> const ParamSpec& { return l.fields.at(k).spec; }, law);
+}
+
+double parameter(const BondLaw& law, std::size_t k) {
+  return std::visit([k](const auto& l) { return get_si(l.fields.at(k), l); }, law);
+}
+
+void set_parameter(BondLaw& law, std::size_t k, double si) {
+  std::visit([k, si](auto& l) { set_si(l.fields.at(k), l, si); }, law);
 }
 
 }  // namespace aerobpm

@@ -1,18 +1,20 @@
 #pragma once
-// Normal-force laws of the solid bond (MODEL.md section 3). Only the normal force is elasto-plastic; the beam's
-// tangential force, bending and torsion are elastic (beam_bond.hpp). Every law is a small struct with the same
-// interface, so a variant is a new struct plus one line in the registry below:
-//   name, params               declaration (config keys, ranges, meaning)
-//   Coeffs(ParamValues)         the parameters in SI
-//   stress(k, c, E, status, c_max)   compressive stress [Pa] (> 0 compression) at compressive strain c = -eps,
-//                                    updating the law state
-//   energy(k, c, E, status, c_max)   stored (recoverable) elastic energy per unit bond volume A L0 [J/m^3]
-//   stiffness_ratio(k, status)       stiffest branch reachable from this state, in units of k_n (time step)
+// Normal-force laws of the solid bond. Only the normal force is elasto-plastic; the beam's tangential force,
+// bending and torsion are elastic (beam_bond.hpp). Every law is a small struct that holds its coefficients (SI)
+// and has the same interface:
+//   name, fields                      the law's name in configs, and its coefficients' declarations
+//   stress(law, c, E, status, c_max)  compressive stress [Pa] (> 0 compression) at compressive strain c = -eps,
+//                                     updating the law state
+//   energy(law, c, E, status, c_max)  stored (recoverable) elastic energy per unit bond volume A L0 [J/m^3]
+//   stiffness_ratio(law, status)      stiffest branch reachable from this state, in units of k_n (time step)
+// A new law is such a struct plus its entry in BondLaw below: lookup by name, the config tables, --help,
+// fitted.toml and the dispatch to the force loops all follow from that list.
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <span>
 #include <string_view>
+#include <variant>
+#include <vector>
 
 #include "kernel/bonds.hpp"
 #include "kernel/params.hpp"
@@ -22,13 +24,11 @@ namespace aerobpm {
 // Linear elastic in tension and compression; no state.
 struct LinearElasticLaw {
   static constexpr std::string_view name = "linear_elastic";
-  static constexpr std::array<ParamSpec, 0> params{};
-  struct Coeffs {
-    explicit Coeffs(const ParamValues&) {}
-  };
-  static double stress(const Coeffs&, double c, double e, BondStatus&, double&) { return e * c; }
-  static double energy(const Coeffs&, double c, double e, BondStatus, double) { return 0.5 * e * c * c; }
-  static double stiffness_ratio(const Coeffs&, BondStatus) { return 1.0; }
+  static constexpr std::array<Field<LinearElasticLaw>, 0> fields{};
+  static double stress(const LinearElasticLaw&, double c, double e, BondStatus&, double&) { return e * c; }
+  static double energy(const LinearElasticLaw&, double c, double e, BondStatus, double) { return 0.5 * e * c * c; }
+  static double stiffness_ratio(const LinearElasticLaw&, BondStatus) { return 1.0; }
+  bool operator==(const LinearElasticLaw&) const = default;
 };
 
 namespace detail {
@@ -66,79 +66,72 @@ inline double aerogel_stiffness_ratio(double beta, double alpha, BondStatus stat
 
 // The paper's law: yield at a compressive strain (the default).
 struct AerogelLaw {
+  double eps_y = 0.0352;  // the paper's values
+  double beta = -0.3;
+  double alpha = 30.0;
   static constexpr std::string_view name = "aerogel";
-  static constexpr std::array<ParamSpec, 3> params{{
-      {"yield_strain", 1.0, 0.0352, 1e-6, 1.0, "compressive yield strain eps_y (paper: 0.0352)"},
-      {"softening_ratio", 1.0, -0.3, -100.0, -1e-6, "softening stiffness ratio beta < 0 (paper: -0.3)"},
-      {"interlocking_ratio", 1.0, 30.0, 1e-6, 1e4, "interlocking tension stiffness ratio alpha (paper: 30)"},
+  static constexpr std::array<Field<AerogelLaw>, 3> fields{{
+      {{"yield_strain", 1.0, 1e-6, 1.0, "compressive yield strain eps_y (paper: 0.0352)"}, &AerogelLaw::eps_y},
+      {{"softening_ratio", 1.0, -100.0, -1e-6, "softening stiffness ratio beta < 0 (paper: -0.3)"}, &AerogelLaw::beta},
+      {{"interlocking_ratio", 1.0, 1e-6, 1e4, "interlocking tension stiffness ratio alpha (paper: 30)"},
+       &AerogelLaw::alpha},
   }};
-  struct Coeffs {
-    double eps_y, beta, alpha;
-    explicit Coeffs(const ParamValues& v) : eps_y(v[0]), beta(v[1]), alpha(v[2]) {}
-  };
-  static double stress(const Coeffs& k, double c, double e, BondStatus& s, double& c_max) {
+  static double stress(const AerogelLaw& k, double c, double e, BondStatus& s, double& c_max) {
     return detail::aerogel_stress(c, e, k.eps_y, k.beta, k.alpha, s, c_max);
   }
-  static double energy(const Coeffs& k, double c, double e, BondStatus s, double c_max) {
+  static double energy(const AerogelLaw& k, double c, double e, BondStatus s, double c_max) {
     return detail::aerogel_energy(c, e, k.eps_y, k.beta, k.alpha, s, c_max);
   }
-  static double stiffness_ratio(const Coeffs& k, BondStatus s) {
+  static double stiffness_ratio(const AerogelLaw& k, BondStatus s) {
     return detail::aerogel_stiffness_ratio(k.beta, k.alpha, s);
   }
+  bool operator==(const AerogelLaw&) const = default;
 };
 
 // Beyond the paper: yield at a compressive stress sigma_y, i.e. a per-bond yield strain sigma_y / E.
 struct AerogelStressYieldLaw {
+  double sigma_y = 2.0 * units::MPa;
+  double beta = -0.3;
+  double alpha = 30.0;
   static constexpr std::string_view name = "aerogel_stress_yield";
-  static constexpr std::array<ParamSpec, 3> params{{
-      {"yield_stress_MPa", 1e6, 2.0, 1e-9, 1e6, "compressive yield stress sigma_y of a bond"},
-      {"softening_ratio", 1.0, -0.3, -100.0, -1e-6, "softening stiffness ratio beta < 0"},
-      {"interlocking_ratio", 1.0, 30.0, 1e-6, 1e4, "interlocking tension stiffness ratio alpha"},
+  static constexpr std::array<Field<AerogelStressYieldLaw>, 3> fields{{
+      {{"yield_stress_MPa", units::MPa, 1e-9, 1e6, "compressive yield stress sigma_y of a bond"},
+       &AerogelStressYieldLaw::sigma_y},
+      {{"softening_ratio", 1.0, -100.0, -1e-6, "softening stiffness ratio beta < 0"}, &AerogelStressYieldLaw::beta},
+      {{"interlocking_ratio", 1.0, 1e-6, 1e4, "interlocking tension stiffness ratio alpha"},
+       &AerogelStressYieldLaw::alpha},
   }};
-  struct Coeffs {
-    double sigma_y, beta, alpha;
-    explicit Coeffs(const ParamValues& v) : sigma_y(v[0]), beta(v[1]), alpha(v[2]) {}
-  };
-  static double stress(const Coeffs& k, double c, double e, BondStatus& s, double& c_max) {
+  static double stress(const AerogelStressYieldLaw& k, double c, double e, BondStatus& s, double& c_max) {
     return detail::aerogel_stress(c, e, k.sigma_y / e, k.beta, k.alpha, s, c_max);
   }
-  static double energy(const Coeffs& k, double c, double e, BondStatus s, double c_max) {
+  static double energy(const AerogelStressYieldLaw& k, double c, double e, BondStatus s, double c_max) {
     return detail::aerogel_energy(c, e, k.sigma_y / e, k.beta, k.alpha, s, c_max);
   }
-  static double stiffness_ratio(const Coeffs& k, BondStatus s) {
+  static double stiffness_ratio(const AerogelStressYieldLaw& k, BondStatus s) {
     return detail::aerogel_stiffness_ratio(k.beta, k.alpha, s);
   }
+  bool operator==(const AerogelStressYieldLaw&) const = default;
 };
 
-// The law a scene uses: which one (by name) and its parameter values in SI.
-enum class BondLawKind { linear_elastic, aerogel, aerogel_stress_yield };
+// The registry: every law, the first one the default. A scene's law is one of them, with its coefficients.
+using BondLaw = std::variant<AerogelLaw, AerogelStressYieldLaw, LinearElasticLaw>;
 
-struct BondLawChoice {
-  BondLawKind kind = BondLawKind::aerogel;
-  ParamValues values = default_values(AerogelLaw::params);
-};
-
-struct BondLawInfo {
-  BondLawKind kind;
-  std::string_view name;
-  std::span<const ParamSpec> params;
-};
-// All registered laws, for lookup by name and for documentation.
-std::span<const BondLawInfo> bond_laws();
-// Throws std::invalid_argument listing the known names when `name` is unknown.
-const BondLawInfo& bond_law_info(std::string_view name);
-const BondLawInfo& bond_law_info(BondLawKind kind);
-BondLawChoice default_bond_law(std::string_view name);
-
-// Calls f(LawType{}) with the law type that `kind` names: the one place a runtime choice becomes a template.
+// Calls f(Law{}) for every registered law, in registry order.
 template <class F>
-decltype(auto) with_bond_law(BondLawKind kind, F&& f) {
-  switch (kind) {
-    case BondLawKind::linear_elastic: return f(LinearElasticLaw{});
-    case BondLawKind::aerogel: return f(AerogelLaw{});
-    case BondLawKind::aerogel_stress_yield: return f(AerogelStressYieldLaw{});
-  }
-  return f(AerogelLaw{});
+void for_each_bond_law(F&& f) {
+  [&]<class... Law>(std::variant<Law...>*) { (f(Law{}), ...); }(static_cast<BondLaw*>(nullptr));
 }
+
+std::string_view bond_law_name(const BondLaw& law);
+// The registered names, in registry order.
+std::vector<std::string_view> bond_law_names();
+// The law of that name with its default coefficients; throws std::invalid_argument listing the known names.
+BondLaw bond_law_named(std::string_view name);
+
+// The law's coefficients as a vector, by field index (the calibration's parameters): count, declaration, SI value.
+std::size_t parameter_count(const BondLaw& law);
+const ParamSpec& parameter_spec(const BondLaw& law, std::size_t k);
+double parameter(const BondLaw& law, std::size_t k);
+void set_parameter(BondLaw& law, std::size_t k, double si);
 
 }  // namespace aerobpm

@@ -17,20 +17,19 @@ Energy bond_energy(const Scene& s, const BondStiffness& k) {
   const Bonds& b = s.bonds;
   const Particles& p = s.particles;
   Energy e;
-  with_bond_law(s.bond_law.kind, [&](auto law) {
+  std::visit([&](auto law) {
     using Law = decltype(law);
-    const typename Law::Coeffs coeffs(s.bond_law.values);
     for (std::size_t q = 0; q < b.size(); ++q) {
       if (b.status[q] == BondStatus::broken) continue;
       const double len = (p.position[b.second[q]] - p.position[b.first[q]]).norm();
       const double c = (b.length0[q] - len) / b.length0[q];
       e.bond_normal += k.area[q] * b.length0[q] *
-                       Law::energy(coeffs, c, b.youngs_modulus[q], b.status[q], b.max_compression[q]);
+                       Law::energy(law, c, b.youngs_modulus[q], b.status[q], b.max_compression[q]);
       e.bond_shear += 0.5 * b.tangential_force[q].squaredNorm() / k.shear[q];
       e.bond_bending += 0.5 * b.bending_moment[q].squaredNorm() / k.bending[q];
       e.bond_torsion += 0.5 * b.torsion_moment[q] * b.torsion_moment[q] / k.torsion[q];
     }
-  });
+  }, s.bond_law);
   return e;
 }
 

@@ -9,15 +9,6 @@
 
 namespace aerobpm {
 
-ContactLaw ContactLaw::from(const ParamValues& v) {
-  ContactLaw law;
-  law.sliding_friction = v[0];
-  law.rolling_friction = v[1];
-  law.restitution = v[2];
-  law.damping = hertz_damping_for_restitution(law.restitution);
-  return law;
-}
-
 // In units where m* = 1, the Hertz constant (4/3) E* sqrt(R*) = 1 and the impact speed is 1, a damped Hertz
 // collision is x'' = -x^(3/2) - eta sqrt(3/2) x^(1/4) x' (with the force clipped at zero), for any E*, R*, m*
 // and speed. Integrate it with RK4 until the bodies separate; the exit speed is the restitution.

@@ -11,18 +11,26 @@
 
 namespace aerobpm {
 
+// The eta for which a Hertz contact with damping eta sqrt(k_n m*) restitutes e (found by integrating the
+// dimensionless collision once; see docs/contacts.md). The common 2 sqrt(5/6) zeta formula is only close to it.
+double hertz_damping_for_restitution(double e);
+// The restitution a given eta produces (the forward map, used to invert and to test).
+double hertz_restitution_for_damping(double eta);
+
 struct ContactLaw {
-  static constexpr std::array<ParamSpec, 3> params{{
-      {"sliding_friction", 1.0, 0.1, 0.0, 10.0, "Coulomb friction coefficient mu_s (paper, Table 1: 0.1)"},
-      {"rolling_friction", 1.0, 0.05, 0.0, 10.0, "rolling resistance coefficient mu_r (paper: 0.05)"},
-      {"restitution", 1.0, 0.5, 0.01, 1.0, "normal coefficient of restitution e (not given by the paper)"},
-  }};
   double sliding_friction = 0.1;
   double rolling_friction = 0.05;
   double restitution = 0.5;
-  double damping = 0.0;  // eta, derived from the restitution by hertz_damping_for_restitution
-
-  static ContactLaw from(const ParamValues& v);
+  // eta, derived from the restitution (not a key): set it again after changing the restitution.
+  double damping = hertz_damping_for_restitution(restitution);
+  static constexpr std::array<Field<ContactLaw>, 3> fields{{
+      {{"sliding_friction", 1.0, 0.0, 10.0, "Coulomb friction coefficient mu_s (paper, Table 1: 0.1)"},
+       &ContactLaw::sliding_friction},
+      {{"rolling_friction", 1.0, 0.0, 10.0, "rolling resistance coefficient mu_r (paper: 0.05)"},
+       &ContactLaw::rolling_friction},
+      {{"restitution", 1.0, 0.01, 1.0, "normal coefficient of restitution e (not given by the paper)"},
+       &ContactLaw::restitution},
+  }};
 };
 
 // E* = [(1 - nu1^2)/E1 + (1 - nu2^2)/E2]^-1 and G* = [(2 - nu1)/G1 + (2 - nu2)/G2]^-1.
@@ -32,12 +40,6 @@ inline double effective_youngs(double e1, double nu1, double e2, double nu2) {
 inline double effective_shear(double e1, double nu1, double e2, double nu2) {
   return 1.0 / (2.0 * (2.0 - nu1) * (1.0 + nu1) / e1 + 2.0 * (2.0 - nu2) * (1.0 + nu2) / e2);
 }
-
-// The eta for which a Hertz contact with damping eta sqrt(k_n m*) restitutes e (found by integrating the
-// dimensionless collision once; see docs/contacts.md). The common 2 sqrt(5/6) zeta formula is only close to it.
-double hertz_damping_for_restitution(double e);
-// The restitution a given eta produces (the forward map, used to invert and to test).
-double hertz_restitution_for_damping(double eta);
 
 struct ContactPair {
   Vec3 normal;      // unit, from body i to body j

@@ -2,27 +2,52 @@
 
 #include <fmt/format.h>
 
-#include <stdexcept>
+#include <charconv>
+#include <cmath>
 
 namespace aerobpm {
 
-ParamValues default_values(std::span<const ParamSpec> specs) {
-  ParamValues v;
-  for (const auto& s : specs) v.si.push_back(s.default_value * s.to_si);
+namespace {
+std::string range_text(const ParamSpec& s) { return fmt::format("[{}, {}]", s.min, s.max); }
+
+KeyRow row(const ParamSpec& s, std::string default_text, std::string range) {
+  return {fmt::format("`{}`", s.key), s.absent.empty() ? std::move(default_text) : std::string(s.absent),
+          std::move(range), std::string(s.meaning)};
+}
+
+double parse(const std::string& text) {
+  double v = 0.0;
+  std::from_chars(text.data(), text.data() + text.size(), v);
   return v;
 }
+}  // namespace
 
-void check_range(const ParamSpec& spec, double value, std::string_view context) {
-  if (!(value >= spec.min && value <= spec.max))
-    throw std::invalid_argument(fmt::format("{}: {} = {} is outside its valid range [{}, {}] ({})", context,
-                                            spec.key, value, spec.min, spec.max, spec.meaning));
-}
+KeyRow key_row(const ParamSpec& s, double si_default) { return row(s, toml_value(s, si_default), range_text(s)); }
+KeyRow key_row(const ParamSpec& s, long long v) { return row(s, fmt::format("{}", v), range_text(s)); }
+KeyRow key_row(const ParamSpec& s, bool v) { return row(s, v ? "true" : "false", "bool"); }
 
-std::string describe(std::span<const ParamSpec> specs) {
+std::string key_table(std::span<const KeyRow> rows) {
   std::string out = "| key | default | range | meaning |\n|---|---|---|---|\n";
-  for (const auto& s : specs)
-    out += fmt::format("| `{}` | {} | [{}, {}] | {} |\n", s.key, s.default_value, s.min, s.max, s.meaning);
+  for (const auto& r : rows) out += fmt::format("| {} | {} | {} | {} |\n", r.key, r.default_text, r.range, r.meaning);
   return out;
 }
+
+std::string toml_value(const ParamSpec& s, double si) {
+  if (!std::isfinite(si)) return fmt::format("{}", si);
+  const double v = si / s.to_si;
+  // The fewest significant digits whose value reads back as si (v itself is not always the one: si / to_si
+  // rounds too).
+  for (int digits = 1; digits <= 17; ++digits) {
+    const double candidate = parse(fmt::format("{:.{}g}", v, digits));
+    if (candidate * s.to_si == si) return fmt::format("{}", candidate);
+  }
+  // No decimal rounding of v reads back exactly: step to a neighbouring double that does (if one does: not every
+  // SI value is some double times to_si).
+  double u = v;
+  for (int k = 0; k < 8 && u * s.to_si != si; ++k) u = std::nextafter(u, (u * s.to_si < si) ? HUGE_VAL : -HUGE_VAL);
+  return fmt::format("{}", u);
+}
+std::string toml_value(const ParamSpec&, long long v) { return fmt::format("{}", v); }
+std::string toml_value(const ParamSpec&, bool v) { return v ? "true" : "false"; }
 
 }  // namespace aerobpm

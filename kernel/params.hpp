@@ -1,9 +1,14 @@
 #pragma once
-// One declaration per model parameter: config key (unit in the name), SI conversion, default, valid range and
-// meaning. Config validation, --help text and the parameter tables in docs/ are all generated from these.
+// One declaration per config key, bound to the struct member it fills: the key (unit in the name), the SI
+// conversion, the valid range and the meaning. Reading a table, its --help and docs/ key table, writing it back
+// as TOML and the calibration's parameter vector all go through these declarations. The defaults are the
+// struct's own default member initialisers, read from a default-constructed struct, so each is written once.
+#include <cstdint>
 #include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 namespace aerobpm {
@@ -11,21 +16,101 @@ namespace aerobpm {
 struct ParamSpec {
   std::string_view key;      // e.g. "yield_strain", "youngs_modulus_MPa"
   double to_si;              // SI value = config value * to_si
-  double default_value;      // in config units
   double min, max;           // valid closed range, in config units
   std::string_view meaning;  // one line
+  // For a key whose default is no value at all (an infinite limit, a count of 0 that means "not given"): what
+  // leaving the key out means, shown as its default. Such a default lies outside the range. Empty otherwise.
+  std::string_view absent = {};
 };
 
-// Values of a declared parameter set in SI, in declaration order.
-struct ParamValues {
-  std::vector<double> si;
-  double operator[](std::size_t k) const { return si[k]; }
+// Config units as factors to SI. A default written `26.0 * units::mm` is bit for bit what reading 26 from a key
+// in mm gives.
+namespace units {
+inline constexpr double mm = 1e-3, um = 1e-6, MPa = 1e6, mm_per_s = 1e-3;
+}
+
+// A boolean key.
+constexpr ParamSpec flag(std::string_view key, std::string_view meaning) { return {key, 1.0, 0.0, 1.0, meaning}; }
+
+// The member a declaration fills. The alternatives are fundamental types, so that std::size_t and std::uint64_t
+// each match exactly one of them on every platform.
+template <class T>
+using FieldMember = std::variant<double T::*, int T::*, unsigned long T::*, unsigned long long T::*, bool T::*>;
+
+template <class T>
+struct Field {
+  ParamSpec spec;
+  FieldMember<T> member;
 };
 
-ParamValues default_values(std::span<const ParamSpec> specs);
-// Throws std::invalid_argument naming the key, the value and the range when out of range (config units).
-void check_range(const ParamSpec& spec, double config_value, std::string_view context);
-// A Markdown table of the declarations (for --help and docs).
-std::string describe(std::span<const ParamSpec> specs);
+template <class T>
+using Fields = std::span<const Field<T>>;
+
+// The three kinds of value a key holds; a member's value as its kind (integers as long long).
+template <class V>
+auto as_kind(V v) {
+  if constexpr (std::is_same_v<V, bool> || std::is_floating_point_v<V>) return v;
+  else return static_cast<long long>(v);
+}
+
+// Calls f(spec, member) with a reference to the member each declaration binds, in declaration order.
+template <class T, class Object, class F>
+void visit_fields(Fields<T> fields, Object& object, F&& f) {
+  for (const Field<T>& field : fields) std::visit([&](auto member) { f(field.spec, object.*member); }, field.member);
+}
+
+// A field's value in SI as a double, and setting it (a law's coefficients as the calibration's parameter vector).
+template <class T>
+double get_si(const Field<T>& field, const T& object) {
+  return std::visit([&](auto member) { return static_cast<double>(object.*member); }, field.member);
+}
+template <class T>
+void set_si(const Field<T>& field, T& object, double si) {
+  std::visit([&](auto member) { object.*member = static_cast<std::remove_reference_t<decltype(object.*member)>>(si); },
+             field.member);
+}
+
+// One row of a key table (--help, docs/): the key, its default, its range and its meaning as text.
+struct KeyRow {
+  std::string key, default_text, range, meaning;
+};
+KeyRow key_row(const ParamSpec& spec, double si_default);
+KeyRow key_row(const ParamSpec& spec, long long default_value);
+KeyRow key_row(const ParamSpec& spec, bool default_value);
+// A Markdown table of the rows, with its header.
+std::string key_table(std::span<const KeyRow> rows);
+
+template <class T>
+std::vector<KeyRow> key_rows(Fields<std::type_identity_t<T>> fields, const T& defaults) {
+  std::vector<KeyRow> rows;
+  visit_fields(fields, defaults,
+               [&](const ParamSpec& spec, const auto& v) { rows.push_back(key_row(spec, as_kind(v))); });
+  return rows;
+}
+// The key table of a struct's fields; the defaults are those of `defaults` (by default T{}).
+template <class T>
+std::string describe(Fields<std::type_identity_t<T>> fields, const T& defaults) {
+  return key_table(key_rows(fields, defaults));
+}
+template <class T>
+std::string describe(Fields<T> fields) {
+  return describe(fields, T{});
+}
+
+// A TOML value whose reading back (value * to_si) gives the SI value bit for bit (where one does): a DEM run is
+// chaotic, so a model rounded in its last digits does not reproduce its curve. The shortest such decimal.
+std::string toml_value(const ParamSpec& spec, double si);
+std::string toml_value(const ParamSpec& spec, long long value);
+std::string toml_value(const ParamSpec& spec, bool value);
+
+// "key = value" lines of every field of object.
+template <class T>
+std::string to_toml(Fields<std::type_identity_t<T>> fields, const T& object) {
+  std::string out;
+  visit_fields(fields, object, [&](const ParamSpec& spec, const auto& v) {
+    out += std::string(spec.key) + " = " + toml_value(spec, as_kind(v)) + "\n";
+  });
+  return out;
+}
 
 }  // namespace aerobpm

@@ -1,6 +1,7 @@
 #pragma once
 // A scene: everything a run needs. Particles and bonds, walls, the laws, and the effects the scene calls for.
 // An effect that is off is not compiled into the inner loops of that run (see simulation.cpp).
+#include <array>
 #include <limits>
 #include <string>
 #include <vector>
@@ -21,6 +22,16 @@ struct Effects {
   bool gravity = false;
   bool damping = false;            // Cundall local non-viscous damping, for quasi-static runs
   std::string describe() const;
+  static constexpr std::array<Field<Effects>, 6> fields{{
+      {flag("particle_contacts", "Hertz-Mindlin contacts between particles (bonded pairs included)"),
+       &Effects::particle_contacts},
+      {flag("wall_contacts", "Hertz-Mindlin contacts between particles and walls"), &Effects::wall_contacts},
+      {flag("rolling_resistance", "constant-torque rolling friction in those contacts"), &Effects::rolling_resistance},
+      {flag("tensile_breakage", "bonds break above break_strain (off in the paper)"), &Effects::tensile_breakage},
+      {flag("gravity", "gravity along -z"), &Effects::gravity},
+      {flag("damping", "Cundall local non-viscous damping (solver.local_damping), for quasi-static runs"),
+       &Effects::damping},
+  }};
 };
 
 struct SolverSettings {
@@ -39,14 +50,29 @@ struct SolverSettings {
   double local_damping = 0.7;
   // A particle moving more than this fraction of its radius in one step means the run is unstable.
   double max_step_displacement_ratio = 0.25;
+  static constexpr std::array<Field<SolverSettings>, 7> fields{{
+      {{"time_step_safety", 1.0, 1e-3, 10.0, "fraction of the stable time step bound used"},
+       &SolverSettings::time_step_safety},
+      {{"time_step_interval", 1.0, 1, 1e9, "steps between full time-step estimates"},
+       &SolverSettings::time_step_interval},
+      {{"rayleigh_fraction", 1.0, 1e-3, 10.0, "cap dt at this fraction of the Rayleigh time (contacts)"},
+       &SolverSettings::rayleigh_fraction},
+      {{"max_time_step_s", 1.0, 1e-12, 1e300, "upper limit on the time step", "none"}, &SolverSettings::max_time_step},
+      {{"skin_ratio", 1.0, 0.0, 10.0, "Verlet skin / smallest particle radius"}, &SolverSettings::skin_ratio},
+      {{"local_damping", 1.0, 0.0, 0.99, "Cundall local damping coefficient (effects.damping)"},
+       &SolverSettings::local_damping},
+      {{"max_step_displacement_ratio", 1.0, 1e-6, 10.0,
+        "a particle moving more than this fraction of its radius in one step stops the run as unstable"},
+       &SolverSettings::max_step_displacement_ratio},
+  }};
 };
 
 struct Scene {
   Particles particles;
   Bonds bonds;
   std::vector<Wall> walls;
-  BondLawChoice bond_law;
-  ContactLaw contact_law = ContactLaw::from(default_values(ContactLaw::params));
+  BondLaw bond_law;
+  ContactLaw contact_law;
   double break_strain = std::numeric_limits<double>::infinity();  // tensile strain, with tensile_breakage
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);
   Effects effects;

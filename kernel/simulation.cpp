@@ -89,10 +89,6 @@ void Simulation::validate() const {
     if (!(b.length0[q] > 0.0) || !(b.radius[q] > 0.0) || !(b.youngs_modulus[q] > 0.0))
       throw SimulationError(fmt::format("scene: bond {} needs L0, radius and E > 0", q));
   }
-  const auto& info = bond_law_info(scene_.bond_law.kind);
-  if (scene_.bond_law.values.si.size() != info.params.size())
-    throw SimulationError(fmt::format("scene: bond law '{}' expects {} parameters, got {}", info.name,
-                                      info.params.size(), scene_.bond_law.values.si.size()));
 }
 
 void Simulation::build_bond_incidence() {
@@ -165,17 +161,19 @@ void Simulation::kick_and_drift() {
 
 BondPassResult Simulation::compute_forces(double dt) {
   const Effects& fx = scene_.effects;
-  BondPassResult res = with_bond_law(scene_.bond_law.kind, [&](auto law) {
-    using Law = decltype(law);
-    const typename Law::Coeffs coeffs(scene_.bond_law.values);
-    // Before the first time-step estimate there are no weights; state changes are then only counted.
-    const double* weight = estimate_.axial_weight.empty() ? nullptr : estimate_.axial_weight.data();
-    auto run = [&]<bool Breakage>() {
-      return compute_bond_forces<Law, Breakage>(coeffs, scene_.bonds, stiffness_, scene_.particles, dt,
-                                                scene_.break_strain, weight, bond_slots_);
-    };
-    return fx.tensile_breakage ? run.template operator()<true>() : run.template operator()<false>();
-  });
+  // The law is copied (by value): a local the bond loop can keep in registers.
+  BondPassResult res = std::visit(
+      [&](auto law) {
+        using Law = decltype(law);
+        // Before the first time-step estimate there are no weights; state changes are then only counted.
+        const double* weight = estimate_.axial_weight.empty() ? nullptr : estimate_.axial_weight.data();
+        auto run = [&]<bool Breakage>() {
+          return compute_bond_forces<Law, Breakage>(law, scene_.bonds, stiffness_, scene_.particles, dt,
+                                                    scene_.break_strain, weight, bond_slots_);
+        };
+        return fx.tensile_breakage ? run.template operator()<true>() : run.template operator()<false>();
+      },
+      scene_.bond_law);
   const ContactLaw& law = scene_.contact_law;
   if (fx.particle_contacts) {
     if (fx.rolling_resistance)
@@ -281,12 +279,13 @@ void Simulation::advance(std::uint64_t steps) {
 }
 
 std::array<double, 3> Simulation::status_ratios() const {
-  return with_bond_law(scene_.bond_law.kind, [&](auto law) {
-    using Law = decltype(law);
-    const typename Law::Coeffs coeffs(scene_.bond_law.values);
-    return std::array<double, 3>{Law::stiffness_ratio(coeffs, BondStatus::intact),
-                                 Law::stiffness_ratio(coeffs, BondStatus::collapsed), 0.0};
-  });
+  return std::visit(
+      [](const auto& law) {
+        using Law = std::decay_t<decltype(law)>;
+        return std::array<double, 3>{Law::stiffness_ratio(law, BondStatus::intact),
+                                     Law::stiffness_ratio(law, BondStatus::collapsed), 0.0};
+      },
+      scene_.bond_law);
 }
 
 void Simulation::update_time_step() {
@@ -300,12 +299,6 @@ void Simulation::apply_time_step(const TimeStepEstimate& e) {
   estimate_ = e;
   eig_max_ = std::isfinite(e.bound) ? 4.0 / (e.bound * e.bound) : 0.0;
   dt_ = e.dt;
-}
-
-void Simulation::refresh_materials() {
-  stiffness_.compute(scene_.bonds);
-  if (scene_.effects.particle_contacts) pair_constants_.compute(pairs_, scene_.particles);
-  update_time_step();
 }
 
 std::size_t Simulation::count_bonds(BondStatus s) const {

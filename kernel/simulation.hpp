@@ -50,9 +50,6 @@ class Simulation {
   Energy energy() const;
   // Recomputes the time step from the current state (done automatically every solver.time_step_interval steps).
   void update_time_step();
-  // After changing bond or particle material in place: refresh derived stiffnesses and the time step.
-  void refresh_materials();
-  Bonds& mutable_bonds() { return scene_.bonds; }
 
  private:
   void validate() const;

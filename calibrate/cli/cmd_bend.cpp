@@ -46,7 +46,7 @@ void run(const BendOptions& o) {
   root.finish();
   log_model(model);
   spdlog::info("three-point bending: span {:.6g} mm, supports and punch {:.6g} / {:.6g} mm, punch {:.6g} mm/s to {:.6g} mm",
-               spec.span * 1e3, 2e3 * spec.support_radius, 2e3 * spec.punch_radius, spec.punch_speed * 1e3,
+               spec.span * 1e3, 2e3 * spec.support_radius(), 2e3 * spec.punch_radius(), spec.punch_speed * 1e3,
                spec.max_displacement * 1e3);
   const std::vector<Specimen> specimens = generate_logged(source);
   Progress progress("bend", specimens.size());

@@ -34,7 +34,6 @@ void run(const ProfileOptions& o) {
   const MeasuredCurve measured = read_measured_curve(cal.measured_curve);
   const double area = curve_area(measured.curve);
   const std::vector<Specimen> specimens = generate_logged(source);
-  const auto& info = bond_law_info(model.bond_law.kind);
   log_model(model);
 
   std::string csv = fmt::format("# cost profile around {}: each parameter x (1 + step), the others fixed\n"
@@ -47,18 +46,19 @@ void run(const ProfileOptions& o) {
   for (std::size_t k : cal.spec.fit) {
     for (double step : o.steps) {
       ModelSpec m = model;
-      m.bond_law.values.si[k] *= 1.0 + step;
+      set_parameter(m.bond_law, k, parameter(m.bond_law, k) * (1.0 + step));
       // The optimum itself (step 0) is the same run for every parameter: run it once.
       const bool centre = step == 0.0;
       if (!centre || !at_optimum)
         (centre ? at_optimum : latest) =
             curve_distance(measured.curve, run_compression_ensemble(specimens, m, compression).mean, cal.spec.cost_grid);
       const CostTerms t = centre ? *at_optimum : *latest;
-      csv += fmt::format("{},{:.3f},{:.10g},{:.10g},{:.10g},{:.10g},{:.6g}\n", info.params[k].key, step,
-                         m.bond_law.values[k] / info.params[k].to_si, t.total() * 1e-6, t.load * 1e-6,
+      const ParamSpec& spec = parameter_spec(m.bond_law, k);
+      csv += fmt::format("{},{:.3f},{:.10g},{:.10g},{:.10g},{:.10g},{:.6g}\n", spec.key, step,
+                         parameter(m.bond_law, k) / spec.to_si, t.total() * 1e-6, t.load * 1e-6,
                          t.unload * 1e-6, t.total() / area);
       progress.update(0, double(++done) / double(total),
-                      fmt::format("{} {:+.0f} %: cost {:.4g} MPa", info.params[k].key, 100 * step, t.total() * 1e-6));
+                      fmt::format("{} {:+.0f} %: cost {:.4g} MPa", spec.key, 100 * step, t.total() * 1e-6));
     }
   }
   progress.finish();

@@ -42,11 +42,12 @@ ModelSpec read_model_with_override(const ConfigTable& root, const std::string& m
 }
 
 void log_model(const ModelSpec& m) {
-  const auto& info = bond_law_info(m.bond_law.kind);
   std::string params;
-  for (std::size_t k = 0; k < info.params.size(); ++k)
-    params += fmt::format(" {}={:.6g}", info.params[k].key, m.bond_law.values[k] / info.params[k].to_si);
-  spdlog::info("bond law {}:{}; E_b = {:.6g} MPa, particle E = {:.6g} MPa; effects: {}", info.name, params,
+  for (std::size_t k = 0; k < parameter_count(m.bond_law); ++k)
+    params += fmt::format(" {}={:.6g}", parameter_spec(m.bond_law, k).key,
+                          parameter(m.bond_law, k) / parameter_spec(m.bond_law, k).to_si);
+  spdlog::info("bond law {}:{}; E_b = {:.6g} MPa, particle E = {:.6g} MPa; effects: {}", bond_law_name(m.bond_law),
+               params,
                m.bond_youngs * 1e-6, m.particle_youngs() * 1e-6, m.effects.describe());
 }
 

@@ -140,19 +140,30 @@ std::vector<std::string> ConfigTable::strings(std::string_view key) const {
   return out;
 }
 
-double ConfigTable::param(const ParamSpec& spec) const {
-  const double v = number(spec.key, spec.default_value);
-  if (!(v >= spec.min && v <= spec.max))
-    fail(spec.key, fmt::format("value {} is outside the valid range [{}, {}] ({})", v, spec.min, spec.max,
-                               spec.meaning));
+namespace {
+template <class V>
+void require_in_range(const ConfigTable& t, const ParamSpec& spec, V v) {
+  if (!(static_cast<double>(v) >= spec.min && static_cast<double>(v) <= spec.max))
+    t.fail(spec.key, fmt::format("value {} is outside the valid range [{}, {}] ({})", v, spec.min, spec.max,
+                                 spec.meaning));
+}
+}  // namespace
+
+double ConfigTable::read_value(const ParamSpec& spec, double current) const {
+  if (!has(spec.key)) return current;
+  const double v = number(spec.key);
+  require_in_range(*this, spec, v);
   return v * spec.to_si;
 }
 
-ParamValues ConfigTable::params(std::span<const ParamSpec> specs) const {
-  ParamValues out;
-  for (const auto& s : specs) out.si.push_back(param(s));
-  return out;
+long long ConfigTable::read_value(const ParamSpec& spec, long long current) const {
+  if (!has(spec.key)) return current;
+  const long long v = integer(spec.key);
+  require_in_range(*this, spec, v);
+  return v;
 }
+
+bool ConfigTable::read_value(const ParamSpec& spec, bool current) const { return boolean(spec.key, current); }
 
 ConfigTable ConfigTable::table(std::string_view key) const {
   const toml::node* n = get(key);

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "kernel/params.hpp"
@@ -41,9 +42,18 @@ class ConfigTable {
   std::string string(std::string_view key, std::string_view fallback) const;
   std::vector<double> numbers(std::string_view key) const;
   std::vector<std::string> strings(std::string_view key) const;
-  // A declared parameter: range-checked in config units, returned in SI.
-  double param(const ParamSpec& spec) const;
-  ParamValues params(std::span<const ParamSpec> specs) const;
+  // Every declared field of this table into `out`: numbers range-checked in config units and stored in SI,
+  // integers read as TOML integers, booleans as booleans. An absent key leaves its member (the default) alone.
+  template <class T>
+  void read(Fields<std::type_identity_t<T>> fields, T& out) const {
+    visit_fields(fields, out, [&](const ParamSpec& spec, auto& member) {
+      member = static_cast<std::remove_reference_t<decltype(member)>>(read_value(spec, as_kind(member)));
+    });
+  }
+  // One declared key of each kind; `current` when absent.
+  double read_value(const ParamSpec& spec, double current) const;
+  long long read_value(const ParamSpec& spec, long long current) const;
+  bool read_value(const ParamSpec& spec, bool current) const;
   // A sub-table; an absent one reads as empty (all defaults).
   ConfigTable table(std::string_view key) const;
   std::vector<ConfigTable> tables(std::string_view key) const;  // an array of tables

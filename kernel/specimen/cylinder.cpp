@@ -6,7 +6,7 @@
 
 namespace aerobpm {
 
-double cylinder_volume(const CylinderShape& c) { return std::numbers::pi * c.radius * c.radius * c.length; }
+double cylinder_volume(const CylinderShape& c) { return std::numbers::pi * c.radius() * c.radius() * c.length; }
 
 Vec3 cylinder_axis(const CylinderShape& c) { return c.horizontal ? Vec3::UnitX() : Vec3::UnitZ(); }
 
@@ -23,7 +23,7 @@ Vec3 cylinder_point(const CylinderShape& c, double axial, double u, double v) {
 double protrusion(const CylinderShape& c, const Vec3& x, double r) {
   const double rho = radial_offset(c, x).norm();
   const double a = axial_coordinate(c, x);
-  return std::max({rho + r - c.radius, r - a, a + r - c.length});
+  return std::max({rho + r - c.radius(), r - a, a + r - c.length});
 }
 
 double depth_below_surface(const CylinderShape& c, const Vec3& x) {
@@ -31,7 +31,7 @@ double depth_below_surface(const CylinderShape& c, const Vec3& x) {
 }
 
 CylinderShape centre_domain(const CylinderShape& c, double r) {
-  return CylinderShape{c.radius - r, c.length - 2.0 * r, c.horizontal};
+  return CylinderShape{c.diameter - 2.0 * r, c.length - 2.0 * r, c.horizontal};
 }
 
 Vec3 project_into(const CylinderShape& d, double offset, const Vec3& x) {
@@ -39,7 +39,7 @@ Vec3 project_into(const CylinderShape& d, double offset, const Vec3& x) {
   const double rho = radial.norm();
   const double a = std::clamp(axial_coordinate(d, x), offset, offset + d.length);
   // Scaling the radial part keeps the point on its ray from the axis: the nearest point of the mantle.
-  const Vec3 rad = rho > d.radius ? Vec3(radial * (d.radius / rho)) : radial;
+  const Vec3 rad = rho > d.radius() ? Vec3(radial * (d.radius() / rho)) : radial;
   return rad + a * cylinder_axis(d);
 }
 

@@ -26,8 +26,8 @@ double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r
 }
 
 void validate_geometry(const GeneratorSpec& s) {
-  if (!(s.shape.radius > 0.0 && s.shape.length > 0.0))
-    refuse(fmt::format("the cylinder needs a positive radius and length (got {} m, {} m)", s.shape.radius,
+  if (!(s.shape.diameter > 0.0 && s.shape.length > 0.0))
+    refuse(fmt::format("the cylinder needs a positive diameter and length (got {} m, {} m)", s.shape.diameter,
                        s.shape.length));
   if (!(s.particle_radius > 0.0)) refuse(fmt::format("particle radius {} m must be > 0", s.particle_radius));
   if (!(s.bond_radius > 0.0)) refuse(fmt::format("bond radius {} m must be > 0", s.bond_radius));
@@ -35,10 +35,10 @@ void validate_geometry(const GeneratorSpec& s) {
     refuse(fmt::format("bond distance {:.4g} um must exceed the particle diameter {:.4g} um, or no pair could be "
                        "bonded (the shrunk particles do not touch)",
                        s.bond_distance * 1e6, 2e6 * s.particle_radius));
-  if (4.0 * s.particle_radius > std::min(2.0 * s.shape.radius, s.shape.length))
+  if (4.0 * s.particle_radius > std::min(s.shape.diameter, s.shape.length))
     refuse(fmt::format("particles of radius {:.4g} um are too large for a cylinder of diameter {:.4g} mm and "
                        "length {:.4g} mm",
-                       s.particle_radius * 1e6, 2e3 * s.shape.radius, s.shape.length * 1e3));
+                       s.particle_radius * 1e6, 1e3 * s.shape.diameter, s.shape.length * 1e3));
 }
 
 void validate_packing_fractions(const GeneratorSpec& s) {
@@ -136,7 +136,7 @@ std::size_t particle_count(const GeneratorSpec& s) {
 
 CylinderShape enlarged_cylinder(const GeneratorSpec& s, double r_inf) {
   const double d = r_inf - s.particle_radius;
-  return CylinderShape{s.shape.radius + d, s.shape.length + 2.0 * d, s.shape.horizontal};
+  return CylinderShape{s.shape.diameter + 2.0 * d, s.shape.length + 2.0 * d, s.shape.horizontal};
 }
 
 double inflated_radius(const GeneratorSpec& s) {

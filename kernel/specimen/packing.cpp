@@ -105,7 +105,7 @@ void shake(std::vector<Vec3>& x, const std::vector<Vec3>& shift, std::vector<Vec
 void check(const PackingProblem& p) {
   if (!(p.radius > 0.0) || !(p.wall_radius > 0.0) || p.wall_radius > p.radius)
     throw std::invalid_argument("pack_spheres: need 0 < wall_radius <= radius");
-  if (!(2.0 * p.wall_radius < std::min(2.0 * p.container.radius, p.container.length)))
+  if (!(2.0 * p.wall_radius < std::min(p.container.diameter, p.container.length)))
     throw std::invalid_argument("pack_spheres: the spheres do not fit into the cylinder");
   if (!(p.relaxation > 0.0 && p.relaxation <= 1.0))
     throw std::invalid_argument("pack_spheres: relaxation must be in (0, 1]");
@@ -128,7 +128,7 @@ std::vector<Vec3> random_centres(const CylinderShape& container, double wall_rad
     const double u = 2.0 * unit_random(rng) - 1.0, v = 2.0 * unit_random(rng) - 1.0;
     const double a = wall_radius + d.length * unit_random(rng);
     if (u * u + v * v > 1.0) continue;
-    x.push_back(cylinder_point(d, a, u * d.radius, v * d.radius));
+    x.push_back(cylinder_point(d, a, u * d.radius(), v * d.radius()));
   }
   return x;
 }

@@ -6,23 +6,25 @@
 #include <string>
 
 #include "kernel/bonds.hpp"
+#include "kernel/params.hpp"
 #include "kernel/particles.hpp"
 
 namespace aerobpm {
 
 // Cylinder the specimen fills. Axis along z (vertical, compression) or x (horizontal, bending); the base centre
-// is the origin: z in [0, length] (vertical) or x in [0, length] (horizontal).
+// is the origin: z in [0, length] (vertical) or x in [0, length] (horizontal). The config gives the diameter.
 struct CylinderShape {
-  double radius = 6.1e-3;   // m
-  double length = 27.8e-3;  // m
+  double diameter = 12.2 * units::mm;
+  double length = 27.8 * units::mm;
   bool horizontal = false;
+  double radius() const { return 0.5 * diameter; }
 };
 
 struct SpecimenMaterial {
   double particle_density = 147.0;     // kg/m^3: aerogel density / packing fraction of the spheres
-  double particle_youngs = 100e6;      // Pa
+  double particle_youngs = 100.0 * units::MPa;
   double particle_poisson = 0.2;
-  double bond_youngs = 100e6;          // Pa
+  double bond_youngs = 100.0 * units::MPa;
   double bond_poisson = 0.2;
 };
 
@@ -30,9 +32,9 @@ struct SpecimenMaterial {
 // The defaults are the full-scale compression specimen of the paper's Table 1.
 struct GeneratorSpec {
   CylinderShape shape;
-  double particle_radius = 152.5e-6;   // m, final radius after the shrink
-  double bond_radius = 122.5e-6;       // m (a bond gets min(r_b, r_i, r_j))
-  double bond_distance = 366.5e-6;      // m, centre-distance threshold for a bond
+  double particle_radius = 152.5 * units::um;  // final radius after the shrink
+  double bond_radius = 122.5 * units::um;      // a bond gets min(r_b, r_i, r_j)
+  double bond_distance = 366.5 * units::um;    // centre-distance threshold for a bond
   double packing_fraction = 0.4525;    // final (after the shrink); sets the particle count
   std::size_t particle_count = 0;      // if > 0 it overrides packing_fraction
   double packing_fraction_initial = 0.58;  // during the force-biased stage (sets the inflated radius)

@@ -1,6 +1,7 @@
 #pragma once
-// TOML -> GeneratorSpec. Every key is declared once below (ParamSpec: key with its unit, default, range, meaning);
-// the --help text and the key table of docs/specimen.md are generated from the same declarations.
+// TOML -> GeneratorSpec. Every key is declared once in specimen_config.cpp (Field: key with its unit, range,
+// meaning, bound to the member it fills; the default is the member's); the --help text and the key table of
+// docs/specimen.md are generated from the same declarations.
 //
 //   seed = 1                       # std::mt19937_64 seed of the random placement
 //   [cylinder]  diameter_mm, length_mm, orientation = "vertical" | "horizontal"
@@ -11,7 +12,6 @@
 //   [material]  particle_density_kg_m3, particle_youngs_modulus_MPa, ...
 //
 // Lengths are given at full scale; [coarse_graining] multiplies them by s (see coarse_grain()).
-#include <span>
 #include <string>
 
 #include "kernel/io/config.hpp"
@@ -20,12 +20,27 @@
 
 namespace aerobpm {
 
-std::span<const ParamSpec> cylinder_params();
-std::span<const ParamSpec> particle_params();
-std::span<const ParamSpec> bond_params();
-std::span<const ParamSpec> packing_params();
-std::span<const ParamSpec> coarse_graining_params();
-std::span<const ParamSpec> material_params();
+// The keys the specimen's [material] table shares with the model's [model] table.
+inline constexpr ParamSpec kParticleDensityKey{"particle_density_kg_m3", 1.0, 1e-3, 1e5,
+                                               "density of the primary particles (aerogel density / packing "
+                                               "fraction: 66.5 / 0.4525)"};
+inline constexpr ParamSpec kBondYoungsKey{"bond_youngs_modulus_MPa", units::MPa, 1e-6, 1e6,
+                                          "Young's modulus E_b of the bonds"};
+
+// The [coarse_graining] keys: how to choose the factor s that coarse_grain() applies to the full-scale spec.
+struct CoarseGraining {
+  std::size_t target_particles = 0;
+  double scale = 1.0;
+};
+
+// The declared keys of each table.
+Fields<GeneratorSpec> top_level_params();
+Fields<CylinderShape> cylinder_params();
+Fields<GeneratorSpec> particle_params();
+Fields<GeneratorSpec> bond_params();
+Fields<GeneratorSpec> packing_params();
+Fields<CoarseGraining> coarse_graining_params();
+Fields<SpecimenMaterial> material_params();
 
 // Reads the specimen keys of table t (the root of a specimen file, or a [specimen] table of a larger config).
 // Does not call finish(): the caller decides when all keys of the document have been read.

@@ -19,11 +19,22 @@ constexpr std::int64_t kFormatVersion = 1;
   throw std::runtime_error(fmt::format("{}: {}: {}", f.path(), object, what));
 }
 
+// A field the file stores at half its value: the file keeps the cylinder's radius (format version 1), the spec
+// the diameter its config gives.
+template <class D>  // double, or const double for writing
+struct Halved {
+  D& value;
+};
+template <class T>
+inline constexpr bool is_halved = false;
+template <class D>
+inline constexpr bool is_halved<Halved<D>> = true;
+
 // Every field of the generator parameters, with its stored name (SI units in the names). One list serves the
 // writer and the reader, so they cannot drift apart.
 template <class Spec, class F>
 void visit_spec(Spec& s, F&& f) {
-  f("cylinder_radius_m", s.shape.radius);
+  f("cylinder_radius_m", Halved{s.shape.diameter});
   f("cylinder_length_m", s.shape.length);
   f("cylinder_horizontal", s.shape.horizontal);
   f("particle_radius_m", s.particle_radius);
@@ -70,16 +81,18 @@ void visit_stats(Stats& s, F&& f) {
 auto attribute_writer(h5::File& file, const std::string& group) {
   return [&file, group](const char* name, const auto& v) {
     using T = std::decay_t<decltype(v)>;
-    if constexpr (std::is_floating_point_v<T>) file.set_attribute(group, name, static_cast<double>(v));
+    if constexpr (is_halved<T>) file.set_attribute(group, name, 0.5 * v.value);
+    else if constexpr (std::is_floating_point_v<T>) file.set_attribute(group, name, static_cast<double>(v));
     else if constexpr (std::is_signed_v<T>) file.set_attribute(group, name, static_cast<std::int64_t>(v));
     else file.set_attribute(group, name, static_cast<std::uint64_t>(v));
   };
 }
 
 auto attribute_reader(const h5::File& file, const std::string& group) {
-  return [&file, group](const char* name, auto& v) {
+  return [&file, group](const char* name, auto&& v) {
     using T = std::decay_t<decltype(v)>;
-    if constexpr (std::is_floating_point_v<T>) v = file.double_attribute(group, name);
+    if constexpr (is_halved<T>) v.value = 2.0 * file.double_attribute(group, name);
+    else if constexpr (std::is_floating_point_v<T>) v = file.double_attribute(group, name);
     else if constexpr (std::is_same_v<T, bool>) v = file.uint_attribute(group, name) != 0;
     else if constexpr (std::is_signed_v<T>) v = static_cast<T>(file.int_attribute(group, name));
     else v = static_cast<T>(file.uint_attribute(group, name));

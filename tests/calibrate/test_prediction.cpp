@@ -21,7 +21,7 @@ ModelSpec calibrated() {
   ModelSpec m;
   m.bond_youngs = 15e6;
   m.particle_youngs_ratio = 0.3;
-  m.bond_law = {BondLawKind::aerogel, ParamValues{{0.0352, -0.3, 30.0}}};
+  m.bond_law = AerogelLaw{0.0352, -0.3, 30.0};
   return m;
 }
 }  // namespace
@@ -79,17 +79,19 @@ TEST_CASE("with the strain-based yield the recovered strain is the same for ever
 TEST_CASE("stress-based yield in prediction: sigma_y scaled by the modulus ratio to the power m", "[prediction]") {
   ModelSpec m;
   m.bond_youngs = 16e6;
-  m.bond_law = {BondLawKind::aerogel_stress_yield, ParamValues{{0.64e6, -0.7, 65.0}}};
+  m.bond_law = AerogelStressYieldLaw{0.64e6, -0.7, 65.0};
   const PowerLaw law;  // the paper's: ratio (46.5 / 66.3)^3.11
   const double r = law.ratio(46.5, 66.3);
   const ModelSpec kept = model_at_density(m, law, 46.5, 66.3);
   CHECK(kept.bond_youngs == Approx(16e6 * r).epsilon(1e-15));
-  CHECK(kept.bond_law.values.si[0] == 0.64e6);  // m = 0: the yield stress stays, the yield strain grows as 1/E
+  auto sigma_y = [](const ModelSpec& s) { return std::get<AerogelStressYieldLaw>(s.bond_law).sigma_y; };
+  CHECK(sigma_y(kept) == 0.64e6);  // m = 0: the yield stress stays, the yield strain grows as 1/E
   const ModelSpec like_strain = model_at_density(m, law, 46.5, 66.3, 1.0);
-  CHECK(like_strain.bond_law.values.si[0] / like_strain.bond_youngs == Approx(0.64e6 / 16e6).epsilon(1e-14));
+  CHECK(sigma_y(like_strain) / like_strain.bond_youngs == Approx(0.64e6 / 16e6).epsilon(1e-14));
   const ModelSpec steeper = model_at_density(m, law, 46.5, 66.3, 1.6);
-  CHECK(steeper.bond_law.values.si[0] / steeper.bond_youngs == Approx(0.04 * std::pow(r, 0.6)).epsilon(1e-14));
-  CHECK(steeper.bond_law.values.si[1] == -0.7);  // beta and alpha untouched
-  m.bond_law = {BondLawKind::aerogel, ParamValues{{0.04, -0.7, 65.0}}};
-  CHECK(model_at_density(m, law, 46.5, 66.3, 1.6).bond_law.values.si[0] == 0.04);  // strain-based: no effect
+  CHECK(sigma_y(steeper) / steeper.bond_youngs == Approx(0.04 * std::pow(r, 0.6)).epsilon(1e-14));
+  CHECK(std::get<AerogelStressYieldLaw>(steeper.bond_law).beta == -0.7);  // beta and alpha untouched
+  m.bond_law = AerogelLaw{0.04, -0.7, 65.0};
+  const ModelSpec by_strain = model_at_density(m, law, 46.5, 66.3, 1.6);
+  CHECK(std::get<AerogelLaw>(by_strain.bond_law).eps_y == 0.04);  // strain-based: no effect
 }

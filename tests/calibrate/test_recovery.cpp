@@ -22,14 +22,14 @@ Recovery recover(const std::vector<double>& truth, const std::vector<double>& st
   CalibrationProblem p;
   p.specimens.push_back(generate(load_generator_spec(std::string(AEROBPM_SOURCE_DIR) + "/configs/specimens/cg_300.toml")));
   p.model.bond_youngs = 20e6;
-  p.model.bond_law = {BondLawKind::aerogel, ParamValues{truth}};
+  p.model.bond_law = AerogelLaw{truth[0], truth[1], truth[2]};
   // The synthetic curve is made at the same speed, so the runs need not be quasi-static; but much faster runs
   // are dynamic enough to give the cost spurious flat valleys (docs/identifiability.md).
   p.compression.punch_speed = 4.0;
   p.compression.slow_strain = 0.0;  // no slow elastic start: here the curves need not be quasi-static
   p.measured.path = "synthetic";
   p.measured.curve = run_compression(p.specimens[0], p.model, p.compression).curve;
-  p.model.bond_law.values.si = start;
+  p.model.bond_law = AerogelLaw{start[0], start[1], start[2]};
 
   CalibrationSpec spec;
   spec.fit_modulus = false;  // E_b is known here; step 1 has its own test

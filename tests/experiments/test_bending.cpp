@@ -25,7 +25,7 @@ ModelSpec model() {
   ModelSpec m;
   m.bond_youngs = 14e6;
   m.particle_youngs_ratio = 0.3;
-  m.bond_law = {BondLawKind::aerogel, ParamValues{{0.0352, -0.3, 30.0}}};
+  m.bond_law = AerogelLaw{0.0352, -0.3, 30.0};
   return m;
 }
 

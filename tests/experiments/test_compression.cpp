@@ -28,7 +28,7 @@ const Specimen& small_specimen(std::uint64_t seed = 1) {
 ModelSpec paper_model() {
   ModelSpec m;
   m.bond_youngs = 20e6;
-  m.bond_law = {BondLawKind::aerogel, ParamValues{{0.0352, -0.3, 30.0}}};
+  m.bond_law = AerogelLaw{0.0352, -0.3, 30.0};
   return m;
 }
 
@@ -57,7 +57,7 @@ TEST_CASE("compression with the paper's law: elastic to ~4 %, yielding beyond, e
 
 TEST_CASE("elastic bonds and 2 % strain: unloading retraces loading within 2 %", "[compression]") {
   ModelSpec m = paper_model();
-  m.bond_law = default_bond_law("linear_elastic");
+  m.bond_law = LinearElasticLaw{};
   CompressionSpec spec;
   spec.max_strain = 0.02;
   spec.punch_speed = 0.1;  // the elastic range rings at 0.5 m/s (3-8 % gaps); it is quasi-static at 0.1 m/s

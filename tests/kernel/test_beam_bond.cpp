@@ -21,7 +21,7 @@ BeamRef beam_reference(const Scene& s) {
 
 Scene prescribed_pair() {
   Scene s = test::bonded_pair();
-  s.bond_law = default_bond_law("linear_elastic");
+  s.bond_law = LinearElasticLaw{};
   s.particles.prescribed = {1, 1};
   return s;
 }

@@ -64,7 +64,7 @@ void check_path(const Scene& scene, const ClosedFormAerogel& law, const std::vec
 }  // namespace
 
 TEST_CASE("law functions: elastic, softening, collapse, interlocking", "[bond_law]") {
-  const AerogelLaw::Coeffs k(ParamValues{{0.0352, -0.3, 30.0}});
+  const AerogelLaw k{0.0352, -0.3, 30.0};
   const double e = 50e6;
   BondStatus s = BondStatus::intact;
   double c_max = 0.0;
@@ -85,7 +85,7 @@ TEST_CASE("law functions: elastic, softening, collapse, interlocking", "[bond_la
 }
 
 TEST_CASE("stress-based yield: the yield strain is sigma_y / E per bond", "[bond_law]") {
-  const AerogelStressYieldLaw::Coeffs k(ParamValues{{2e6, -0.3, 30.0}});
+  const AerogelStressYieldLaw k{2e6, -0.3, 30.0};
   BondStatus s = BondStatus::intact;
   double c_max = 0.0;
   // E = 50 MPa: eps_y = 0.04; E = 100 MPa: eps_y = 0.02.
@@ -95,9 +95,9 @@ TEST_CASE("stress-based yield: the yield strain is sigma_y / E per bond", "[bond
 }
 
 TEST_CASE("bond law registry: lookup by name, unknown names are refused", "[bond_law]") {
-  CHECK(bond_law_info("aerogel").kind == BondLawKind::aerogel);
-  CHECK(bond_law_info("aerogel_stress_yield").params.size() == 3);
-  CHECK_THROWS_WITH(bond_law_info("aerogle"), Catch::Contains("unknown bond law 'aerogle'") &&
+  CHECK(std::holds_alternative<AerogelLaw>(bond_law_named("aerogel")));
+  CHECK(parameter_count(bond_law_named("aerogel_stress_yield")) == 3);
+  CHECK_THROWS_WITH(bond_law_named("aerogle"), Catch::Contains("unknown bond law 'aerogle'") &&
                                                    Catch::Contains("'aerogel'"));
 }
 
@@ -107,7 +107,7 @@ TEST_CASE("one bond along elastic -> softening -> collapse -> pull-back -> re-co
   const ClosedFormAerogel law{params[0], params[1], params[2], 100e6};
   const double c_col = law.eps_y * (1.0 - 1.0 / law.beta);
   Scene s = test::bonded_pair();
-  s.bond_law = {BondLawKind::aerogel, ParamValues{params}};
+  s.bond_law = AerogelLaw{params[0], params[1], params[2]};
   s.particles.prescribed = {1, 1};
   const std::vector<Waypoint> path = {
       {-0.01, 100},               // tension, elastic

@@ -87,7 +87,7 @@ BondPass bond_pass(const Scene& s, double dt, double break_strain) {
   k.compute(r.bonds);
   r.slots.resize(r.bonds.size());
   const std::vector<double> weight(r.bonds.size(), 1.0);
-  const AerogelLaw::Coeffs law(s.bond_law.values);
+  const AerogelLaw law = std::get<AerogelLaw>(s.bond_law);
   r.result = Packs ? compute_bond_forces<AerogelLaw, Breakage>(law, r.bonds, k, s.particles, dt, break_strain,
                                                                weight.data(), r.slots)
                    : compute_bond_forces_one_by_one<AerogelLaw, Breakage>(law, r.bonds, k, s.particles, dt,

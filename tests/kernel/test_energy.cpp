@@ -18,7 +18,7 @@ struct EnergyTrace {
 // Runs `duration` seconds, sampling the total energy; compares the mean of the first and last tenth.
 EnergyTrace trace(double safety, double duration) {
   Scene s = test::bonded_block(4, 4, 4, 7);
-  s.bond_law = default_bond_law("linear_elastic");
+  s.bond_law = LinearElasticLaw{};
   s.effects = Effects{};
   s.effects.particle_contacts = s.effects.wall_contacts = s.effects.rolling_resistance = false;
   s.solver.time_step_safety = safety;
@@ -44,7 +44,7 @@ EnergyTrace trace(double safety, double duration) {
 
 TEST_CASE("undamped bonded cluster: no energy drift over 1e5 steps, fluctuation ~ dt^2", "[energy]") {
   Scene probe = test::bonded_block(4, 4, 4, 7);
-  probe.bond_law = default_bond_law("linear_elastic");
+  probe.bond_law = LinearElasticLaw{};
   probe.effects.particle_contacts = probe.effects.wall_contacts = false;
   const double dt = Simulation(probe).time_step();
   const double duration = 1e5 * dt;  // 1e5 steps at the chosen time step

@@ -14,7 +14,7 @@ using namespace aerobpm;
 namespace {
 Scene block_between_plates(const std::vector<double>& law, std::uint64_t seed) {
   Scene s = test::bonded_block(6, 6, 8, seed);
-  s.bond_law = {BondLawKind::aerogel, ParamValues{law}};
+  s.bond_law = AerogelLaw{law[0], law[1], law[2]};
   const double r = s.particles.radius[0];
   s.walls.push_back(Wall::plane("platform", Vec3(0, 0, -r), Vec3::UnitZ()));
   s.walls.push_back(Wall::plane("punch", Vec3(0, 0, 7 * 370e-6 + r), -Vec3::UnitZ()));
@@ -35,8 +35,8 @@ bool all_finite(const Simulation& sim) {
 // relative to the bond's yield force.
 double worst_law_error(const Simulation& sim) {
   const Bonds& b = sim.bonds();
-  const auto& v = sim.scene().bond_law.values;
-  const double eps_y = v[0], beta = v[1], alpha = v[2], c_col = eps_y * (1.0 - 1.0 / beta);
+  const auto& law = std::get<AerogelLaw>(sim.scene().bond_law);
+  const double eps_y = law.eps_y, beta = law.beta, alpha = law.alpha, c_col = eps_y * (1.0 - 1.0 / beta);
   double worst = 0.0;
   for (std::size_t q = 0; q < b.size(); ++q) {
     const Vec3 d = sim.particles().position[b.second[q]] - sim.particles().position[b.first[q]];

@@ -17,7 +17,7 @@ Scene two_spheres(double gap, double speed, double restitution) {
   s.particles.velocity[0] = Vec3(0.5 * speed, 0, 0);
   s.particles.velocity[1] = Vec3(-0.5 * speed, 0, 0);
   s.effects.wall_contacts = false;
-  s.contact_law = ContactLaw::from(ParamValues{{0.1, 0.05, restitution}});
+  s.contact_law = ContactLaw{.sliding_friction = 0.1, .rolling_friction = 0.05, .restitution = restitution};
   return s;
 }
 

@@ -58,7 +58,7 @@ TEST_CASE("Verlet pair list equals a brute-force search on random packings", "[n
 TEST_CASE("during a run every touching pair is in the Verlet list, also after moves far beyond the skin",
           "[neighbors]") {
   Scene s = random_gas(800, 4e-3, 5, 0.2);
-  s.contact_law = ContactLaw::from(ParamValues{{0.3, 0.05, 0.9}});
+  s.contact_law = ContactLaw{.sliding_friction = 0.3, .rolling_friction = 0.05, .restitution = 0.9};
   Simulation sim(s);
   const Vec3 start = sim.particles().position[0];
   const double skin = s.solver.skin_ratio * 100e-6;

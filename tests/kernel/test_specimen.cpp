@@ -37,7 +37,7 @@ namespace {
 // A small vertical (or horizontal) specimen with the full-scale structure: 4 mm x 6 mm, ~2,300 particles.
 GeneratorSpec small_spec(std::uint64_t seed = 7, bool horizontal = false) {
   GeneratorSpec s;
-  s.shape = CylinderShape{2.0e-3, 6.0e-3, horizontal};
+  s.shape = CylinderShape{.diameter = 4.0e-3, .length = 6.0e-3, .horizontal = horizontal};
   s.seed = seed;
   return s;
 }
@@ -237,7 +237,7 @@ TEST_CASE("statistics of the small specimen are consistent with its arrays", "[s
 
 TEST_CASE("structure statistics of a hand-made specimen", "[specimen]") {
   GeneratorSpec spec;
-  spec.shape = CylinderShape{1e-3, 2e-3, false};
+  spec.shape = CylinderShape{.diameter = 2e-3, .length = 2e-3, .horizontal = false};
   spec.bond_distance = 0.4e-3;
   Particles p;
   p.add(Vec3(0, 0, 1e-3), 0.1e-3, 100, 1e6, 0.2);
@@ -324,7 +324,7 @@ TEST_CASE("coarse graining: same cylinder, r = s r_full, bond radius and distanc
   CHECK(c.particle_radius == Approx(s * full.particle_radius));
   CHECK(c.bond_radius == Approx(s * full.bond_radius));
   CHECK(c.bond_distance == Approx(s * full.bond_distance));
-  CHECK(c.shape.radius == full.shape.radius);
+  CHECK(c.shape.radius() == full.shape.radius());
   CHECK(c.shape.length == full.shape.length);
   CHECK(static_cast<double>(particle_count(c)) == Approx(1000).margin(1));
   // Inflation ratio (and so the relative gap) is the same up to the enlarged-cylinder correction.
@@ -334,7 +334,7 @@ TEST_CASE("coarse graining: same cylinder, r = s r_full, bond radius and distanc
 TEST_CASE("config: defaults equal GeneratorSpec{}, keys in their units, unknown keys refused", "[specimen]") {
   const GeneratorSpec d = parse_generator_spec("", "empty.toml");
   const GeneratorSpec ref;
-  CHECK(d.shape.radius == Approx(ref.shape.radius).epsilon(1e-15));  // 0.5 * 12.2 mm, rounding aside
+  CHECK(d.shape.radius() == Approx(ref.shape.radius()).epsilon(1e-15));  // 0.5 * 12.2 mm, rounding aside
   CHECK(d.shape.length == Approx(ref.shape.length).epsilon(1e-15));
   CHECK(d.particle_radius == ref.particle_radius);
   CHECK(d.bond_radius == ref.bond_radius);
@@ -364,7 +364,7 @@ bond_youngs_modulus_MPa = 2.5
 )",
                                                "t.toml");
   CHECK(s.seed == 42);
-  CHECK(s.shape.radius == Approx(7.935e-3));
+  CHECK(s.shape.radius() == Approx(7.935e-3));
   CHECK(s.shape.length == Approx(40e-3));
   CHECK(s.shape.horizontal);
   CHECK(s.particle_radius == Approx(150e-6));
@@ -425,14 +425,14 @@ TEST_CASE("every preset config loads", "[specimen]") {
     CHECK(s.particle_radius > 0.0);
   }
   const GeneratorSpec full = load_generator_spec(dir + "full_scale.toml");
-  CHECK(full.shape.radius == Approx(6.1e-3));
+  CHECK(full.shape.radius() == Approx(6.1e-3));
   CHECK(full.shape.length == Approx(27.8e-3));
   CHECK(full.particle_radius == Approx(152.5e-6));
   CHECK(full.bond_radius == Approx(122.5e-6));
   CHECK_FALSE(full.shape.horizontal);
   const GeneratorSpec bend = load_generator_spec(dir + "bending_full.toml");
   CHECK(bend.shape.horizontal);
-  CHECK(bend.shape.radius == Approx(7.935e-3));
+  CHECK(bend.shape.radius() == Approx(7.935e-3));
   CHECK(bend.shape.length == Approx(40e-3));
   CHECK(static_cast<double>(particle_count(load_generator_spec(dir + "cg_5k.toml"))) == Approx(5000).margin(2));
 }
@@ -464,7 +464,7 @@ TEST_CASE("HDF5 round trip is exact and the XDMF file describes particles and bo
   CHECK(l.version == s.version);
   CHECK(l.config_text == s.config_text);
   CHECK(l.spec.seed == s.spec.seed);
-  CHECK(l.spec.shape.radius == s.spec.shape.radius);
+  CHECK(l.spec.shape.radius() == s.spec.shape.radius());
   CHECK(l.spec.shape.horizontal == s.spec.shape.horizontal);
   CHECK(l.spec.bond_distance == s.spec.bond_distance);
   CHECK(l.spec.max_iterations == s.spec.max_iterations);
