@@ -17,6 +17,7 @@ aerobpm_test_program(kernel_tests
   kernel/test_hard_cases.cpp
   kernel/test_hertz_mindlin.cpp
   kernel/test_neighbor_list.cpp
+  kernel/test_params.cpp
   kernel/test_walls.cpp
 )
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kernel/test_specimen.cpp)  # TEMP until the generator lands
@@ -26,6 +27,7 @@ aerobpm_test_program(specimen_tests
 endif()
 
 aerobpm_test_program(calibrate_tests
+  calibrate/test_config_defaults.cpp
   calibrate/test_cost.cpp
   calibrate/test_evaluation_log.cpp
   calibrate/test_measured_curve.cpp
