@@ -3,7 +3,7 @@
 // meaning, bound to the member it fills; the default is the member's); the --help text and the key table of
 // docs/specimen.md are generated from the same declarations.
 //
-//   seed = 1                       # std::mt19937_64 seed of the random placement
+//   seed                           # std::mt19937_64 seed of the random placement
 //   [cylinder]  diameter_mm, length_mm, orientation = "vertical" | "horizontal"
 //   [particles] radius_um, packing_fraction (or count), packing_fraction_initial
 //   [bonds]     radius_um, distance_um
