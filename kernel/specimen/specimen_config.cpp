@@ -70,9 +70,11 @@ constexpr std::array<Field<SpecimenMaterial>, 5> kMaterial{{
     {{"bond_poisson_ratio", 1.0, -0.99, 0.49, "bond Poisson ratio"}, &SpecimenMaterial::bond_poisson},
 }};
 
+const char* orientation(const CylinderShape& c) { return c.horizontal ? "horizontal" : "vertical"; }
+
 void read_cylinder(const ConfigTable& t, CylinderShape& c) {
   t.read(kCylinder, c);
-  const std::string o = t.string("orientation", "vertical");
+  const std::string o = t.string("orientation", orientation(c));
   if (o != "vertical" && o != "horizontal")
     t.fail("orientation", fmt::format("\"{}\" is not an orientation; expected \"vertical\" (axis along z, "
                                       "compression) or \"horizontal\" (axis along x, bending)",
@@ -159,12 +161,13 @@ GeneratorSpec load_generator_spec(const std::string& path, std::string* config_t
 }
 
 std::string describe_specimen_config() {
-  std::string out =
+  std::string out = fmt::format(
       "- Top level: `description` (free text) and the keys of the table *Top level* below.\n"
-      "- `[cylinder]` also takes `orientation` = \"vertical\" (default: axis along z, compression) or "
-      "\"horizontal\" (axis along x, bending).\n"
+      "- `[cylinder]` also takes `orientation` = \"vertical\" (axis along z, compression) or \"horizontal\" "
+      "(axis along x, bending); default \"{}\".\n"
       "- Lengths are full-scale values; `[coarse_graining]` multiplies particle radius, bond radius and bond "
-      "distance by s.\n\n";
+      "distance by s.\n\n",
+      orientation(CylinderShape{}));
   out += fmt::format("Top level\n\n{}\n", describe(top_level_params()));
   out += section("cylinder", cylinder_params());
   out += section("particles", particle_params());
