@@ -18,11 +18,10 @@ namespace aerobpm {
 std::vector<double> default_profile_steps() { return {-0.3, -0.2, -0.1, -0.05, 0.0, 0.05, 0.1, 0.2, 0.3}; }
 
 void check_profile_steps(const ModelSpec& optimum, const std::vector<std::size_t>& fit, const std::vector<double>& steps) {
-  const auto& info = bond_law_info(optimum.bond_law.kind);
   for (std::size_t k : fit)
     for (double step : steps) {
-      const ParamSpec& p = info.params[k];
-      const double v = optimum.bond_law.values[k] * (1.0 + step) / p.to_si;
+      const ParamSpec& p = parameter_spec(optimum.bond_law, k);
+      const double v = parameter(optimum.bond_law, k) * (1.0 + step) / p.to_si;
       if (!(v >= p.min && v <= p.max))
         throw std::invalid_argument(fmt::format("--steps: step {} moves {} to {:.6g}, outside its range [{}, {}] ({})",
                                                 step, p.key, v, p.min, p.max, p.meaning));
@@ -32,19 +31,19 @@ void check_profile_steps(const ModelSpec& optimum, const std::vector<std::size_t
 std::vector<ProfilePoint> cost_profile(const ModelSpec& optimum, const std::vector<std::size_t>& fit,
                                        const std::vector<double>& steps, const ModelCost& cost, Progress& progress) {
   check_profile_steps(optimum, fit, steps);
-  const auto& info = bond_law_info(optimum.bond_law.kind);
   std::vector<ProfilePoint> points;
   std::optional<CostTerms> at_optimum;
   for (std::size_t k : fit)
     for (double step : steps) {
       ModelSpec m = optimum;
-      m.bond_law.values.si[k] *= 1.0 + step;
+      set_parameter(m.bond_law, k, parameter(m.bond_law, k) * (1.0 + step));
       const bool centre = step == 0.0;
       if (centre && !at_optimum) at_optimum = cost(m);
       const CostTerms t = centre ? *at_optimum : cost(m);
-      points.push_back({std::string(info.params[k].key), step, m.bond_law.values[k] / info.params[k].to_si, t});
+      const ParamSpec& p = parameter_spec(m.bond_law, k);
+      points.push_back({std::string(p.key), step, parameter(m.bond_law, k) / p.to_si, t});
       progress.update(0, double(points.size()) / double(fit.size() * steps.size()),
-                      fmt::format("{} {:+.0f} %: cost {:.4g} MPa", info.params[k].key, 100 * step, t.total() * 1e-6));
+                      fmt::format("{} {:+.0f} %: cost {:.4g} MPa", p.key, 100 * step, t.total() * 1e-6));
     }
   return points;
 }

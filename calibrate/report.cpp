@@ -1,7 +1,5 @@
 #include "calibrate/report.hpp"
 
-#include <cmath>
-
 #include <fmt/format.h>
 
 #include <filesystem>

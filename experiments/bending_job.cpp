@@ -43,7 +43,7 @@ BendingJobResult run_bending_job(const BendingJob& job) {
   const FolderLock lock(c.output.directory, "aerobpm bend " + c.path);
   log_model(c.model);
   spdlog::info("three-point bending: span {:.6g} mm, supports and punch {:.6g} / {:.6g} mm, punch {:.6g} mm/s to {:.6g} mm",
-               spec.span * 1e3, 2e3 * spec.support_radius, 2e3 * spec.punch_radius, spec.punch_speed * 1e3,
+               spec.span * 1e3, 2e3 * spec.support_radius(), 2e3 * spec.punch_radius(), spec.punch_speed * 1e3,
                spec.max_displacement * 1e3);
   const std::vector<Specimen> specimens = make_specimens_logged(c.specimens);
   Progress progress("bend", specimens.size());

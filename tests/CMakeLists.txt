@@ -18,6 +18,7 @@ aerobpm_test_program(kernel_tests
   kernel/test_hertz_mindlin.cpp
   kernel/test_neighbor_list.cpp
   kernel/test_toml_document.cpp
+  kernel/test_params.cpp
   kernel/test_walls.cpp
 )
 aerobpm_test_program(specimen_tests
@@ -25,6 +26,7 @@ aerobpm_test_program(specimen_tests
 )
 
 aerobpm_test_program(calibrate_tests
+  calibrate/test_config_defaults.cpp
   calibrate/test_cost.cpp
   calibrate/test_evaluation_log.cpp
   calibrate/test_inputs.cpp

@@ -92,12 +92,12 @@ TEST_CASE("prediction.md has a row per target, with distances only where a curve
 TEST_CASE("profile: every parameter times (1 + step), the optimum evaluated once, bad steps refused first",
           "[profile]") {
   ModelSpec optimum;
-  optimum.bond_law = {BondLawKind::aerogel, ParamValues{{0.04, -0.5, 40.0}}};
+  optimum.bond_law = AerogelLaw{0.04, -0.5, 40.0};
   int calls = 0;
   const ModelCost cost = [&](const ModelSpec& m) {
     ++calls;
-    const auto& v = m.bond_law.values;
-    return CostTerms{std::abs(v[0] - 0.04), std::abs(v[2] - 40.0)};
+    const AerogelLaw& law = std::get<AerogelLaw>(m.bond_law);
+    return CostTerms{std::abs(law.eps_y - 0.04), std::abs(law.alpha - 40.0)};
   };
   const auto points = cost_profile(optimum, {0, 2}, {-0.1, 0.0, 0.1}, cost);
   REQUIRE(points.size() == 6);

@@ -57,7 +57,7 @@ TEST_CASE("a model file replaces the material, the experiment keeps its effects 
   fitted.poisson = 0.25;
   fitted.particle_density = 150.0;
   fitted.contact.restitution = 0.7;
-  fitted.bond_law = {BondLawKind::aerogel, ParamValues{{0.041, -0.55, 44.0}}};
+  fitted.bond_law = AerogelLaw{0.041, -0.55, 44.0};
   write(d / "fitted.toml", model_toml(fitted) + "\n[fit]\ncost_MPa = 1.0\n");
   const ModelSpec m = with_model_file(experiment, (d / "fitted.toml").string());
   CHECK(m.bond_youngs == fitted.bond_youngs);
@@ -65,7 +65,8 @@ TEST_CASE("a model file replaces the material, the experiment keeps its effects 
   CHECK(m.poisson == 0.25);
   CHECK(m.particle_density == 150.0);
   CHECK(m.contact.restitution == 0.7);
-  CHECK(m.bond_law.values.si == fitted.bond_law.values.si);
+  CHECK(std::get<AerogelLaw>(m.bond_law).eps_y == 0.041);
+  CHECK(std::get<AerogelLaw>(m.bond_law).alpha == 44.0);
   CHECK(!m.effects.damping);
   CHECK(m.solver.time_step_safety == 0.4);
 
