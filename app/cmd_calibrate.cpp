@@ -51,8 +51,8 @@ void add_calibrate_command(CLI::App& app) {
                   "the config's [model]: the multi-fidelity route of docs/fidelity.md")
       ->check(CLI::ExistingFile);
   cmd->add_option("--initial-step", opt->overrides.initial_step,
-                  "initial simplex: each coordinate x (1 + this); e.g. 0.02 when starting from a coarse fit")
-      ->check(CLI::Range(1e-6, 10.0));
+                  "initial simplex: each coordinate x (1 + this); e.g. 0.02 when starting from a coarse fit "
+                  "([calibration] initial_step, same range)");
   cmd->footer(experiment_keys_help(describe_calibration_keys() + "\n[compression]\n" + describe(compression_params())));
   cmd->callback([opt] { print_result(run_calibration_job(read_calibration_job(opt->config, opt->overrides))); });
 }

@@ -36,7 +36,7 @@ class SplitSink : public spdlog::sinks::base_sink<std::mutex> {
 };
 
 inline void log_to_stdout_and_stderr() {
-  spdlog::set_default_logger(std::make_shared<spdlog::logger>("aerobpm", std::make_shared<SplitSink>()));
+  spdlog::set_default_logger(std::make_shared<spdlog::logger>("", std::make_shared<SplitSink>()));
 }
 
 }  // namespace aerobpm::cli

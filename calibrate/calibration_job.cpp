@@ -52,7 +52,9 @@ CalibrationJob read_calibration_job(const std::string& path, const CalibrationOv
   const ConfigTable& root = job.config.root;
   job.compression = read_compression_spec(root);
   job.calibration = read_calibration_config(root, job.config.model.bond_law, job.config.base_dir);
-  if (o.initial_step > 0.0) job.calibration.spec.initial_step = o.initial_step;
+  if (o.initial_step)
+    job.calibration.spec.initial_step =
+        option_value(declared(calibration_params(), "initial_step"), *o.initial_step, "--initial-step");
   check_evaluation_budget(root.table("calibration"), job.calibration.spec);
   root.finish();
   job.measured = read_measured_curve(job.calibration.measured_curve);

@@ -1,6 +1,7 @@
 #pragma once
 // `aerobpm calibrate`: a calibration config read whole, its evaluation log opened (resuming what it holds), the
 // two-step fit run and its outputs written.
+#include <optional>
 #include <string>
 
 #include "calibrate/calibration.hpp"
@@ -13,7 +14,7 @@ namespace aerobpm {
 struct CalibrationOverrides {
   std::string start_model;     // a model file (e.g. a coarser calibration's fitted.toml) as the starting point
   std::string output;          // the output folder instead of [output] directory
-  double initial_step = 0.0;   // > 0: replaces [calibration] initial_step
+  std::optional<double> initial_step;  // replaces [calibration] initial_step
   bool restart = false;        // discard the evaluation log
 };
 

@@ -16,7 +16,8 @@ CompressionJob read_compression_job(const std::string& path, const ExperimentOve
   CompressionJob job{read_experiment_config(path, overrides), {}};
   job.spec = read_compression_spec(job.config.root);
   job.config.root.finish();
-  if (punch_speed_mm_s) job.spec.punch_speed = *punch_speed_mm_s * 1e-3;
+  if (punch_speed_mm_s)
+    job.spec.punch_speed = option_value(declared(compression_params(), "punch_speed_mm_s"), *punch_speed_mm_s, "--speed");
   return job;
 }
 

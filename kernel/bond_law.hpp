@@ -1,6 +1,6 @@
 #pragma once
 // Normal-force laws of the solid bond (docs/model.md section 3). Only the normal force is elasto-plastic; the beam's tangential force,
-// bending and torsion are elastic (beam_bond.hpp). Every law is a small struct that holds its coefficients (SI)
+// bending and torsion are elastic (bond_forces.hpp). Every law is a small struct that holds its coefficients (SI)
 // and has the same interface:
 //   name, fields                      the law's name in configs, and its coefficients' declarations
 //   stress(law, c, E, status, c_max)  compressive stress [Pa] (> 0 compression) at compressive strain c = -eps,

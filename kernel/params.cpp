@@ -50,4 +50,11 @@ std::string toml_value(const ParamSpec& s, double si) {
 std::string toml_value(const ParamSpec&, long long v) { return fmt::format("{}", v); }
 std::string toml_value(const ParamSpec&, bool v) { return v ? "true" : "false"; }
 
+double option_value(const ParamSpec& spec, double value, std::string_view option) {
+  if (!(value >= spec.min && value <= spec.max))
+    throw std::invalid_argument(fmt::format("{}: {} is outside the valid range [{}, {}] of {} ({})", option, value,
+                                            spec.min, spec.max, spec.key, spec.meaning));
+  return value * spec.to_si;
+}
+
 }  // namespace aerobpm

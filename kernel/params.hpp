@@ -5,6 +5,7 @@
 // struct's own default member initialisers, read from a default-constructed struct, so each is written once.
 #include <cstdint>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -68,6 +69,17 @@ template <class T>
 void set_si(const Field<T>& field, T& object, double si) {
   std::visit([&](auto member) { object.*member = static_cast<std::remove_reference_t<decltype(object.*member)>>(si); },
              field.member);
+}
+
+// A command-line option that stands for a declared key: its value checked against the key's range (config
+// units) and returned in SI. Throws std::invalid_argument naming the option, the key and the range.
+double option_value(const ParamSpec& spec, double value, std::string_view option);
+// The declaration of `key` among fields (std::logic_error if there is none: a programming error).
+template <class T>
+const ParamSpec& declared(Fields<T> fields, std::string_view key) {
+  for (const Field<T>& f : fields)
+    if (f.spec.key == key) return f.spec;
+  throw std::logic_error("no declaration of " + std::string(key));
 }
 
 // One row of a key table (--help, docs/): the key, its default, its range and its meaning as text.

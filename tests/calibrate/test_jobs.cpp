@@ -12,6 +12,7 @@
 #include "calibrate/fidelity_study.hpp"
 #include "calibrate/prediction_job.hpp"
 #include "calibrate/profile.hpp"
+#include "experiments/compression_job.hpp"
 #include "kernel/io/config.hpp"
 
 using namespace aerobpm;
@@ -36,6 +37,10 @@ TEST_CASE("the log's fingerprint covers the config, the curve, the start model a
   CHECK(calibration_fingerprint(plain) == calibration_fingerprint(read_calibration_job(config)));
   CalibrationOverrides step;
   step.initial_step = 0.02;
+  CalibrationOverrides nan_step;
+  nan_step.initial_step = std::nan("");
+  CHECK_THROWS_WITH(read_calibration_job(config, nan_step),
+                    Catch::Contains("--initial-step") && Catch::Contains("initial_step"));
   CHECK(calibration_fingerprint(read_calibration_job(config, step)) != calibration_fingerprint(plain));
   CalibrationJob other_start = plain;
   other_start.start_model_text = "[model]\n";
@@ -148,4 +153,11 @@ TEST_CASE("study.csv rows read back; comments, the header and torn rows are skip
   REQUIRE(done.size() == 1);
   CHECK(done.at("n500_v8000_s0.8_k1").wall_seconds == 12.34);
   CHECK(done.at("n500_v8000_s0.8_k1").peak_memory_mb == 56.7);
+}
+
+TEST_CASE("command-line values are checked against the declaration of the key they stand for", "[options]") {
+  const std::string config = kSource + "/tests/data/compress_small.toml";
+  CHECK(read_compression_job(config, {}, 500.0).spec.punch_speed == 0.5);
+  CHECK_THROWS_WITH(read_compression_job(config, {}, -5.0),
+                    Catch::Contains("--speed") && Catch::Contains("punch_speed_mm_s") && Catch::Contains("range"));
 }

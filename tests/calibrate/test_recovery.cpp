@@ -2,6 +2,7 @@
 // the calibration, started elsewhere, must find them again. Two known points, far apart; each runs in a few
 // minutes on one core, and ctest runs them side by side.
 #include <catch2/catch.hpp>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -38,7 +39,7 @@ Recovery recover(const std::vector<double>& truth, const std::vector<double>& st
   spec.xtol_rel = 1e-3;
   spec.ftol_rel = 1e-3;
   spec.max_evaluations = 250;
-  const std::string log_path = (std::filesystem::temp_directory_path() / ("aerobpm_recovery_" + tag + ".csv")).string();
+  const std::string log_path = (std::filesystem::temp_directory_path() / ("aerobpm_recovery_" + tag + "_" + std::to_string(::getpid()) + ".csv")).string();
   std::filesystem::remove(log_path);
   EvaluationLog log(log_path, "recovery-" + tag, log_columns(p.model.bond_law, spec));
   Recovery r{truth, start, calibrate(p, spec, log)};

@@ -613,7 +613,7 @@ TEST_CASE("an absorbing pass that does not converge is followed by a mirroring p
 }
 
 TEST_CASE("a point outside the mantle is mirrored back inside by its overshoot", "[specimen]") {
-  const CylinderShape vertical{2.0, 10.0, false}, horizontal{2.0, 10.0, true};
+  const CylinderShape vertical{4.0, 10.0, false}, horizontal{4.0, 10.0, true};  // radius 2
   CHECK((mirror_through_mantle(vertical, Vec3(0.0, 2.5, 3.0)) - Vec3(0.0, 1.5, 3.0)).norm() < 1e-15);
   CHECK((mirror_through_mantle(horizontal, Vec3(4.0, 0.0, -3.0)) - Vec3(4.0, 0.0, -1.0)).norm() < 1e-15);
   CHECK((mirror_through_mantle(vertical, Vec3(1.0, 1.0, 12.0)) - Vec3(1.0, 1.0, 12.0)).norm() == 0.0);
