@@ -1,7 +1,7 @@
 // Inputs that would run and give a meaningless answer are refused, naming the file, line or key.
 #include <catch2/catch.hpp>
-#include <fmt/format.h>
-#include <unistd.h>
+
+#include "tests/scratch.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -12,19 +12,12 @@
 #include "calibrate/prediction_job.hpp"
 
 using namespace aerobpm;
+using namespace aerobpm::testing;
 namespace fs = std::filesystem;
 
 namespace {
 const std::string kSource = AEROBPM_SOURCE_DIR;
 const std::string kCurve = "strain,stress_MPa,branch\n0.0,0.0,load\n0.1,0.5,load\n0.1,0.5,unload\n0.05,0.0,unload\n";
-
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / fmt::format("aerobpm_test_{}_{}", name, ::getpid());
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 }  // namespace
 
 TEST_CASE("measured curves: a byte-order mark is skipped; huge, zero and impossible values are refused", "[curve]") {

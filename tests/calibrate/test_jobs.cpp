@@ -1,8 +1,8 @@
 // The logic behind the calibrate, predict, profile and study commands, without their long runs: what a config
 // means, what the log's fingerprint covers, what the reports say.
 #include <catch2/catch.hpp>
-#include <fmt/format.h>
-#include <unistd.h>
+
+#include "tests/scratch.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -16,18 +16,11 @@
 #include "kernel/io/config.hpp"
 
 using namespace aerobpm;
+using namespace aerobpm::testing;
 namespace fs = std::filesystem;
 
 namespace {
 const std::string kSource = AEROBPM_SOURCE_DIR;
-
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / fmt::format("aerobpm_test_{}_{}", name, ::getpid());
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 }  // namespace
 
 TEST_CASE("the log's fingerprint covers the config, the curve, the start model and the initial step",

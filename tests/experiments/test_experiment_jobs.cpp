@@ -1,8 +1,8 @@
 // The pieces the experiment commands share: child processes without a shell, the model-file rule, the [output]
 // table, and the support-force table of bending.
 #include <catch2/catch.hpp>
-#include <fmt/format.h>
-#include <unistd.h>
+
+#include "tests/scratch.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -14,23 +14,9 @@
 #include "experiments/subprocess.hpp"
 
 using namespace aerobpm;
+using namespace aerobpm::testing;
 namespace fs = std::filesystem;
 
-namespace {
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / fmt::format("aerobpm_test_{}_{}", name, ::getpid());
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-std::string read(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
-}  // namespace
 
 TEST_CASE("a child process gets its arguments verbatim: spaces, quotes and $ are not interpreted", "[process]") {
   const fs::path d = scratch("process");
