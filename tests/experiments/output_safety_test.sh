@@ -13,15 +13,20 @@ src=$2
 work=$(mktemp -d)
 trap 'kill -9 $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
 fail() { echo "FAILED: $*"; exit 1; }
+# Runs a command that must be refused (exit code 1), its output in LOG.
+must_refuse() {
+  local log=$1 rc=0
+  shift
+  "$@" > "$log" 2>&1 || rc=$?
+  [ "$rc" -eq 1 ] || { cat "$log"; fail "$* should exit with 1, got $rc"; }
+}
 
 # 1. A failed overwrite.
 "$aerobpm" generate "$src/configs/specimens/cg_300.toml" -o "$work/s.h5" > /dev/null 2>&1
 cp "$work/s.h5" "$work/before.h5"
-set +e
+rc=0
 (trap '' XFSZ; ulimit -f 16; "$aerobpm" generate "$src/configs/specimens/cg_300.toml" --seed 2 -o "$work/s.h5") \
-  > "$work/full.out" 2> "$work/full.err"
-rc=$?
-set -e
+  > "$work/full.out" 2> "$work/full.err" || rc=$?
 cat "$work/full.err"
 [ "$rc" -eq 1 ] || fail "a failed write should exit with 1, got $rc"
 grep -q "s.h5" "$work/full.err" || fail "the error does not name the file"
@@ -33,12 +38,7 @@ cmp -s "$work/s.h5" "$work/before.h5" || fail "the previous specimen was changed
 "$aerobpm" compress "$src/tests/data/compress_small.toml" -o "$work/run" --speed 200 > "$work/first.log" 2>&1 &
 first=$!
 for _ in $(seq 100); do [ -s "$work/run/.aerobpm.lock" ] && break; sleep 0.1; done
-set +e
-"$aerobpm" compress "$src/tests/data/compress_small.toml" -o "$work/run" > "$work/second.log" 2>&1
-rc=$?
-set -e
-cat "$work/second.log"
-[ "$rc" -eq 1 ] || fail "a second run into a folder in use should exit with 1, got $rc"
+must_refuse "$work/second.log" "$aerobpm" compress "$src/tests/data/compress_small.toml" -o "$work/run"
 grep -q "in use by aerobpm compress" "$work/second.log" || fail "the second run does not name the holder"
 grep -q "pid $first" "$work/second.log" || fail "the second run does not name the holder's pid"
 kill -9 "$first"; wait "$first" 2>/dev/null || true
@@ -50,22 +50,14 @@ echo partial > "$work/run/compression.csv.tmp999999"  # as a run killed while wr
 
 # 3. An output that is a file, refused before any specimen is made.
 touch "$work/a_file"
-set +e
-"$aerobpm" compress "$src/tests/data/compress_small.toml" -o "$work/a_file" > "$work/file.log" 2>&1
-rc=$?
-set -e
-[ "$rc" -eq 1 ] || fail "an output that is a file should exit with 1, got $rc"
+must_refuse "$work/file.log" "$aerobpm" compress "$src/tests/data/compress_small.toml" -o "$work/a_file"
 grep -q "a_file: the output folder is a file" "$work/file.log" || fail "no clear message for an output file"
 if grep -q "specimen 1" "$work/file.log"; then fail "a specimen was made before the output was checked"; fi
 
 # 4. A calibration budget within the first simplex.
 sed 's/^max_evaluations = .*/max_evaluations = 3/' "$src/tests/data/calibrate_resume.toml" > "$src/tests/data/.budget_$$.toml"
 trap 'kill -9 $(jobs -p) 2>/dev/null || true; rm -rf "$work" "$src/tests/data/.budget_$$.toml"' EXIT
-set +e
-"$aerobpm" calibrate "$src/tests/data/.budget_$$.toml" -o "$work/cal" > "$work/budget.log" 2>&1
-rc=$?
-set -e
-[ "$rc" -eq 1 ] || fail "max_evaluations = 3 should exit with 1, got $rc"
+must_refuse "$work/budget.log" "$aerobpm" calibrate "$src/tests/data/.budget_$$.toml" -o "$work/cal"
 grep -q "max_evaluations" "$work/budget.log" && grep -q "at least 5" "$work/budget.log" \
   || { cat "$work/budget.log"; fail "the budget error does not name the key and the minimum"; }
 echo "outputs: failed overwrite harmless, folder lock with takeover, output checked first, budget checked"
