@@ -22,7 +22,7 @@ namespace {
 struct GenerateOptions {
   std::string config;
   std::string output;
-  std::optional<std::int64_t> seed;  // signed, so that -1 is refused instead of wrapping around
+  std::optional<std::string> seed;  // text, checked against the declaration of the config's seed
   bool keys = false;
 };
 
@@ -41,7 +41,8 @@ void run_generate(const GenerateOptions& o) {
   check_writable_folder(o.output);  // fail now, not after the generation
   std::string text;
   GeneratorSpec spec = load_generator_spec(o.config, &text);
-  if (o.seed) spec.seed = static_cast<std::uint64_t>(*o.seed);
+  if (o.seed)
+    spec.seed = static_cast<std::uint64_t>(option_integer(declared(top_level_params(), "seed"), *o.seed, "--seed"));
   spdlog::info("generating {} (seed {}) ...", o.config, spec.seed);
   Specimen s = generate(spec);
   s.config_text = text;
@@ -63,8 +64,7 @@ void add_generate_command(CLI::App& app) {
   cmd->add_option("CONFIG", opt->config, "specimen config (TOML), e.g. configs/specimens/full_scale.toml")
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", opt->output, "output HDF5 file (the .xdmf is written beside it)");
-  cmd->add_option("--seed", opt->seed, "random seed, an integer >= 0 (overrides the config's seed)")
-      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", opt->seed, "random seed, an integer >= 0 (overrides the config's seed)");
   cmd->add_flag("--keys", opt->keys, "print the config keys (Markdown table) and exit");
   cmd->footer("Config keys (lengths at full scale; see docs/specimen.md):\n\n" + describe_specimen_config());
   cmd->callback([opt] { run_generate(*opt); });

@@ -3,8 +3,10 @@
 #include <spdlog/spdlog.h>
 
 #include <exception>
+#include <new>
 
 #include "app/commands.hpp"
+#include "app/common.hpp"
 #include "app/log_sinks.hpp"
 
 // Exit codes (README): 0 done; 1 an error in a config, an input file, an output or a run (the message on stderr
@@ -24,10 +26,18 @@ int main(int argc, char** argv) {
   aerobpm::cli::add_profile_command(app);
   aerobpm::cli::add_study_command(app);
   aerobpm::cli::add_distance_command(app);
+  if (const std::string unknown = aerobpm::cli::unknown_command(app, argc, argv); !unknown.empty()) {
+    spdlog::error("{}", unknown);
+    return static_cast<int>(CLI::ExitCodes::ExtrasError);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const std::bad_alloc&) {
+    spdlog::error("out of memory (a specimen or a run larger than this machine's memory; see its size in the log "
+                  "above, and coarse-grain further or use a larger machine)");
+    return 1;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 1;

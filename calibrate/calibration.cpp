@@ -15,6 +15,14 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+// A log row's key: E_b and every law parameter, the fitted ones and those held at the model's value, in the
+// law's order (the columns of log_columns()).
+std::vector<double> log_key(const ModelSpec& model) {
+  std::vector<double> key = {model.bond_youngs};
+  for (std::size_t k = 0; k < parameter_count(model.bond_law); ++k) key.push_back(parameter(model.bond_law, k));
+  return key;
+}
+
 std::vector<std::size_t> fit_indices(const BondLaw& law, const CalibrationSpec& spec) {
   if (!spec.fit.empty()) return spec.fit;
   std::vector<std::size_t> all(parameter_count(law));
@@ -34,8 +42,7 @@ double fit_modulus(const CalibrationProblem& p, const CalibrationSpec& spec, Eva
   short_run.punch_speed *= spec.modulus_speed_ratio;
   const double target = out.measured_modulus;
   for (int run = 1; run <= spec.max_modulus_runs; ++run) {
-    std::vector<double> key = {model.bond_youngs};  // log key: E_b and the law parameters
-    for (std::size_t k = 0; k < parameter_count(model.bond_law); ++k) key.push_back(parameter(model.bond_law, k));
+    const std::vector<double> key = log_key(model);
     double e_sim;
     if (auto logged = log.find("modulus", key)) {
       e_sim = logged->cost;
@@ -83,15 +90,14 @@ struct Objective {
     CostTerms terms;
     bool ran = false;
     EnsembleRun run;
-    std::vector<double> key = {model.bond_youngs};  // log key: E_b and the fitted parameters
-    key.insert(key.end(), x.begin(), x.end());
+    ModelSpec m = model;
+    for (std::size_t k = 0; k < fit.size(); ++k) set_parameter(m.bond_law, fit[k], x[k]);
+    const std::vector<double> key = log_key(m);
     if (auto logged = log->find("simplex", key)) {
       terms = {logged->cost_load, logged->cost_unload};
       ++replayed;
     } else {
       const auto t0 = Clock::now();
-      ModelSpec m = model;
-      for (std::size_t k = 0; k < fit.size(); ++k) set_parameter(m.bond_law, fit[k], x[k]);
       run = run_compression_ensemble(problem->specimens, m, problem->compression);
       terms = curve_distance(problem->measured.curve, run.mean, spec->cost_grid);
       const double secs = seconds_since(t0);
@@ -126,6 +132,12 @@ double nlopt_objective(const std::vector<double>& x, std::vector<double>&, void*
   }
 }
 
+std::string format_vector(const std::vector<double>& v) {
+  std::string out;
+  for (double x : v) out += fmt::format(" {:.6g}", x);
+  return out;
+}
+
 const char* result_name(nlopt::result r) {
   switch (r) {
     case nlopt::SUCCESS: return "success";
@@ -139,13 +151,9 @@ const char* result_name(nlopt::result r) {
 }
 }  // namespace
 
-std::vector<std::string> log_columns(const BondLaw& law, const CalibrationSpec& spec) {
+std::vector<std::string> log_columns(const BondLaw& law) {
   std::vector<std::string> names = {"bond_youngs_modulus_Pa"};
-  const auto fitted = fitted_names(law, spec);
-  if (fitted.size() != parameter_count(law))
-    throw std::invalid_argument("the evaluation log needs the modulus step and the simplex to vary the same law "
-                                "parameters: fit all of them");
-  names.insert(names.end(), fitted.begin(), fitted.end());
+  for (std::size_t k = 0; k < parameter_count(law); ++k) names.emplace_back(parameter_spec(law, k).key);
   return names;
 }
 
@@ -196,6 +204,9 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
     } catch (const nlopt::forced_stop&) {
       if (obj.error) std::rethrow_exception(obj.error);
       throw;
+    } catch (const std::invalid_argument& e) {  // NLopt's own checks: the config's checks should have caught it
+      throw std::runtime_error(fmt::format("NLopt refused the simplex ({}): start{}, initial step{}", e.what(),
+                                           format_vector(x), format_vector(step)));
     }
     x = obj.best_x;
     if (round > 0) out.stop_reason += fmt::format(" after {} restart(s)", round);

@@ -69,7 +69,7 @@ CalibrationResult calibrate(const CalibrationProblem& problem, const Calibration
 
 // The names of the fitted parameters of a spec for a law (outputs).
 std::vector<std::string> fitted_names(const BondLaw& law, const CalibrationSpec& spec);
-// The parameter columns of the evaluation log: E_b, then the law's parameters.
-std::vector<std::string> log_columns(const BondLaw& law, const CalibrationSpec& spec);
+// The parameter columns of the evaluation log: E_b, then every parameter of the law (fitted or held).
+std::vector<std::string> log_columns(const BondLaw& law);
 
 }  // namespace aerobpm

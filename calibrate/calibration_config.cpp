@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <filesystem>
 
@@ -67,12 +68,15 @@ std::vector<std::size_t> read_fit(const ConfigTable& t, const BondLaw& law) {
       t.fail(kFit.key, fmt::format("'{}' is not a parameter of bond law '{}' (its parameters:{})", key,
                                    bond_law_name(law), known));
     }
+    if (std::find(fit.begin(), fit.end(), k) != fit.end())
+      t.fail(kFit.key, fmt::format("'{}' is named twice: give each parameter once", key));
     fit.push_back(k);
   }
   return fit;
 }
 
-// One bound (SI) per fitted parameter; the ends of the declared ranges when the key is absent.
+// One bound (SI) per fitted parameter, inside the parameter's declared range; the ends of the declared ranges
+// when the key is absent.
 std::vector<double> read_bounds(const ConfigTable& t, const KeyDoc& d, const BondLaw& law,
                                 const std::vector<std::size_t>& fit, bool lower) {
   std::vector<double> out;
@@ -86,8 +90,28 @@ std::vector<double> read_bounds(const ConfigTable& t, const KeyDoc& d, const Bon
   const auto v = t.numbers(d.key);
   if (v.size() != fit.size())
     t.fail(d.key, fmt::format("expected {} values (one per fitted parameter), found {}", fit.size(), v.size()));
-  for (std::size_t k = 0; k < v.size(); ++k) out.push_back(v[k] * parameter_spec(law, fit[k]).to_si);
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    const ParamSpec& p = parameter_spec(law, fit[k]);
+    if (!(v[k] >= p.min && v[k] <= p.max))
+      t.fail(d.key, fmt::format("{} bound {} of {} is outside its declared range [{}, {}] ({})", d.key, v[k], p.key,
+                                p.min, p.max, p.meaning));
+    out.push_back(v[k] * p.to_si);
+  }
   return out;
+}
+
+// The simplex starts at the start model's values: each must lie within its bounds, or NLopt refuses the problem
+// only after step 1 has run.
+void check_start_inside(const ConfigTable& t, const BondLaw& law, const CalibrationSpec& s) {
+  for (std::size_t k = 0; k < s.fit.size(); ++k) {
+    const ParamSpec& p = parameter_spec(law, s.fit[k]);
+    const double start = parameter(law, s.fit[k]);
+    if (!(start >= s.lower[k] && start <= s.upper[k]))
+      t.fail(t.has(kLower.key) ? kLower.key : kUpper.key,
+             fmt::format("the start {} = {} (the model's value) lies outside the bounds [{}, {}]: widen lower/upper "
+                         "or start inside them (--start or the [model] table)",
+                         p.key, start / p.to_si, s.lower[k] / p.to_si, s.upper[k] / p.to_si));
+  }
 }
 
 void read_modulus_window(const ConfigTable& t, ModulusWindow& window) {
@@ -110,8 +134,12 @@ CalibrationConfig read_calibration_config(const ConfigTable& root, const BondLaw
   s.lower = read_bounds(t, kLower, law, s.fit, true);
   s.upper = read_bounds(t, kUpper, law, s.fit, false);
   for (std::size_t k = 0; k < s.fit.size(); ++k)
-    if (!(s.lower[k] < s.upper[k]))
-      t.fail(kLower.key, fmt::format("lower bound {} is not below the upper bound {}", s.lower[k], s.upper[k]));
+    if (!(s.lower[k] < s.upper[k])) {
+      const ParamSpec& p = parameter_spec(law, s.fit[k]);
+      t.fail(kLower.key, fmt::format("lower bound {} of {} is not below its upper bound {}", s.lower[k] / p.to_si,
+                                     p.key, s.upper[k] / p.to_si));
+    }
+  check_start_inside(t, law, s);
   t.read(kCalibration, s);
   read_modulus_window(t, s.window);
   return c;

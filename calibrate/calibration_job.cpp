@@ -9,6 +9,7 @@
 
 #include "experiments/compression_config.hpp"
 #include "experiments/run_log.hpp"
+#include "experiments/warnings.hpp"
 #include "kernel/io/toml_document.hpp"
 #include "kernel/io/folder_lock.hpp"
 
@@ -76,24 +77,26 @@ std::string calibration_fingerprint(const CalibrationJob& job) {
 CalibrationJobResult run_calibration_job(const CalibrationJob& job) {
   const ExperimentConfig& c = job.config;
   const FolderLock lock(c.output.directory, "aerobpm calibrate " + c.path);
+  const WarningRecorder warnings;
   const std::string log_path = job.log_path();
   if (job.restart) std::filesystem::remove(log_path);
   CalibrationProblem problem{job.measured, {}, c.model, job.compression};
   const CalibrationSpec& spec = job.calibration.spec;
-  const std::vector<std::string> columns = log_columns(problem.model.bond_law, spec);
+  const std::vector<std::string> columns = log_columns(problem.model.bond_law);
   EvaluationLog log(log_path, calibration_fingerprint(job), columns);
   if (!log.entries().empty())
     spdlog::info("resuming from {} ({} finished evaluations)", log_path, log.entries().size());
 
   log_model(problem.model);
   problem.specimens = make_specimens_logged(c.specimens);
+  check_punch_speed(c.root, problem.specimens, problem.model, problem.compression);
   spdlog::info("calibrating against {} with {} specimen(s); punch {} mm/s; simplex over {} parameter(s)",
                job.calibration.measured_curve, problem.specimens.size(), problem.compression.punch_speed * 1e3,
-               columns.size() - 1);
+               spec.fit.size());
   CalibrationJobResult out;
   out.result = calibrate(problem, spec, log);
   out.files = write_calibration_outputs(c.output.directory, out.result, problem, log, c.path, c.root.text(),
-                                        c.specimens.seeds);
+                                        c.specimens.seeds, warnings.messages());
   return out;
 }
 

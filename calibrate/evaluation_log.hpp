@@ -14,7 +14,7 @@ namespace aerobpm {
 struct Evaluation {
   std::string stage;            // "modulus" or "simplex"
   int index = 0;                // 1-based within its stage
-  std::vector<double> params;   // the varied values, in the log's parameter order
+  std::vector<double> params;   // E_b and every law parameter, in the log's column order
   double cost = 0.0;            // Eq. 3 cost (simplex), or the simulated modulus in Pa (modulus stage)
   double cost_load = 0.0, cost_unload = 0.0;
   double wall_seconds = 0.0;

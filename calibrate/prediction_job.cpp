@@ -1,8 +1,10 @@
 #include "calibrate/prediction_job.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
 
@@ -10,6 +12,7 @@
 #include "experiments/compression_config.hpp"
 #include "experiments/model_file.hpp"
 #include "experiments/run_log.hpp"
+#include "experiments/warnings.hpp"
 #include "kernel/io/folder_lock.hpp"
 
 namespace aerobpm {
@@ -17,8 +20,20 @@ namespace aerobpm {
 namespace {
 namespace fs = std::filesystem;
 
+// An aerogel is lighter than the solid it is made of (alginate about 1,600 kg/m^3): a density beyond that is a
+// typo or a wrong unit.
+constexpr ParamSpec kDensity{"density_kg_m3", 1.0, 0.1, 2000.0, "aerogel density of the target"};
+constexpr ParamSpec kReferenceDensity{"reference_density_kg_m3", 1.0, 0.1, 2000.0,
+                                      "aerogel density the model was calibrated at"};
+constexpr ParamSpec kYieldStressExponent{"yield_stress_exponent", 1.0, -10.0, 10.0,
+                                         "aerogel_stress_yield only: sigma_y scales with (E / E_ref)^this"};
+
+// The density in a curve's `# density_kg_m3 = ...` header (0 when there is none), inside kDensity's range.
 double density_from_curve(const std::string& path) {
   const auto d = read_measured_curve(path).number("density_kg_m3");
+  if (d && !(*d >= kDensity.min && *d <= kDensity.max))
+    throw std::invalid_argument(fmt::format("{}: header density_kg_m3 = {} is outside the valid range [{}, {}]", path,
+                                            *d, kDensity.min, kDensity.max));
   return d ? *d : 0.0;
 }
 
@@ -28,11 +43,13 @@ double calibration_density(const std::string& model_file) {
   return fit.has("measured_curve") ? density_from_curve(fit.string("measured_curve")) : 0.0;
 }
 
-PowerLaw read_power_law(const ConfigTable& t, const std::string& base, std::string& data_path) {
+PowerLaw read_power_law(const ConfigTable& t, const std::string& base, PredictionConfig& c) {
   PowerLaw law;
   if (t.has("data")) {
-    data_path = resolve_path(base, t.string("data"));
-    const DensityModulusData d = read_density_modulus(data_path);
+    c.power_law_data = resolve_path(base, t.string("data"));
+    const DensityModulusData d = read_density_modulus(c.power_law_data);
+    const auto [lo, hi] = std::minmax_element(d.density.begin(), d.density.end());
+    if (lo != d.density.end()) c.data_densities = {*lo, *hi};
     return fit_power_law(d.density, d.modulus_MPa);
   }
   law.a = t.number("a", law.a);
@@ -44,9 +61,9 @@ PredictionTarget read_target(const ConfigTable& g, const std::string& base) {
   PredictionTarget p;
   p.name = g.string("name");
   if (g.has("measured_curve")) p.measured_curve = resolve_path(base, g.string("measured_curve"));
-  p.density = g.has("density_kg_m3") ? g.number("density_kg_m3")
-                                      : (p.measured_curve.empty() ? 0.0 : density_from_curve(p.measured_curve));
-  if (!(p.density > 0.0)) g.fail("density_kg_m3", "give the density (or a measured curve with a density header)");
+  p.density = g.has(kDensity.key) ? g.read_value(kDensity, 0.0)
+                                   : (p.measured_curve.empty() ? 0.0 : density_from_curve(p.measured_curve));
+  if (!(p.density > 0.0)) g.fail(kDensity.key, "give the density (or a measured curve with a density header)");
   return p;
 }
 }  // namespace
@@ -61,12 +78,12 @@ PredictionConfig read_prediction_config(const ConfigTable& root, const std::stri
   if (!model_override.empty() && t.has("model")) (void)t.string("model");  // --model wins
   if (!fs::exists(c.model_file))
     t.fail("model", fmt::format("calibrated model '{}' does not exist (run `aerobpm calibrate` first)", c.model_file));
-  c.law = read_power_law(t.table("power_law"), base, c.power_law_data);
-  c.reference_density = t.has("reference_density_kg_m3") ? t.number("reference_density_kg_m3")
-                                                         : calibration_density(c.model_file);
+  c.law = read_power_law(t.table("power_law"), base, c);
+  c.reference_density = t.has(kReferenceDensity.key) ? t.read_value(kReferenceDensity, 0.0)
+                                                      : calibration_density(c.model_file);
   if (!(c.reference_density > 0.0))
-    t.fail("reference_density_kg_m3", "not given, and the calibrated model's curve has no density_kg_m3 header");
-  c.yield_stress_exponent = t.number("yield_stress_exponent", c.yield_stress_exponent);
+    t.fail(kReferenceDensity.key, "not given, and the calibrated model's curve has no density_kg_m3 header");
+  c.yield_stress_exponent = t.read_value(kYieldStressExponent, c.yield_stress_exponent);
   for (const ConfigTable& g : t.tables("target")) {
     c.targets.push_back(read_target(g, base));
     for (std::size_t k = 0; k + 1 < c.targets.size(); ++k)
@@ -88,6 +105,17 @@ PredictionJob read_prediction_job(const std::string& path, const ExperimentOverr
   return job;
 }
 
+std::vector<std::string> extrapolated_densities(const PredictionConfig& c) {
+  std::vector<std::string> out;
+  if (!c.data_densities) return out;
+  const auto [lo, hi] = *c.data_densities;
+  const auto outside = [&](double rho) { return rho < lo || rho > hi; };
+  if (outside(c.reference_density)) out.push_back(fmt::format("the reference ({:.4g} kg/m^3)", c.reference_density));
+  for (const PredictionTarget& t : c.targets)
+    if (outside(t.density)) out.push_back(fmt::format("{} ({:.4g} kg/m^3)", t.name, t.density));
+  return out;
+}
+
 std::string file_stem(const std::string& name) {
   std::string s;
   for (char ch : name) s += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
@@ -105,6 +133,10 @@ std::string prediction_report(const PredictionConfig& c, const std::vector<Predi
     md += fmt::format("Eq. 1 fitted to {} points (`{}`): ln E = **{:.4f}** (+- {:.4f}) + **{:.4f}** (+- {:.4f}) ln rho, "
                       "R^2 = {:.4f} (E in MPa, rho in kg/m^3; the paper: -11.25 + 3.11 ln rho).\n\n",
                       c.law.points, c.power_law_data, c.law.a, c.law.se_a, c.law.b, c.law.se_b, c.law.r2);
+  if (const auto outside = extrapolated_densities(c); !outside.empty())
+    md += fmt::format("**Extrapolated** beyond the densities of the Eq. 1 data ({:.4g} to {:.4g} kg/m^3), where the "
+                      "power law is not backed by measurements: {}.\n\n",
+                      c.data_densities->first, c.data_densities->second, fmt::join(outside, ", "));
   md += "| target | density (kg/m^3) | E / E_ref | E predicted (MPa) | E measured (MPa) | residual strain "
         "predicted | residual strain measured | Eq. 3 distance (MPa) | / area |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const PredictionItem& item : items) {
@@ -119,19 +151,24 @@ std::string prediction_report(const PredictionConfig& c, const std::vector<Predi
                       item.target.density, item.modulus_ratio, item.simulated_modulus * 1e-6, e_meas,
                       item.residual_strain, measured_residual, distance, rel);
   }
-  return md + "\n![measured and predicted curves](prediction.png)\n";
+  return md + "\n![measured and predicted curves](prediction.png)\n\n";
 }
 
 PredictionJobResult run_prediction_job(const PredictionJob& job) {
   const ExperimentConfig& c = job.config;
   const PredictionConfig& pc = job.prediction;
   const FolderLock lock(c.output.directory, "aerobpm predict " + c.path);
+  const WarningRecorder warnings;
   if (pc.power_law_data.empty())
     spdlog::info("Eq. 1: ln E = {:.4f} + {:.4f} ln rho (given)", pc.law.a, pc.law.b);
   else
     spdlog::info("Eq. 1 fitted to {} points of {}: ln E = {:.4f} (+- {:.4f}) + {:.4f} (+- {:.4f}) ln rho, R^2 = {:.4f}",
                  pc.law.points, pc.power_law_data, pc.law.a, pc.law.se_a, pc.law.b, pc.law.se_b, pc.law.r2);
   spdlog::info("calibrated at rho_ref = {:.4g} kg/m^3", pc.reference_density);
+  if (const auto outside = extrapolated_densities(pc); !outside.empty())
+    spdlog::warn("Eq. 1 extrapolated: {} outside the data's densities {:.4g} to {:.4g} kg/m^3 (flagged in "
+                 "prediction.md)",
+                 fmt::join(outside, ", "), pc.data_densities->first, pc.data_densities->second);
   log_model(c.model);
   const std::vector<Specimen> specimens = make_specimens_logged(c.specimens);
 
@@ -157,7 +194,7 @@ PredictionJobResult run_prediction_job(const PredictionJob& job) {
   out.figure = (fs::path(c.output.directory) / "prediction.png").string();
   plot_curves(out.figure, series, "prediction across crosslinking degrees (Eq. 1)");
   out.report = (fs::path(c.output.directory) / "prediction.md").string();
-  write_file_atomically(out.report, prediction_report(pc, out.items));
+  write_file_atomically(out.report, prediction_report(pc, out.items) + warnings_markdown(warnings.messages()));
   return out;
 }
 

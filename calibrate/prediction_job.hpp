@@ -5,7 +5,9 @@
 //                yield_stress_exponent (aerogel_stress_yield only)
 //   [prediction.power_law] data = "modulus_vs_density.csv" (fitted) or a, b (given; default: the paper's)
 //   [[prediction.target]] name, density_kg_m3 (default: from its curve's header), measured_curve
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "calibrate/prediction.hpp"
@@ -18,6 +20,7 @@ struct PredictionConfig {
   std::string model_file;
   PowerLaw law;
   std::string power_law_data;          // empty: a and b given
+  std::optional<std::pair<double, double>> data_densities;  // the data's lowest and highest density (kg/m^3)
   double reference_density = 0.0;      // kg/m^3
   double yield_stress_exponent = 0.0;  // stress-based yield only: sigma_y ~ (E ratio)^this
   std::vector<PredictionTarget> targets;
@@ -46,6 +49,10 @@ PredictionJobResult run_prediction_job(const PredictionJob& job);
 
 // prediction.md: Eq. 1, the model, and a row per target (densities, moduli, residual strains, distances).
 std::string prediction_report(const PredictionConfig& c, const std::vector<PredictionItem>& items);
+
+// Eq. 1 is fitted over the data's densities: outside them it is an extrapolation. The densities of the targets
+// and the reference that lie outside, as "0.5 g/L (20 kg/m^3)" phrases; empty when a and b were given.
+std::vector<std::string> extrapolated_densities(const PredictionConfig& c);
 
 // A file-name-safe form of a target name ("0.5 g/L" -> "0_5_g_L").
 std::string file_stem(const std::string& name);

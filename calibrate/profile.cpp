@@ -75,6 +75,7 @@ ProfileJobResult run_profile_job(const ProfileJob& job) {
   const FolderLock lock(c.output.directory, "aerobpm profile " + c.path);
   const MeasuredCurve measured = read_measured_curve(job.calibration.measured_curve);
   const std::vector<Specimen> specimens = make_specimens_logged(c.specimens);
+  check_punch_speed(c.root, specimens, c.model, job.compression);
   log_model(c.model);
   const CalibrationSpec& spec = job.calibration.spec;
   const ModelCost cost = [&](const ModelSpec& m) {

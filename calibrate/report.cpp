@@ -6,6 +6,7 @@
 
 #include "experiments/outputs.hpp"
 #include "experiments/subprocess.hpp"
+#include "experiments/warnings.hpp"
 
 namespace aerobpm {
 
@@ -40,7 +41,8 @@ std::string history_csv(const EvaluationLog& log, const std::vector<std::string>
 CalibrationOutputs write_calibration_outputs(const std::string& dir, const CalibrationResult& r,
                                              const CalibrationProblem& p, const EvaluationLog& log,
                                              const std::string& config_path, const std::string& config_text,
-                                             const std::vector<std::uint64_t>& seeds) {
+                                             const std::vector<std::uint64_t>& seeds,
+                                             const std::vector<std::string>& warnings) {
   std::filesystem::create_directories(dir);
   CalibrationOutputs o;
   auto path = [&](const char* name) { return (std::filesystem::path(dir) / name).string(); };
@@ -88,6 +90,7 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
       r.start_cost.total() * 1e-6, r.best_cost.total() * 1e-6, r.start_cost.total() / r.measured_area,
       r.best_cost.total() / r.measured_area, r.best_cost.load * 1e-6, r.best_cost.unload * 1e-6, r.evaluations,
       r.replayed, r.stop_reason, r.wall_seconds);
+  md += warnings_markdown(warnings);
   md += "Files: `fitted.toml` (the model), `history.csv` (every evaluation), `fit.csv` / `fit.h5` / `fit.xdmf` (the "
         "fitted curve and final states), `log.csv` (the resumable evaluation log).\n";
   write_file_atomically(o.report_md, md);

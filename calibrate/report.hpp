@@ -19,6 +19,7 @@ struct CalibrationOutputs {
 CalibrationOutputs write_calibration_outputs(const std::string& dir, const CalibrationResult& r,
                                              const CalibrationProblem& p, const EvaluationLog& log,
                                              const std::string& config_path, const std::string& config_text,
-                                             const std::vector<std::uint64_t>& seeds);
+                                             const std::vector<std::uint64_t>& seeds,
+                                             const std::vector<std::string>& warnings = {});
 
 }  // namespace aerobpm

@@ -16,5 +16,6 @@ add_library(aerobpm_experiments
   run_result.cpp
   specimen_source.cpp
   subprocess.cpp
+  warnings.cpp
 )
 target_link_libraries(aerobpm_experiments PUBLIC aerobpm_kernel spdlog::spdlog)

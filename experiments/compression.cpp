@@ -28,11 +28,20 @@ class CompressionProtocol {
         area_(std::numbers::pi * specimen.spec.shape.radius() * specimen.spec.shape.radius()),
         load_(spec.strain_spacing), unload_(spec.strain_spacing) {}
 
+  // Time steps the punch takes at full speed to cross one interval of the strain grid, at the initial time step.
+  double steps_per_grid_interval() const {
+    return spec_.strain_spacing * height_ / (spec_.punch_speed * sim_.time_step());
+  }
+
+  double time_step() const { return sim_.time_step(); }
+
   CompressionRun run(Progress& progress, std::size_t task) {
     const auto t0 = std::chrono::steady_clock::now();
     dt_min_ = dt_max_ = sim_.time_step();
     travel(-spec_.punch_speed, progress, task);
     final_kinetic_ratio_ = kinetic_ratio();
+    max_kinetic_ratio_ = std::max(max_kinetic_ratio_, final_kinetic_ratio_);
+    turn_strain_ = strain();
     if (spec_.unload) travel(+spec_.punch_speed, progress, task);
     CompressionRun out;
     out.curve.load = load_.branch(false);
@@ -41,7 +50,9 @@ class CompressionProtocol {
     s = simulation_summary(sim_, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
                            dt_min_, dt_max_);
     s.max_kinetic_ratio = max_kinetic_ratio_;
+    s.kinetic_ratio_from = kinetic_ratio_from();
     s.final_kinetic_ratio = final_kinetic_ratio_;
+    s.turn_strain = turn_strain_;
     s.residual_strain = residual_strain_;
     s.height = height_, s.area = area_;
     out.final_state = final_state(sim_);
@@ -66,6 +77,9 @@ class CompressionProtocol {
 
   double strain() const { return (top_ - sim_.scene().walls[1].point.z()) / height_; }
   double punch_force() const { return sim_.scene().walls[1].force.z(); }
+  // The energy ratio is large and meaningless while the first contacts form (little elastic energy yet): it is
+  // tracked from 1 % strain on, or from half the test's strain in a shorter test.
+  double kinetic_ratio_from() const { return std::min(0.01, 0.5 * spec_.max_strain); }
   double kinetic_ratio() const {
     const Energy e = sim_.energy();
     return e.elastic() > 0.0 ? e.kinetic() / e.elastic() : 0.0;
@@ -103,7 +117,7 @@ class CompressionProtocol {
       if (loading ? after >= next_energy : after <= next_energy) {
         next_energy += loading ? spec_.energy_every : -spec_.energy_every;
         const double ratio = kinetic_ratio();
-        if (loading && after > 0.01) max_kinetic_ratio_ = std::max(max_kinetic_ratio_, ratio);
+        if (loading && after > kinetic_ratio_from()) max_kinetic_ratio_ = std::max(max_kinetic_ratio_, ratio);
         const double load_share = spec_.unload ? 0.5 : 1.0;  // of the whole run, for the time left
         const double done = loading ? load_share * after / spec_.max_strain
                                     : 0.5 + 0.5 * (spec_.max_strain - after) / spec_.max_strain;
@@ -131,7 +145,7 @@ class CompressionProtocol {
   double area_;
   StrainGridAverager load_, unload_;
   double dt_min_ = 0.0, dt_max_ = 0.0, max_kinetic_ratio_ = 0.0, final_kinetic_ratio_ = 0.0;
-  double residual_strain_ = 0.0;
+  double residual_strain_ = 0.0, turn_strain_ = 0.0;
 };
 }  // namespace
 
@@ -141,6 +155,21 @@ CompressionRun run_compression(const Specimen& specimen, const ModelSpec& model,
   if (!(spec.punch_speed > 0.0)) throw std::invalid_argument("punch speed must be > 0");
   CompressionProtocol protocol(specimen, model, spec);
   return protocol.run(progress, task);
+}
+
+double steps_per_grid_interval(const Specimen& specimen, const ModelSpec& model, const CompressionSpec& spec) {
+  return CompressionProtocol(specimen, model, spec).steps_per_grid_interval();
+}
+
+std::string punch_speed_problem(double steps, const CompressionSpec& spec) {
+  return fmt::format("at {:.6g} mm/s the punch crosses a strain interval of the recorded curve ({}) in {:.3g} time "
+                     "steps, fewer than {:.0f}: {}; at most {:.4g} mm/s for this specimen and model",
+                     spec.punch_speed * 1e3, spec.strain_spacing, steps,
+                     steps < kMinStepsPerGridInterval ? kMinStepsPerGridInterval : kQuasiStaticStepsPerGridInterval,
+                     steps < kMinStepsPerGridInterval ? "points of the curve would have no sample at all"
+                                                      : "the curve is sampled coarsely and the run far from quasi-static",
+                     spec.punch_speed * 1e3 * steps /
+                         (steps < kMinStepsPerGridInterval ? kMinStepsPerGridInterval : kQuasiStaticStepsPerGridInterval));
 }
 
 EnsembleRun run_compression_ensemble(const std::vector<Specimen>& specimens, const ModelSpec& model,

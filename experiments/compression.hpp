@@ -3,6 +3,7 @@
 // moves down at constant speed to the target strain, then up until its force stays zero.
 // Stress = punch force / initial cross-section, strain = punch travel / initial height; both branches on a fixed
 // strain grid, the force averaged over each grid interval.
+#include <string>
 #include <vector>
 
 #include "experiments/curve.hpp"
@@ -42,6 +43,16 @@ struct CompressionRun {
 
 CompressionRun run_compression(const Specimen& specimen, const ModelSpec& model, const CompressionSpec& spec,
                                Progress& progress = Progress::silent(), std::size_t task = 0);
+
+// Time steps the punch, at full speed, takes to cross one interval of the strain grid on this specimen with this
+// model (at the initial time step). Costs one scene set-up, no steps.
+double steps_per_grid_interval(const Specimen& specimen, const ModelSpec& model, const CompressionSpec& spec);
+// Fewer than kMinStepsPerGridInterval leaves points of the curve without a sample (refused); fewer than
+// kQuasiStaticStepsPerGridInterval samples it coarsely, at speeds far from quasi-static (a warning).
+inline constexpr double kMinStepsPerGridInterval = 1.0;
+inline constexpr double kQuasiStaticStepsPerGridInterval = 10.0;
+// What is wrong with a speed that gives `steps` per grid interval, with the fastest speed that would do.
+std::string punch_speed_problem(double steps, const CompressionSpec& spec);
 
 using EnsembleRun = Ensemble<CompressionRun>;
 

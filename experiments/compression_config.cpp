@@ -1,6 +1,11 @@
 #include "experiments/compression_config.hpp"
 
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
 #include <array>
+#include <limits>
 
 namespace aerobpm {
 
@@ -34,8 +39,30 @@ Fields<CompressionSpec> compression_params() { return kCompression; }
 
 CompressionSpec read_compression_spec(const ConfigTable& root) {
   CompressionSpec s;
-  root.table("compression").read(kCompression, s);
+  const ConfigTable t = root.table("compression");
+  t.read(kCompression, s);
+  // A modulus needs a few points below 4 % strain and a curve a few points per branch: a grid as coarse as the
+  // test itself would put a point past the turning strain.
+  if (s.strain_spacing * kMinGridPoints > s.max_strain)
+    t.fail("strain_spacing",
+           fmt::format("{} gives fewer than {:.0f} points up to max_strain = {}: at most {:.3g}", s.strain_spacing,
+                       kMinGridPoints, s.max_strain, s.max_strain / kMinGridPoints));
   return s;
+}
+
+void check_punch_speed(const ConfigTable& root, const std::vector<Specimen>& specimens, const ModelSpec& model,
+                       const CompressionSpec& spec, std::string_view option) {
+  double fewest = std::numeric_limits<double>::infinity();
+  for (const Specimen& specimen : specimens) fewest = std::min(fewest, steps_per_grid_interval(specimen, model, spec));
+  if (fewest >= kQuasiStaticStepsPerGridInterval) return;
+  const std::string problem = punch_speed_problem(fewest, spec);
+  if (fewest >= kMinStepsPerGridInterval) {
+    spdlog::warn("{}: {}", option.empty() ? root.table("compression").where("punch_speed_mm_s") : std::string(option),
+                 problem);
+    return;
+  }
+  if (!option.empty()) throw std::invalid_argument(fmt::format("{}: {}", option, problem));
+  root.table("compression").fail("punch_speed_mm_s", problem);
 }
 
 }  // namespace aerobpm

@@ -3,9 +3,19 @@
 #include "experiments/compression.hpp"
 #include "kernel/io/config.hpp"
 
+#include <string_view>
+#include <vector>
+
 namespace aerobpm {
 
 Fields<CompressionSpec> compression_params();
+// Refuses a strain grid with fewer than kMinGridPoints points up to max_strain.
+inline constexpr double kMinGridPoints = 10.0;
 CompressionSpec read_compression_spec(const ConfigTable& root);
+// Refuses a punch speed that leaves points of the curve without a sample on one of the specimens, warns of one
+// that samples it coarsely (compression.hpp); the message names `option` when the speed came from one (e.g.
+// "--speed"), else [compression] punch_speed_mm_s of root.
+void check_punch_speed(const ConfigTable& root, const std::vector<Specimen>& specimens, const ModelSpec& model,
+                       const CompressionSpec& spec, std::string_view option = {});
 
 }  // namespace aerobpm

@@ -13,11 +13,14 @@ namespace aerobpm {
 
 CompressionJob read_compression_job(const std::string& path, const ExperimentOverrides& overrides,
                                     std::optional<double> punch_speed_mm_s) {
-  CompressionJob job{read_experiment_config(path, overrides), {}};
+  CompressionJob job{read_experiment_config(path, overrides), {}, {}};
   job.spec = read_compression_spec(job.config.root);
   job.config.root.finish();
-  if (punch_speed_mm_s)
-    job.spec.punch_speed = option_value(declared(compression_params(), "punch_speed_mm_s"), *punch_speed_mm_s, "--speed");
+  if (punch_speed_mm_s) {
+    job.speed_option = "--speed";
+    job.spec.punch_speed =
+        option_value(declared(compression_params(), "punch_speed_mm_s"), *punch_speed_mm_s, job.speed_option);
+  }
   return job;
 }
 
@@ -28,6 +31,7 @@ CompressionJobResult run_compression_job(const CompressionJob& job) {
   spdlog::info("compression to strain {} at {} mm/s, grid {}", job.spec.max_strain, job.spec.punch_speed * 1e3,
                job.spec.strain_spacing);
   const std::vector<Specimen> specimens = make_specimens_logged(c.specimens);
+  check_punch_speed(c.root, specimens, c.model, job.spec, job.speed_option);
   Progress progress("compress", specimens.size());
   CompressionJobResult out{run_compression_ensemble(specimens, c.model, job.spec, progress), {}};
   progress.finish();

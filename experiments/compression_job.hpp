@@ -12,6 +12,7 @@ namespace aerobpm {
 struct CompressionJob {
   ExperimentConfig config;
   CompressionSpec spec;
+  std::string speed_option;  // "--speed" when the punch speed came from that option
 };
 
 // Reads every table of the config (unknown keys are refused); punch_speed_mm_s, when given, replaces

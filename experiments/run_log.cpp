@@ -24,10 +24,12 @@ std::vector<Specimen> make_specimens_logged(const SpecimenSource& source) {
 }
 
 void log_summary(const RunSummary& s) {
-  spdlog::info("run: {} particles, {} bonds; {} steps (dt {:.3g} .. {:.3g} s), {:.1f} s wall; {} bonds collapsed; "
-               "kinetic/elastic energy max {:.3g} (at max strain {:.3g}); residual strain {:.4f}",
-               s.particles, s.bonds, s.steps, s.dt_min, s.dt_max, s.wall_seconds, s.bonds_collapsed,
-               s.max_kinetic_ratio, s.final_kinetic_ratio, s.residual_strain);
+  std::string energy = fmt::format("kinetic/elastic energy at most {:.3g} during loading", s.max_kinetic_ratio);
+  if (s.turn_strain > 0.0)  // compression
+    energy += fmt::format(" past strain {:.3g}, {:.3g} at the turn (strain {:.4f}); residual strain {:.4f}",
+                          s.kinetic_ratio_from, s.final_kinetic_ratio, s.turn_strain, s.residual_strain);
+  spdlog::info("run: {} particles, {} bonds; {} steps (dt {:.3g} .. {:.3g} s), {:.1f} s wall; {} bonds collapsed; {}",
+               s.particles, s.bonds, s.steps, s.dt_min, s.dt_max, s.wall_seconds, s.bonds_collapsed, energy);
 }
 
 }  // namespace aerobpm

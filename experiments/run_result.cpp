@@ -44,6 +44,7 @@ std::vector<std::pair<std::string, double>> summary_fields(const RunSummary& s) 
           {"bonds_broken", double(s.bonds_broken)},
           {"max_kinetic_over_elastic", s.max_kinetic_ratio},
           {"kinetic_over_elastic_at_max_strain", s.final_kinetic_ratio},
+          {"turn_strain", s.turn_strain},
           {"residual_strain", s.residual_strain},
           {"peak_force_N", s.peak_force},
           {"height_m", s.height},

@@ -17,8 +17,10 @@ struct RunSummary {
   double wall_seconds = 0.0, simulated_seconds = 0.0;
   double dt_min = 0.0, dt_max = 0.0;
   std::size_t bonds_collapsed = 0, bonds_broken = 0;
-  double max_kinetic_ratio = 0.0;   // largest kinetic / elastic energy seen after 1 % strain
-  double final_kinetic_ratio = 0.0; // at the end of loading
+  double max_kinetic_ratio = 0.0;   // largest kinetic / elastic energy seen during loading after ...
+  double kinetic_ratio_from = 0.0;  // ... this strain (1 %, or half the test's strain if that is less)
+  double final_kinetic_ratio = 0.0; // at the end of loading (compression) ...
+  double turn_strain = 0.0;         // ... at this strain; 0 when the experiment has no turning point
   double residual_strain = 0.0;     // compression: where the unloading force vanished
   double peak_force = 0.0;          // bending: largest punch force (N)
   double height = 0.0, area = 0.0;  // initial height and cross-section

@@ -57,4 +57,14 @@ double option_value(const ParamSpec& spec, double value, std::string_view option
   return value * spec.to_si;
 }
 
+long long option_integer(const ParamSpec& spec, std::string_view text, std::string_view option) {
+  long long value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  const bool whole = error == std::errc{} && end == text.data() + text.size();
+  if (!whole || !(static_cast<double>(value) >= spec.min && static_cast<double>(value) <= spec.max))
+    throw std::invalid_argument(fmt::format("{}: '{}' is not an integer in the valid range [{:.0f}, {:.0f}] of {} ({})",
+                                            option, text, spec.min, spec.max, spec.key, spec.meaning));
+  return value;
+}
+
 }  // namespace aerobpm

@@ -74,6 +74,9 @@ void set_si(const Field<T>& field, T& object, double si) {
 // A command-line option that stands for a declared key: its value checked against the key's range (config
 // units) and returned in SI. Throws std::invalid_argument naming the option, the key and the range.
 double option_value(const ParamSpec& spec, double value, std::string_view option);
+// The same for an integer key, from the option's text: the whole text must be an integer in the range (a value
+// beyond 64 bits or with a fraction is refused, not wrapped or rounded).
+long long option_integer(const ParamSpec& spec, std::string_view text, std::string_view option);
 // The declaration of `key` among fields (std::logic_error if there is none: a programming error).
 template <class T>
 const ParamSpec& declared(Fields<T> fields, std::string_view key) {

@@ -61,3 +61,8 @@ add_test(NAME "outputs: a failed overwrite keeps the old file, one run per folde
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties("outputs: a failed overwrite keeps the old file, one run per folder, outputs checked before the run"
                      PROPERTIES TIMEOUT 600)
+
+add_test(NAME "hostile inputs: each refused with the culprit named (file, key or option, and the valid range)"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_inputs_test.sh $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR})
+set_tests_properties("hostile inputs: each refused with the culprit named (file, key or option, and the valid range)"
+                     PROPERTIES TIMEOUT 600)

@@ -4,10 +4,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <string>
+
+#include <unistd.h>
 
 #include "kernel/specimen/bonding.hpp"
 #include "kernel/specimen/cylinder.hpp"
@@ -18,6 +22,8 @@
 namespace aerobpm {
 
 namespace {
+
+constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
 
 double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 
@@ -149,6 +155,24 @@ PackingProblem packing_problem(const GeneratorSpec& s) {
   return p;
 }
 
+double available_memory_bytes() {
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  double kib = 0.0;
+  while (meminfo >> key >> kib)
+    if (key == "MemAvailable:") return kib * 1024.0;
+  return static_cast<double>(sysconf(_SC_AVPHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
+}
+
+void check_memory(const GeneratorSpec& s) {
+  const double n = static_cast<double>(particle_count(s));
+  const double need = n * kGeneratorBytesPerParticle, have = available_memory_bytes();
+  if (need > have)
+    refuse(fmt::format("{:.4g} particles need about {:.3g} GiB of memory ({:.0f} bytes each) but {:.3g} GiB are "
+                       "available: coarse-grain further (fewer target_particles) or use a larger machine",
+                       n, need / kGiB, kGeneratorBytesPerParticle, have / kGiB));
+}
+
 void validate(const GeneratorSpec& s) {
   validate_geometry(s);
   validate_packing_fractions(s);
@@ -204,6 +228,7 @@ SpecimenStats structure_stats(const GeneratorSpec& spec, const Particles& p, con
 Specimen generate(const GeneratorSpec& spec) {
   const auto t0 = std::chrono::steady_clock::now();
   validate(spec);
+  check_memory(spec);
   const PackingProblem problem = packing_problem(spec);
   PackingResult packed = pack_spheres(problem);
   if (!packed.converged)

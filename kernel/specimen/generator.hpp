@@ -19,6 +19,11 @@ void validate(const GeneratorSpec& spec);
 
 // Number of particles: spec.particle_count if set, else round(packing_fraction * V / (4/3 pi r^3)).
 std::size_t particle_count(const GeneratorSpec& spec);
+// Peak memory of generate() per particle, measured (1.8 kB at 5,000 and 20,000 particles: packing grid, bond
+// candidates, the specimen), rounded up.
+inline constexpr double kGeneratorBytesPerParticle = 2048.0;
+// Throws std::invalid_argument when the specimen would need more memory than the machine has available now.
+void check_memory(const GeneratorSpec& spec);
 
 // Radius of the force-biased stage. The wall holds the final spheres inside the cylinder, so the inflated spheres
 // live in a cylinder enlarged by (r_inflated - r); r_inflated solves N 4/3 pi r_inf^3 = phi_initial V_enlarged.

@@ -98,8 +98,10 @@ GeneratorSpec apply_coarse_graining(const ConfigTable& root, const ConfigTable& 
   CoarseGraining cg;
   t.read(kCoarseGraining, cg);
   try {
-    if (by_target) return coarse_grain(s, static_cast<double>(cg.target_particles));
-    return coarse_grain_by_factor(s, cg.scale);
+    const GeneratorSpec c =
+        by_target ? coarse_grain(s, static_cast<double>(cg.target_particles)) : coarse_grain_by_factor(s, cg.scale);
+    check_memory(c);
+    return c;
   } catch (const std::invalid_argument& e) {
     t.fail(by_target ? "target_particles" : "scale", e.what());
   }

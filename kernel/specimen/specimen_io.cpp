@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include <unistd.h>
+
 namespace aerobpm {
 
 namespace {
@@ -222,10 +224,20 @@ std::vector<xdmf::Grid> xdmf_grids(std::size_t n, std::size_t nb, const std::str
 }
 
 void check_writable_folder(const std::string& path) {
-  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
-  if (!folder.empty() && !std::filesystem::is_directory(folder))
-    throw std::runtime_error(fmt::format("{}: cannot write the specimen: folder {} does not exist", path,
-                                         folder.string()));
+  namespace fs = std::filesystem;
+  const fs::path folder = fs::path(path).parent_path();
+  const auto refuse = [&](const std::string& why) {
+    throw std::runtime_error(fmt::format("{}: cannot write the specimen: {}", path, why));
+  };
+  std::error_code error;  // a name too long, a folder that is a file: the system's reason, not an exception
+  const fs::file_status status = fs::status(path, error);
+  if (error && error != std::errc::no_such_file_or_directory && error != std::errc::not_a_directory)
+    refuse(error.message());
+  if (fs::is_directory(status)) refuse("it is a folder; give a file name (e.g. specimen.h5)");
+  if (folder.empty()) return;
+  if (fs::exists(folder) && !fs::is_directory(folder)) refuse(fmt::format("{} is a file, not a folder", folder.string()));
+  if (!fs::exists(folder)) refuse(fmt::format("folder {} does not exist", folder.string()));
+  if (access(folder.c_str(), W_OK) != 0) refuse(fmt::format("folder {} is not writable", folder.string()));
 }
 
 void save_specimen(const std::string& path, const Specimen& s) {

@@ -69,6 +69,19 @@ TEST_CASE("predict: the paper's Eq. 1 without data, the reference density from t
   fs::remove_all(d);
 }
 
+TEST_CASE("predict: densities outside the Eq. 1 data are flagged as extrapolated, the reference included",
+          "[prediction]") {
+  PredictionConfig c;
+  c.reference_density = 66.3;
+  c.targets = {{"inside", 50.0, ""}, {"light", 20.0, ""}, {"edge", 44.0, ""}};
+  CHECK(extrapolated_densities(c).empty());  // a and b given: no data range to check against
+  c.data_densities = {{44.0, 60.0}};
+  CHECK(extrapolated_densities(c) ==
+        std::vector<std::string>{"the reference (66.3 kg/m^3)", "light (20 kg/m^3)"});
+  const std::string md = prediction_report(c, {});
+  CHECK(md.find("**Extrapolated** beyond the densities of the Eq. 1 data (44 to 60 kg/m^3)") != std::string::npos);
+}
+
 TEST_CASE("prediction.md has a row per target, with distances only where a curve was measured", "[prediction]") {
   PredictionConfig c;
   c.model_file = "fitted.toml";

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -19,7 +20,9 @@ struct Recovery {
   CalibrationResult result;
 };
 
-Recovery recover(const std::vector<double>& truth, const std::vector<double>& start, const std::string& tag) {
+// Only the parameters `fit` (indices of the law's) vary; the others are held at the truth.
+Recovery recover(const std::vector<double>& truth, const std::vector<double>& start, const std::string& tag,
+                 const std::vector<std::size_t>& fit = {0, 1, 2}) {
   CalibrationProblem p;
   p.specimens.push_back(generate(load_generator_spec(std::string(AEROBPM_SOURCE_DIR) + "/configs/specimens/cg_300.toml")));
   p.model.bond_youngs = 20e6;
@@ -34,15 +37,20 @@ Recovery recover(const std::vector<double>& truth, const std::vector<double>& st
 
   CalibrationSpec spec;
   spec.fit_modulus = false;  // E_b is known here; step 1 has its own test
-  spec.lower = {0.005, -3.0, 1.0};
-  spec.upper = {0.2, -0.01, 300.0};
+  const std::vector<double> lower = {0.005, -3.0, 1.0}, upper = {0.2, -0.01, 300.0};
+  spec.fit = fit;
+  for (std::size_t k : fit) spec.lower.push_back(lower[k]), spec.upper.push_back(upper[k]);
   spec.xtol_rel = 1e-3;
   spec.ftol_rel = 1e-3;
   spec.max_evaluations = 250;
   const std::string log_path = (std::filesystem::temp_directory_path() / ("aerobpm_recovery_" + tag + "_" + std::to_string(::getpid()) + ".csv")).string();
   std::filesystem::remove(log_path);
-  EvaluationLog log(log_path, "recovery-" + tag, log_columns(p.model.bond_law, spec));
+  EvaluationLog log(log_path, "recovery-" + tag, log_columns(p.model.bond_law));
   Recovery r{truth, start, calibrate(p, spec, log)};
+  // Every row's key holds E_b and all three law parameters: the held ones at their values.
+  for (const Evaluation& e : log.entries())
+    for (std::size_t k = 0; k < 3; ++k)
+      if (std::find(fit.begin(), fit.end(), k) == fit.end()) CHECK(e.params[k + 1] == start[k]);
   std::filesystem::remove(log_path);
   return r;
 }
@@ -74,3 +82,12 @@ TEST_CASE("recovery: a second point (4.5 %, -0.5, 20) from (3.5 %, -0.35, 28)", 
   check(recover({0.045, -0.5, 20.0}, {0.035, -0.35, 28.0}, "second"));
 }
 
+
+// A partial fit: eps_y alone, beta and alpha held at their true values (the log still keys every row by all
+// three, so that the log of a partial fit cannot be replayed by a fit of other parameters).
+TEST_CASE("recovery: eps_y alone (3.52 %) from 2.5 %, beta and alpha held", "[recovery]") {
+  const Recovery r = recover({0.0352, -0.3, 30.0}, {0.025, -0.3, 30.0}, "partial", {0});
+  REQUIRE(r.result.fitted.size() == 1);
+  CHECK(std::abs(r.result.fitted[0] / 0.0352 - 1.0) <= 0.02);
+  CHECK(r.result.best_cost.total() * 100.0 <= r.result.start_cost.total());
+}

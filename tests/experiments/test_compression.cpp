@@ -104,3 +104,40 @@ TEST_CASE("the same run twice gives identical curves, and specimens run in paral
   // The mean is the average of the two at every point.
   CHECK(e.mean.load.stress[10] == Approx(0.5 * (a.curve.load.stress[10] + second.curve.load.stress[10])));
 }
+
+TEST_CASE("the run summary names the strain it turned at and where the energy ratio was tracked from",
+          "[compression]") {
+  CompressionSpec spec;
+  spec.punch_speed = 2.0;
+  spec.max_strain = 0.01;
+  spec.slow_strain = 0.0;
+  const RunSummary s = run_compression(small_specimen(), paper_model(), spec).summary;
+  // The turn is the first step past max_strain: within one step's travel of it.
+  CHECK(s.turn_strain >= 0.01);
+  CHECK(s.turn_strain < 0.0101);
+  // A 1 % test tracks the ratio from half its strain (not from 1 %, which it never passes).
+  CHECK(s.kinetic_ratio_from == 0.005);
+  CHECK(s.max_kinetic_ratio > 0.0);
+  CHECK(s.max_kinetic_ratio >= s.final_kinetic_ratio);
+}
+
+TEST_CASE("a punch too fast for the strain grid: steps per interval as 1 / speed, the fastest admissible speed named",
+          "[compression]") {
+  CompressionSpec spec;
+  spec.punch_speed = 1.0;
+  const double steps = steps_per_grid_interval(small_specimen(), paper_model(), spec);
+  CHECK(steps > kQuasiStaticStepsPerGridInterval);
+  spec.punch_speed = 4.0;
+  CHECK(steps_per_grid_interval(small_specimen(), paper_model(), spec) == Approx(steps / 4.0).epsilon(1e-12));
+  // Half a step per interval at 2 m/s: 1 m/s would give the one step every point needs.
+  spec.punch_speed = 2.0;
+  const std::string refused = punch_speed_problem(0.5, spec);
+  INFO(refused);
+  CHECK(refused.find("no sample at all") != std::string::npos);
+  CHECK(refused.find("at most 1000 mm/s") != std::string::npos);
+  // Five steps: sampled coarsely; 10 would take 1 m/s.
+  const std::string coarse = punch_speed_problem(5.0, spec);
+  INFO(coarse);
+  CHECK(coarse.find("far from quasi-static") != std::string::npos);
+  CHECK(coarse.find("at most 1000 mm/s") != std::string::npos);
+}

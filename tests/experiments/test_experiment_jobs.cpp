@@ -1,6 +1,7 @@
 // The pieces the experiment commands share: child processes without a shell, the model-file rule, the [output]
 // table, and the support-force table of bending.
 #include <catch2/catch.hpp>
+#include <spdlog/spdlog.h>
 
 #include "tests/scratch.hpp"
 
@@ -12,6 +13,7 @@
 #include "experiments/experiment_config.hpp"
 #include "experiments/model_file.hpp"
 #include "experiments/subprocess.hpp"
+#include "experiments/warnings.hpp"
 
 using namespace aerobpm;
 using namespace aerobpm::testing;
@@ -93,4 +95,19 @@ TEST_CASE("supports.csv is the mean over the specimens, over the displacements e
   CHECK(csv.find("displacement_mm,punch_force_N,support_a_N,support_b_N,broken_bonds\n") != std::string::npos);
   CHECK(csv.find("\n0.01,15,6,9,0.5\n0.02,15,6,9,0.5\n") != std::string::npos);
   CHECK(csv.find("0.03,") == std::string::npos);
+}
+
+TEST_CASE("a job's warnings are kept for its report, its info lines are not", "[report]") {
+  std::vector<std::string> kept;
+  {
+    const WarningRecorder recorder;
+    spdlog::info("progress");
+    spdlog::warn("punch fast: {}", 2);
+    spdlog::error("failed");
+    kept = recorder.messages();
+  }
+  spdlog::warn("after the job");  // the recorder is gone
+  CHECK(kept == std::vector<std::string>{"punch fast: 2", "failed"});
+  CHECK(warnings_markdown(kept) == "## Warnings\n\n- punch fast: 2\n- failed\n\n");
+  CHECK(warnings_markdown({}).empty());
 }

@@ -1,0 +1,236 @@
+#!/usr/bin/env bash
+# The hostile-input matrix: configs, curves, options and files a user may get wrong, each run through the CLI as a
+# user would. Every case asserts the exit code (1: refused, 0: ran with a warning, >= 100: a malformed option)
+# and that the message names the culprit (file, key or option) and, where there is one, the valid range. Every
+# case is refused before any simulation starts, so the whole matrix takes seconds. Prints the matrix.
+#   hostile_inputs_test.sh AEROBPM SOURCE_DIR
+set -uo pipefail
+aerobpm=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+specimens="$src/configs/specimens"
+curves="$src/configs/curves"
+failures=0
+cases=0
+
+# expect RC PATTERN NAME -- COMMAND...: the command exits with RC and its stderr matches the extended regular
+# expression PATTERN (case-insensitive). A refused command must not write a result.
+expect() {
+  local rc_want=$1 pattern=$2 name=$3 rc=0
+  shift 4
+  cases=$((cases + 1))
+  timeout 120 "$@" > out.txt 2> err.txt || rc=$?
+  # A run that succeeds (exit 0) prints its result on stdout: the pattern is looked for there too.
+  local where=err.txt
+  [ "$rc_want" -eq 0 ] && where="err.txt out.txt"
+  local message
+  message=$(cat $where | grep -v '\[info\]' | grep -m1 -iE -e "$pattern" || head -1 err.txt)
+  message=$(echo "$message" | sed 's/^\[[^]]*\] //' | cut -c1-200)
+  local verdict=ok
+  if [ "$rc" -ne "$rc_want" ]; then verdict="FAILED (exit $rc, wanted $rc_want)"
+  elif ! cat $where | grep -qiE -e "$pattern"; then verdict="FAILED (no /$pattern/ in the output)"
+  elif [ "$rc_want" -ne 0 ] && grep -qiE "error" out.txt; then verdict="FAILED (an error on stdout, not stderr)"
+  fi
+  printf '| %s | %s | %s | %s |\n' "$cases" "$name" "$rc" "${message//|/\\|}"
+  if [ "$verdict" != ok ]; then
+    failures=$((failures + 1))
+    echo "    $verdict: $*"
+    sed 's/^/    stderr: /' err.txt | head -5
+  fi
+}
+
+# config NAME: writes stdin to NAME (relative paths in it are relative to the work folder).
+config() { cat > "$1"; }
+
+config spec_ok.toml < "$specimens/cg_300.toml"
+specimen_with() {  # specimen_with NAME 'sed expression': a variant of the 300-particle preset
+  sed "$2" "$specimens/cg_300.toml" > "$1"
+}
+compress_with() {  # compress_with NAME [EXTRA TOML...]: a short compression config with extra lines
+  local name=$1
+  shift
+  {
+    printf '[specimen]\nconfig = "%s"\nseeds = [1]\n' "$specimens/cg_300.toml"
+    printf '%s\n' "$@"
+  } > "$name"
+}
+calibrate_with() {  # calibrate_with NAME 'sed expression' [EXTRA TOML...]: a variant of a short calibration
+  local name=$1 edit=$2
+  shift 2
+  sed -e "s|\.\./\.\./configs/|$src/configs/|" -e "$edit" "$src/tests/data/calibrate_resume.toml" > "$name"
+  printf '%s\n' "$@" >> "$name"
+}
+predict_with() {  # predict_with NAME [EXTRA TOML...]: a prediction config; its model is model_ok.toml
+  local name=$1
+  shift
+  {
+    printf '[specimen]\nconfig = "%s"\nseeds = [1]\n[compression]\npunch_speed_mm_s = 8000.0\n' "$specimens/cg_300.toml"
+    printf '%s\n' "$@"
+  } > "$name"
+}
+config model_ok.toml <<EOF
+[model]
+bond_youngs_modulus_MPa = 30.0
+[model.aerogel]
+yield_strain = 0.0352
+EOF
+config no_model.toml <<EOF
+[fit]
+cost = 1.0
+EOF
+printf 'strain,stress_MPa,branch\n0.0,0.0,load\n0.1,0.1,load\n0.4,0.3,load\n0.3,0.1,unload\n0.2,0.0,unload\n' > good.csv
+sed 's/0.1,0.1,load/0.1,1e308,load/' good.csv > huge.csv
+printf 'strain,stress_MPa,branch\n0.0,0.0,load\n0.1,0.0,load\n0.4,0.0,load\n0.3,0.0,unload\n0.2,0.0,unload\n' > zero.csv
+sed 's/0.1,0.1,load/0.1,nan,load/' good.csv > nan.csv
+sed 's/0.1,0.1,load/0.1,abc,load/' good.csv > text.csv
+sed 's/0.4,0.3,load/0.4,0.3,sideways/' good.csv > branch.csv
+printf 'strain,stress_MPa,branch\n' > empty.csv
+echo "not an HDF5 file" > garbage.h5
+touch a_file
+
+echo "| # | case | exit | message |"
+echo "|---|---|---|---|"
+
+# --- files and options of every command
+expect 105 "does not exist: missing.toml" "config file missing" -- \
+  "$aerobpm" generate missing.toml -o s.h5
+specimen_with syntax.toml 's/^seed = 1/seed = = 1/'
+expect 1 "syntax.toml:5:8: TOML syntax error" "TOML syntax error" -- "$aerobpm" generate syntax.toml -o s.h5
+specimen_with unknown.toml 's/^seed = 1/seed = 1\nseeed = 2/'
+expect 1 "unknown.toml.*seeed" "misspelt key" -- "$aerobpm" generate unknown.toml -o s.h5
+specimen_with negative.toml 's/^diameter_mm = 12.2/diameter_mm = -12.2/'
+expect 1 "negative.toml.*diameter_mm.*\[0.01, 10000\]" "length out of range" -- "$aerobpm" generate negative.toml -o s.h5
+specimen_with string.toml 's/^length_mm = 27.8/length_mm = "long"/'
+expect 1 "string.toml.*length_mm.*number" "number given as text" -- "$aerobpm" generate string.toml -o s.h5
+specimen_with fraction.toml 's/^packing_fraction = 0.4525/packing_fraction = 0.9/'
+expect 1 "fraction.toml.*packing_fraction.*0\.9" "packing fraction no sphere packing reaches" -- \
+  "$aerobpm" generate fraction.toml -o s.h5
+specimen_with orientation.toml 's/^orientation = "vertical"/orientation = "sideways"/'
+expect 1 "orientation.toml.*orientation.*vertical.*horizontal" "unknown orientation" -- \
+  "$aerobpm" generate orientation.toml -o s.h5
+specimen_with huge.toml 's/^target_particles = 300/target_particles = 2000000000/'
+expect 1 "huge.toml.*target_particles.*GiB of memory" "a specimen too large for memory" -- \
+  "$aerobpm" generate huge.toml -o s.h5
+specimen_with float_seed.toml 's/^seed = 1/seed = 1.5/'
+expect 1 "float_seed.toml.*seed.*integer" "non-integer seed in the config" -- "$aerobpm" generate float_seed.toml -o s.h5
+expect 1 "--seed: '-1' is not an integer in the valid range \[0, " "--seed -1" -- "$aerobpm" generate spec_ok.toml --seed -1 -o s.h5
+expect 1 "--seed: '99999999999999999999' is not an integer" "--seed with 20 digits" -- "$aerobpm" generate spec_ok.toml --seed 99999999999999999999 -o s.h5
+expect 1 "a_file is a file, not a folder" "output inside a file" -- "$aerobpm" generate spec_ok.toml -o a_file/s.h5
+long=$(printf 'x%.0s' $(seq 300))
+expect 1 "x\.h5: cannot write the specimen: file name too long" "a 300-character file name" -- "$aerobpm" generate spec_ok.toml -o "$long.h5"
+
+# --- compress
+compress_with walls_off.toml '[model.effects]' 'wall_contacts = false'
+expect 1 "walls_off.toml.*wall_contacts" "wall contacts switched off" -- "$aerobpm" compress walls_off.toml -o run
+compress_with spacing.toml '[compression]' 'max_strain = 0.05' 'strain_spacing = 0.05'
+expect 1 "spacing.toml.*strain_spacing.*max_strain" "strain grid as coarse as the test" -- \
+  "$aerobpm" compress spacing.toml -o run
+compress_with fast.toml '[compression]' 'punch_speed_mm_s = 1e6'
+expect 1 "fast.toml.*punch_speed_mm_s.*no sample at all; at most" "a punch so fast the test takes a few steps" -- \
+  "$aerobpm" compress fast.toml -o run
+compress_with coarse.toml '[compression]' 'max_strain = 0.03' 'punch_speed_mm_s = 20000.0'
+expect 0 "coarse.toml.*punch_speed_mm_s.*far from quasi-static; at most" "a fast punch: run, with a warning" -- \
+  "$aerobpm" compress coarse.toml -o run_coarse
+compress_with strain.toml '[compression]' 'max_strain = 1.2'
+expect 1 "strain.toml.*max_strain.*\[0.0001, 0.95\]" "strain beyond the range" -- "$aerobpm" compress strain.toml -o run
+compress_with seeds.toml
+sed -i 's/^seeds = \[1\]/seeds = [1, 1]/' seeds.toml
+expect 1 "seeds.toml.*seeds.*listed twice" "the same seed twice" -- "$aerobpm" compress seeds.toml -o run
+compress_with noseeds.toml
+sed -i 's/^seeds = \[1\]/seeds = []/' noseeds.toml
+expect 1 "noseeds.toml.*seeds" "no seeds" -- "$aerobpm" compress noseeds.toml -o run
+compress_with yield.toml '[model.aerogel]' 'yield_strain = 1.35'
+expect 1 "yield.toml.*yield_strain.*\[1e-06, 1\]" "yield strain beyond its declared range" -- \
+  "$aerobpm" compress yield.toml -o run
+compress_with law.toml '[model]' 'bond_law = "plastic"'
+expect 1 "law.toml.*bond_law.*aerogel" "unknown bond law" -- "$aerobpm" compress law.toml -o run
+compress_with dt.toml '[solver]' 'time_step_safety = 0.0'
+expect 1 "dt.toml.*time_step_safety.*\[0.001, 10\]" "time step safety 0" -- "$aerobpm" compress dt.toml -o run
+compress_with table.toml '[compresion]' 'max_strain = 0.1'
+expect 1 "table.toml.*compresion" "misspelt table" -- "$aerobpm" compress table.toml -o run
+compress_with ok.toml '[compression]' 'max_strain = 0.05'
+expect 1 "no_model.toml.*\[model\]" "--model file without [model]" -- "$aerobpm" compress ok.toml --model no_model.toml -o run
+expect 1 "--speed: -5 is outside the valid range \[1e-06, 1000000\] of punch_speed_mm_s" "--speed -5" -- "$aerobpm" compress ok.toml --speed -5 -o run
+expect 1 "a_file: the output folder is a file" "-o is a file" -- "$aerobpm" compress ok.toml -o a_file
+compress_with specimen_missing.toml
+sed -i 's|config = ".*"|config = "nowhere.toml"|' specimen_missing.toml
+expect 1 "specimen_missing.toml.*config.*nowhere.toml.*does not exist" "specimen config missing" -- "$aerobpm" compress specimen_missing.toml -o run
+compress_with garbage_specimen.toml
+sed -i 's|config = ".*"|files = ["garbage.h5"]|; /^seeds/d' garbage_specimen.toml
+expect 1 "garbage.h5.*HDF5" "specimen file that is not HDF5" -- "$aerobpm" compress garbage_specimen.toml -o run
+
+# --- calibrate
+calibrate_with budget.toml 's/^max_evaluations = .*/max_evaluations = 3/'
+expect 1 "budget.toml.*max_evaluations.*at least 5" "budget within the first simplex" -- \
+  "$aerobpm" calibrate budget.toml -o "cal$cases"
+calibrate_with wide.toml 's/^upper = .*/upper = [1.35, -0.01, 300.0]/'
+expect 1 "wide.toml.*upper.*1.35 of yield_strain is outside its declared range \[1e-06, 1\]" "bound beyond the declared range" -- \
+  "$aerobpm" calibrate wide.toml -o "cal$cases"
+calibrate_with crossed.toml 's/^lower = .*/lower = [0.3, -3.0, 1.0]/'
+expect 1 "crossed.toml.*lower.*0.3 of yield_strain is not below its upper bound 0.2" "lower bound above the upper" -- \
+  "$aerobpm" calibrate crossed.toml -o "cal$cases"
+calibrate_with short.toml 's/^lower = .*/lower = [0.005, -3.0]/'
+expect 1 "short.toml.*lower.*expected 3 values" "a bound missing" -- "$aerobpm" calibrate short.toml -o "cal$cases"
+calibrate_with outside.toml 's/^upper = .*/upper = [0.02, -0.01, 300.0]/'
+expect 1 "outside.toml.*lower.*yield_strain = 0.0352.*outside the bounds \[0.005, 0.02\]" "start outside the bounds" -- \
+  "$aerobpm" calibrate outside.toml -o "cal$cases"
+calibrate_with dupfit.toml 's/^lower = .*/fit = ["yield_strain", "yield_strain"]\nlower = [0.005, 0.005]/;s/^upper = .*/upper = [0.2, 0.2]/'
+expect 1 "dupfit.toml.*fit.*'yield_strain' is named twice" "a parameter fitted twice" -- "$aerobpm" calibrate dupfit.toml -o "cal$cases"
+calibrate_with badfit.toml 's/^lower = .*/fit = ["youngs"]\nlower = [0.005]/;s/^upper = .*/upper = [0.2]/'
+expect 1 "badfit.toml.*fit.*youngs.*yield_strain" "a parameter the law does not have" -- \
+  "$aerobpm" calibrate badfit.toml -o "cal$cases"
+calibrate_with hugecurve.toml "s|^measured_curve = .*|measured_curve = \"$work/huge.csv\"|"
+expect 1 "huge.csv:3: stress_MPa 1e308 is outside \[-10000, 10000\] MPa" "a stress of 1e308" -- "$aerobpm" calibrate hugecurve.toml -o "cal$cases"
+calibrate_with zerocurve.toml "s|^measured_curve = .*|measured_curve = \"$work/zero.csv\"|"
+expect 1 "zero.csv.*(zero|no area)" "an all-zero curve" -- "$aerobpm" calibrate zerocurve.toml -o "cal$cases"
+calibrate_with shortsim.toml 's/^\[compression\]/[compression]\nmax_strain = 0.2/'
+expect 1 "shortsim.toml.*max_strain.*0.2.*0.4" "simulated test shorter than the curve" -- \
+  "$aerobpm" calibrate shortsim.toml -o "cal$cases"
+calibrate_with window.toml 's/^max_evaluations = .*/max_evaluations = 24\nmodulus_window = [0.04, 0.01]/'
+expect 1 "window.toml.*modulus_window" "modulus window reversed" -- "$aerobpm" calibrate window.toml -o "cal$cases"
+calibrate_with ok_cal.toml 's/x/x/'
+expect 1 "no_model.toml.*\[model\]" "--start file without [model]" -- "$aerobpm" calibrate ok_cal.toml --start no_model.toml -o "cal$cases"
+expect 1 "--initial-step: nan is outside the valid range \[1e-06, 10\]" "--initial-step nan" -- \
+  "$aerobpm" calibrate ok_cal.toml --initial-step nan -o "cal$cases"
+expect 1 "--initial-step: -1 is outside the valid range \[1e-06, 10\]" "--initial-step -1" -- "$aerobpm" calibrate ok_cal.toml --initial-step -1 -o "cal$cases"
+mkdir -p edited
+printf 'not,a,log\n1,2,3\n' > edited/log.csv
+expect 1 "edited/log.csv: this log belongs to a different calibration" "an output folder holding a foreign log.csv" -- "$aerobpm" calibrate ok_cal.toml -o edited
+
+# --- predict
+predict_with dens.toml '[prediction]' 'reference_density_kg_m3 = 66.3' '[[prediction.target]]' 'name = "dense"' \
+  'density_kg_m3 = 1e6'
+expect 1 "dens.toml.*density_kg_m3.*outside the valid range \[0.1, 2000\]" "a target density of 1e6 kg/m^3" -- \
+  "$aerobpm" predict dens.toml --model model_ok.toml -o pred
+predict_with refzero.toml '[prediction]' 'reference_density_kg_m3 = 0' '[[prediction.target]]' 'name = "a"' \
+  'density_kg_m3 = 50'
+expect 1 "refzero.toml.*reference_density_kg_m3.*outside the valid range \[0.1, 2000\]" "reference density 0" -- \
+  "$aerobpm" predict refzero.toml --model model_ok.toml -o pred
+predict_with twins.toml '[prediction]' 'reference_density_kg_m3 = 66.3' '[[prediction.target]]' 'name = "1 g/L"' \
+  'density_kg_m3 = 50' '[[prediction.target]]' 'name = "1 g L"' 'density_kg_m3 = 55'
+expect 1 "twins.toml.*name.*same files" "two targets writing the same files" -- \
+  "$aerobpm" predict twins.toml --model model_ok.toml -o pred
+predict_with notarget.toml '[prediction]' 'reference_density_kg_m3 = 66.3'
+expect 1 "notarget.toml.*target" "nothing to predict" -- "$aerobpm" predict notarget.toml --model model_ok.toml -o pred
+predict_with nomodel.toml '[prediction]' 'reference_density_kg_m3 = 66.3' '[[prediction.target]]' 'name = "a"' \
+  'density_kg_m3 = 50'
+expect 105 "--model: File does not exist: missing_fit.toml" "calibrated model missing" -- \
+  "$aerobpm" predict nomodel.toml --model missing_fit.toml -o pred
+
+# --- profile and distance
+expect 1 "--steps: step -3 moves yield_strain to -0.0704, outside its range" "profile step of -300 %" -- \
+  "$aerobpm" profile ok_cal.toml --model model_ok.toml --steps -3 -o prof
+expect 1 "nan.csv:3: stress_MPa 'nan' is not finite" "a NaN stress" -- "$aerobpm" distance nan.csv good.csv
+expect 1 "text.csv:3: stress_MPa 'abc' is not a number" "text in a number column" -- "$aerobpm" distance text.csv good.csv
+expect 1 "branch.csv:4: branch 'sideways'" "unknown branch name" -- "$aerobpm" distance branch.csv good.csv
+expect 1 "empty.csv:1: the loading branch" "a curve with a header only" -- "$aerobpm" distance empty.csv good.csv
+expect 1 "zero.csv.*(zero|no area)" "distance to an all-zero curve" -- "$aerobpm" distance zero.csv good.csv
+printf '\xef\xbb\xbf' | cat - good.csv > bom.csv
+expect 0 "relative" "a UTF-8 byte-order mark (skipped)" -- "$aerobpm" distance bom.csv good.csv
+expect 109 "unknown command 'simulate'.*generate" "unknown subcommand" -- "$aerobpm" simulate
+
+echo
+echo "$cases cases, $failures failed"
+[ "$failures" -eq 0 ]
