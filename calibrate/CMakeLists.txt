@@ -14,5 +14,6 @@ add_library(aerobpm_calibrate
   prediction.cpp
   prediction_job.cpp
   profile.cpp
+  uncertainty.cpp
 )
 target_link_libraries(aerobpm_calibrate PUBLIC aerobpm_experiments PRIVATE NLopt::nlopt)

@@ -10,6 +10,7 @@
 //           bounds, minimising the Eq. 3 cost of the full load/unload curve averaged over K specimens with fixed
 //           seeds. The initial simplex is fminsearch's: x0 and x0 with one coordinate multiplied by 1.05.
 // Every evaluation is logged as it finishes (evaluation_log.hpp); a restarted calibration replays the log.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@
 #include "calibrate/evaluation_log.hpp"
 #include "calibrate/measured_curve.hpp"
 #include "calibrate/modulus.hpp"
+#include "calibrate/uncertainty.hpp"
 #include "experiments/compression.hpp"
 
 namespace aerobpm {
@@ -40,6 +42,15 @@ struct CalibrationSpec {
   // stretches where the first simplex shrank.
   int restarts = 2;
   double restart_step = 0.2;
+  // Noise-aware stopping: before the simplex, the cost's noise is measured at the start from this many
+  // perturbations of relative size 1e-9, and the simplex stops once the costs of its vertices differ by less than
+  // the noise threshold (NLopt's ftol_abs, which Nelder-Mead tests on its best and worst vertex). 0: no noise
+  // measurement, the simplex stops by ftol_rel, xtol_rel or the budget only. Not counted in max_evaluations.
+  int noise_samples = 3;
+  // After the simplex: the cost's noise at the optimum, a local quadratic model and an interval and verdict per
+  // parameter (uncertainty.hpp): 1 + 2n + n(n-1)/2 design points and max(noise_samples, 3) noise points.
+  bool assess_uncertainty = true;
+  UncertaintySpec uncertainty;
   std::size_t cost_grid = 2001;
 };
 
@@ -60,6 +71,9 @@ struct CalibrationResult {
   double measured_area = 0.0;       // area under the measured curve (scale of the cost)
   int evaluations = 0, replayed = 0;
   std::string stop_reason;
+  std::optional<CostNoise> start_noise, optimum_noise;
+  std::vector<ParameterInterval> intervals;  // with assess_uncertainty ...
+  double design_step = 0.0;                  // ... from a design of +-this (relative) around the optimum
   Curve fitted_curve;               // mean simulated curve at the optimum
   std::vector<CompressionRun> fitted_runs;
   double wall_seconds = 0.0;

@@ -11,7 +11,7 @@
 namespace aerobpm {
 
 namespace {
-constexpr std::array<Field<CalibrationSpec>, 10> kCalibration{{
+constexpr std::array<Field<CalibrationSpec>, 12> kCalibration{{
     {{"initial_step", 1.0, 1e-6, 10.0, "initial simplex: each coordinate x (1 + initial_step) (fminsearch)"},
      &CalibrationSpec::initial_step},
     {{"xtol_rel", 1.0, 0.0, 1.0, "stop when the simplex moves the parameters less than this (relative)"},
@@ -23,6 +23,11 @@ constexpr std::array<Field<CalibrationSpec>, 10> kCalibration{{
      &CalibrationSpec::restarts},
     {{"restart_step", 1.0, 1e-6, 10.0, "a restart's (larger) simplex: each coordinate x (1 + restart_step)"},
      &CalibrationSpec::restart_step},
+    {{"noise_samples", 1.0, 0, 20,
+      "the cost's noise from this many 1e-9 perturbations; the simplex stops when its costs differ by less (0: off)"},
+     &CalibrationSpec::noise_samples},
+    {flag("assess_uncertainty", "after the fit: an interval and a verdict per parameter (design around the optimum)"),
+     &CalibrationSpec::assess_uncertainty},
     {flag("fit_modulus", "step 1: fit E_b to the measured modulus first"), &CalibrationSpec::fit_modulus},
     {{"modulus_tolerance", 1.0, 1e-6, 1.0, "step 1 ends when E_sim is within this of E_measured"},
      &CalibrationSpec::modulus_tolerance},

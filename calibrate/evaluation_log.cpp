@@ -40,10 +40,13 @@ std::vector<std::string> split(const std::string& line) {
 // simplex would follow costs that no run produced. The total of a simplex row is written as the sum of its two
 // parts and read back exactly, so the check is exact.
 void check_row(const Evaluation& e, const std::string& path, std::size_t line) {
-  const bool simplex = e.stage == "simplex";
-  if (!simplex && e.stage != "modulus")
-    throw std::runtime_error(fmt::format("{}:{}: stage '{}' is neither 'modulus' nor 'simplex'", path, line, e.stage));
-  if (simplex && e.cost != e.cost_load + e.cost_unload)
+  // The stages: the elastic runs of step 1 (their "cost" is a modulus), then three that hold a curve's cost:
+  // the simplex and the noise and design points around its start and its optimum.
+  const bool curve = e.stage == "simplex" || e.stage == "noise" || e.stage == "uncertainty";
+  if (!curve && e.stage != "modulus")
+    throw std::runtime_error(fmt::format("{}:{}: stage '{}' is none of 'modulus', 'simplex', 'noise', 'uncertainty'",
+                                         path, line, e.stage));
+  if (curve && e.cost != e.cost_load + e.cost_unload)
     throw std::runtime_error(fmt::format("{}:{}: cost {} is not the sum of cost_load {} and cost_unload {}: the log "
                                          "was edited. Delete that row (it is then run again) or pass --restart.",
                                          path, line, e.cost, e.cost_load, e.cost_unload));

@@ -17,20 +17,45 @@ std::string params_text(const std::vector<std::string>& names, const std::vector
   return s;
 }
 
+// Each parameter's verdict, for the figure's title.
+std::string verdicts_text(const std::vector<ParameterInterval>& intervals) {
+  std::string s;
+  for (const ParameterInterval& iv : intervals) s += fmt::format("{}{}: {}", s.empty() ? "\n" : "; ", iv.name, to_string(iv.verdict));
+  return s;
+}
+
+// The noise and the intervals as tables of their own in fitted.toml (a model reader reads [model] only).
+std::string uncertainty_toml(const CalibrationResult& r) {
+  std::string s;
+  const auto noise = [&](const char* name, const std::optional<CostNoise>& n) {
+    if (n) s += fmt::format("\n[fit.{}]\ncost_MPa = {:.10g}\nsd_MPa = {:.6g}\nrealisations = {}\n", name, n->cost * 1e-6,
+                            n->sd * 1e-6, n->samples.size());
+  };
+  noise("noise_at_start", r.start_noise);
+  noise("noise_at_optimum", r.optimum_noise);
+  for (const ParameterInterval& iv : r.intervals) {
+    s += fmt::format("\n[fit.interval.{}]\nverdict = \"{}\"\n", iv.name, to_string(iv.verdict));
+    if (iv.lower) s += fmt::format("lower = {:.6g}\nupper = {:.6g}\n", *iv.lower, *iv.upper);
+    s += fmt::format("reason = \"{}\"\n", iv.reason);
+  }
+  return s;
+}
+
 std::string history_csv(const EvaluationLog& log, const std::vector<std::string>& names) {
-  std::string s = "# every evaluation of the calibration, in order (stage modulus: cost is the simulated modulus in MPa)\n";
+  std::string s = "# every evaluation of the calibration, in order (stage modulus: cost is the simulated modulus in MPa; "
+                  "noise and uncertainty: the points around the start and the optimum, not candidates)\n";
   s += "stage,evaluation,bond_youngs_modulus_MPa";
   for (const auto& n : names) s += "," + n;
   s += ",cost_MPa,cost_load_MPa,cost_unload_MPa,best_cost_MPa,wall_seconds\n";
   double best = 1e300;
   for (const auto& e : log.entries()) {
-    const bool simplex = e.stage == "simplex";
+    const bool simplex = e.stage == "simplex", curve = e.stage != "modulus";
     if (simplex) best = std::min(best, e.cost);
     s += fmt::format("{},{},{:.10g}", e.stage, e.index, e.params[0] * 1e-6);
     for (std::size_t k = 1; k < e.params.size(); ++k) s += fmt::format(",{:.10g}", e.params[k]);
-    if (simplex)
-      s += fmt::format(",{:.10g},{:.10g},{:.10g},{:.10g},{:.3f}\n", e.cost * 1e-6, e.cost_load * 1e-6,
-                       e.cost_unload * 1e-6, best * 1e-6, e.wall_seconds);
+    if (curve)
+      s += fmt::format(",{:.10g},{:.10g},{:.10g},{},{:.3f}\n", e.cost * 1e-6, e.cost_load * 1e-6,
+                       e.cost_unload * 1e-6, simplex ? fmt::format("{:.10g}", best * 1e-6) : "", e.wall_seconds);
     else
       s += fmt::format(",{:.10g},,,,{:.3f}\n", e.cost * 1e-6, e.wall_seconds);
   }
@@ -59,6 +84,7 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
       "measured_modulus_MPa = {:.10g}\nsimulated_modulus_MPa = {:.10g}\nevaluations = {}\nstop_reason = \"{}\"\n",
       p.measured.path, r.best_cost.total() * 1e-6, r.start_cost.total() * 1e-6, r.best_cost.total() / r.measured_area,
       r.measured_modulus * 1e-6, r.simulated_modulus * 1e-6, r.evaluations, r.stop_reason);
+  fitted += uncertainty_toml(r);
   write_file_atomically(o.fitted_toml, fitted);
   write_file_atomically(o.history_csv, history_csv(log, r.names));
 
@@ -66,7 +92,7 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
                                         {"calibration fit", config_text, seeds, {}});
   o.fit_csv = fit.csv, o.fit_png = fit.png;
   plot_curves(fit.png, {{"measured", p.measured.path}, {"fitted (mean of specimens)", fit.csv}},
-              fmt::format("calibration: {}", params_text(r.names, r.fitted)));
+              fmt::format("calibration: {}{}", params_text(r.names, r.fitted), verdicts_text(r.intervals)));
   if (!run_python_script("plot_history.py", {o.history_csv, o.cost_png})) o.cost_png.clear();
 
   std::string md = fmt::format("# Calibration report\n\nConfig `{}`, measured curve `{}`, {} specimen(s) (seeds:",
@@ -90,6 +116,12 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
       r.start_cost.total() * 1e-6, r.best_cost.total() * 1e-6, r.start_cost.total() / r.measured_area,
       r.best_cost.total() / r.measured_area, r.best_cost.load * 1e-6, r.best_cost.unload * 1e-6, r.evaluations,
       r.replayed, r.stop_reason, r.wall_seconds);
+  if (r.optimum_noise)
+    md += fmt::format("## What the curve determines\n\nA quadratic model of the cost fitted to a design of +-{:.3g} % "
+                      "around the optimum and the logged evaluations near it; each interval is where the cost, "
+                      "minimised over the other parameters, stays within the noise threshold.\n\n",
+                      100 * r.design_step) +
+          intervals_markdown(r.intervals, *r.optimum_noise);
   md += warnings_markdown(warnings);
   md += "Files: `fitted.toml` (the model), `history.csv` (every evaluation), `fit.csv` / `fit.h5` / `fit.xdmf` (the "
         "fitted curve and final states), `log.csv` (the resumable evaluation log).\n";

@@ -34,6 +34,7 @@ aerobpm_test_program(calibrate_tests
   calibrate/test_measured_curve.cpp
   calibrate/test_prediction.cpp
   calibrate/test_report.cpp
+  calibrate/test_uncertainty.cpp
   calibrate/test_recovery.cpp
 )
 

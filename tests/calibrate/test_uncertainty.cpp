@@ -1,0 +1,112 @@
+// The local model of the cost around an optimum: intervals and verdicts on costs whose curvature is known.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <functional>
+
+#include "calibrate/uncertainty.hpp"
+
+using namespace aerobpm;
+
+namespace {
+using Cost = std::function<double(const std::vector<double>&)>;
+
+std::vector<ParameterInterval> assess(const Cost& f, double threshold, std::size_t n = 3) {
+  const std::vector<std::vector<double>> u = local_design(n, 0.1);
+  std::vector<double> c;
+  for (const auto& p : u) c.push_back(f(p));
+  return parameter_intervals({"a", "b", "c"}, {2.0, -0.5, 30.0}, u, c, threshold);
+}
+}  // namespace
+
+TEST_CASE("the design has one point per coefficient of a quadratic", "[uncertainty]") {
+  CHECK(local_design(3, 0.1).size() == 10);
+  CHECK(local_design(1, 0.1).size() == 3);
+  const auto d = local_design(2, 0.2);
+  CHECK(d.back() == std::vector<double>{0.2, 0.2});
+}
+
+TEST_CASE("noise points: distinct realisations of the same point to 9 digits; the noise is their spread",
+          "[uncertainty]") {
+  const std::vector<double> x = {0.0352, -0.3, 30.0};
+  const auto p = noise_points(x, 4);
+  REQUIRE(p.size() == 4);
+  for (std::size_t j = 0; j < p.size(); ++j) {
+    for (std::size_t k = 0; k < x.size(); ++k) CHECK(std::abs(p[j][k] / x[k] - 1.0) == Approx(1e-9).epsilon(1e-6));
+    for (std::size_t i = 0; i < j; ++i) CHECK(p[i] != p[j]);
+  }
+  const CostNoise n = cost_noise({1.0, 3.0});
+  CHECK(n.cost == 2.0);
+  CHECK(n.sd == Approx(std::sqrt(2.0)));
+  CHECK(n.threshold() == Approx(2.0 * std::sqrt(2.0)));
+  CHECK_THROWS_AS(cost_noise({1.0}), std::invalid_argument);
+}
+
+TEST_CASE("a steep, a shallow and a flat parameter: determined, weakly determined, not determined",
+          "[uncertainty]") {
+  // cost = 1 + 100 a^2 + 1 b^2 (relative coordinates), c has no effect; threshold 0.02:
+  // half-widths sqrt(2 * 0.02 / 200) = 1.41 % and sqrt(2 * 0.02 / 2) = 14.1 %.
+  const auto iv = assess([](const auto& u) { return 1.0 + 100.0 * u[0] * u[0] + u[1] * u[1]; }, 0.02);
+  REQUIRE(iv.size() == 3);
+  CHECK(iv[0].profile_half_width == Approx(std::sqrt(2e-4)).epsilon(1e-9));
+  CHECK(iv[0].verdict == Determination::determined);
+  REQUIRE(iv[0].lower);
+  CHECK(*iv[0].lower == Approx(2.0 * (1.0 - std::sqrt(2e-4))));
+  CHECK(iv[1].profile_half_width == Approx(std::sqrt(0.02)).epsilon(1e-9));
+  CHECK(iv[1].verdict == Determination::weakly_determined);
+  REQUIRE(iv[1].upper);  // beta < 0: the interval's upper end is the less negative one
+  CHECK(*iv[1].upper == Approx(-0.5 * (1.0 - std::sqrt(0.02))));
+  CHECK(iv[2].verdict == Determination::not_determined);
+  CHECK(!iv[2].lower);
+  CHECK(iv[2].reason.find("hardly depends on c") != std::string::npos);
+}
+
+TEST_CASE("a valley: each parameter moves the cost alone, but only their difference is determined",
+          "[uncertainty]") {
+  // cost = 1 + 100 (a - b)^2 + 0.01 c^2: along a = b the cost does not change.
+  const auto iv = assess([](const auto& u) { return 1.0 + 100.0 * (u[0] - u[1]) * (u[0] - u[1]) + 0.01 * u[2] * u[2]; },
+                         0.02);
+  for (std::size_t k : {0u, 1u}) {
+    INFO(iv[k].reason);
+    CHECK(iv[k].verdict == Determination::not_determined);
+    CHECK(iv[k].conditional_half_width == Approx(std::sqrt(2e-4)).epsilon(1e-9));
+    CHECK(iv[k].reason.find("trades off against " + std::string(k == 0 ? "b" : "a")) != std::string::npos);
+  }
+}
+
+TEST_CASE("a correlated but bounded pair: weakly determined, the trade-off and its correlation named", "[uncertainty]") {
+  // Hessian [[2, 1.95], [1.95, 2]] (x 100): conditional half-width 1.41 %, profile 4.5 times wider (6.4 %).
+  const auto f = [](const auto& u) {
+    return 1.0 + 100.0 * (u[0] * u[0] + 1.95 * u[0] * u[1] + u[1] * u[1]) + 50.0 * u[2] * u[2];
+  };
+  const auto iv = assess(f, 0.02);
+  const double conditional = std::sqrt(2.0 * 0.02 / 200.0);
+  const double profile = std::sqrt(2.0 * 0.02 * 200.0 / (200.0 * 200.0 - 195.0 * 195.0));
+  CHECK(iv[0].conditional_half_width == Approx(conditional).epsilon(1e-9));
+  CHECK(iv[0].profile_half_width == Approx(profile).epsilon(1e-9));
+  CHECK(iv[0].verdict == Determination::weakly_determined);
+  INFO(iv[0].reason);
+  CHECK(iv[0].reason.find("trades off against b") != std::string::npos);
+  CHECK(iv[0].reason.find("(correlation -0.9") != std::string::npos);  // -0.975
+  CHECK(iv[2].verdict == Determination::determined);
+}
+
+TEST_CASE("noise on the costs: a parameter within the noise is not determined", "[uncertainty]") {
+  // The same steep/flat cost with +-0.005 scatter on every point (threshold 0.04).
+  int k = 0;
+  const auto noisy = [&](const auto& u) { return 1.0 + 100.0 * u[0] * u[0] + ((k++ % 2) ? 0.005 : -0.005); };
+  const auto iv = assess(noisy, 0.04);
+  CHECK(iv[0].verdict == Determination::determined);
+  CHECK(iv[1].verdict == Determination::not_determined);
+  CHECK(iv[2].verdict == Determination::not_determined);
+}
+
+TEST_CASE("a parameter slightly coupled to a flat one stays determined", "[uncertainty]") {
+  // c does not matter, but a's optimum shifts a little with it: (a - 0.05 c)^2. The flat direction is mostly c;
+  // a moves along it by at most 0.05 x the design's reach (1 %), within the 5 % of "determined".
+  const auto iv = assess([](const auto& u) { return 1.0 + 100.0 * std::pow(u[0] - 0.05 * u[2], 2) + u[1] * u[1]; },
+                         0.02);
+  CHECK(iv[0].verdict == Determination::determined);
+  CHECK(iv[2].verdict == Determination::not_determined);
+  CHECK(iv[2].reason.find("hardly depends on c") != std::string::npos);
+}
