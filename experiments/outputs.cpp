@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numeric>
 
 #include "experiments/subprocess.hpp"
 #include "kernel/io/atomic_file.hpp"
@@ -34,6 +35,7 @@ xdmf::Grid particle_grid(const std::string& g, std::size_t n) {
   grid.topology = xdmf::Topology::points;
   grid.points = n;
   grid.geometry = g + "/position";
+  grid.connectivity = g + "/vertex_index";  // without it the point grid has no cells (and no readable topology)
   grid.fields = {{"radius", g + "/radius", 1, xdmf::Number::float64}};
   return grid;
 }
@@ -54,6 +56,9 @@ xdmf::Grid bond_grid(const std::string& g, std::size_t n, std::size_t bonds) {
 void write_state(h5::File& f, const std::string& g, const FinalState& s) {
   f.write(g + "/position", std::span<const Vec3>(s.position));
   f.write(g + "/radius", std::span<const double>(s.radius));
+  std::vector<std::uint32_t> vertex(s.position.size());
+  std::iota(vertex.begin(), vertex.end(), 0u);
+  f.write(g + "/vertex_index", std::span<const std::uint32_t>(vertex));
   std::vector<std::uint32_t> pairs(2 * s.bond_first.size());
   for (std::size_t q = 0; q < s.bond_first.size(); ++q) pairs[2 * q] = s.bond_first[q], pairs[2 * q + 1] = s.bond_second[q];
   f.write(g + "/bond_particles", std::span<const std::uint32_t>(pairs), 2);

@@ -23,6 +23,8 @@ const char* number_type(Number n) {
 
 std::string data_item(const std::string& h5, const std::string& dataset, std::size_t rows, std::size_t columns,
                       Number type, const char* indent) {
+  // An empty path makes a grid ParaView cannot read (it once slipped through for the final states).
+  if (dataset.empty()) throw std::logic_error(fmt::format("xdmf: a data item of {} has no dataset path", h5));
   const std::string dims = columns == 1 ? fmt::format("{}", rows) : fmt::format("{} {}", rows, columns);
   return fmt::format("{}<DataItem Dimensions=\"{}\" {} Format=\"HDF\">{}:{}</DataItem>\n", indent, dims,
                      number_type(type), h5, dataset);

@@ -7,13 +7,16 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include "experiments/bending_job.hpp"
 #include "experiments/experiment_config.hpp"
 #include "experiments/model_file.hpp"
+#include "experiments/outputs.hpp"
 #include "experiments/subprocess.hpp"
 #include "experiments/warnings.hpp"
+#include "kernel/io/hdf5_file.hpp"
 
 using namespace aerobpm;
 using namespace aerobpm::testing;
@@ -110,4 +113,35 @@ TEST_CASE("a job's warnings are kept for its report, its info lines are not", "[
   CHECK(kept == std::vector<std::string>{"punch fast: 2", "failed"});
   CHECK(warnings_markdown(kept) == "## Warnings\n\n- punch fast: 2\n- failed\n\n");
   CHECK(warnings_markdown({}).empty());
+}
+
+TEST_CASE("the final-state XDMF points every data item at a dataset of its HDF5 file", "[output]") {
+  const fs::path d = scratch("xdmf_final_state");
+  FinalState s;
+  s.position = {Vec3(0, 0, 0), Vec3(1e-3, 0, 0), Vec3(0, 1e-3, 0)};
+  s.radius = {5e-4, 5e-4, 5e-4};
+  s.bond_first = {0, 1};
+  s.bond_second = {1, 2};
+  s.bond_status = {0, 1};
+  s.bond_strain = {0.0, -0.1};
+  Curve c;
+  c.load.strain = {0.0, 0.1};
+  c.load.stress = {0.0, 1.0};
+  c.load.stress_std = {0.0, 0.0};
+  const ResultPaths p = write_results(d.string(), "compression", c, {c}, {s}, {"compression", "", {1}, {}});
+  std::ifstream in(p.xdmf);
+  std::stringstream text;
+  text << in.rdbuf();
+  const h5::File h5 = h5::File::open(p.h5);
+  const std::regex item("Format=\"HDF\">compression\\.h5:([^<]*)</DataItem>");
+  int items = 0;
+  const std::string xml = text.str();
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), item); it != std::sregex_iterator(); ++it, ++items) {
+    const std::string dataset = (*it)[1];
+    INFO(dataset);
+    CHECK(!dataset.empty());
+    CHECK(h5.exists(dataset));
+  }
+  CHECK(items == 7);  // particles: vertex index, position, radius; bonds: pairs, position, status, strain
+  fs::remove_all(d);
 }
