@@ -25,6 +25,8 @@ template <class D>  // double, or const double for writing
 struct Halved {
   D& value;
 };
+template <class D>
+Halved(D&) -> Halved<D>;  // clang before 17 does not deduce an aggregate's template arguments by itself
 template <class T>
 inline constexpr bool is_halved = false;
 template <class D>
