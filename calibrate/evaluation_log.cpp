@@ -50,47 +50,62 @@ void check_row(const Evaluation& e, const std::string& path, std::size_t line) {
 }
 }  // namespace
 
+std::vector<Evaluation> parse_evaluation_log(const std::string& text, const std::string& path,
+                                             const std::string& fp, const std::vector<std::string>& names,
+                                             std::size_t* complete_out) {
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  if (line != header_line(fp))
+    throw std::runtime_error(fmt::format(
+        "{}: this log belongs to a different calibration (config, measured curve or version changed: its first "
+        "line is '{}', expected '{}'). Delete it, or pass --restart, to start a new calibration.",
+        path, line, header_line(fp)));
+  std::getline(in, line);
+  if (line != columns_line(names))
+    throw std::runtime_error(fmt::format("{}: unexpected columns '{}'", path, line));
+  std::vector<Evaluation> entries;
+  std::size_t n = 2;
+  std::size_t complete = std::size_t(in.tellg());  // bytes up to the last complete line
+  while (std::getline(in, line)) {
+    if (in.eof()) break;  // no newline: a line torn by a kill; dropped below, its evaluation runs again
+    complete = std::size_t(in.tellg());
+    ++n;
+    const auto cells = split(line);
+    // A line cut short by a kill is ignored: that evaluation is simply run again.
+    if (cells.size() != names.size() + 6) continue;
+    Evaluation e;
+    try {
+      e.stage = cells[0];
+      e.index = std::stoi(cells[1]);
+      for (std::size_t k = 0; k < names.size(); ++k) e.params.push_back(std::stod(cells[2 + k]));
+      e.cost = std::stod(cells[2 + names.size()]);
+      e.cost_load = std::stod(cells[3 + names.size()]);
+      e.cost_unload = std::stod(cells[4 + names.size()]);
+      e.wall_seconds = std::stod(cells[5 + names.size()]);
+    } catch (const std::exception&) {
+      continue;
+    }
+    check_row(e, path, n);
+    entries.push_back(e);
+  }
+  if (complete_out) *complete_out = complete;
+  return entries;
+}
+
 EvaluationLog::EvaluationLog(std::string path, std::string fp, std::vector<std::string> names)
     : path_(std::move(path)), fingerprint_(std::move(fp)), names_(std::move(names)) {
   if (std::filesystem::exists(path_)) {
     std::ifstream in(path_);
-    std::string line;
-    std::getline(in, line);
-    if (line != header_line(fingerprint_))
-      throw std::runtime_error(fmt::format(
-          "{}: this log belongs to a different calibration (config, measured curve or version changed: its first "
-          "line is '{}', expected '{}'). Delete it, or pass --restart, to start a new calibration.",
-          path_, line, header_line(fingerprint_)));
-    std::getline(in, line);
-    if (line != columns_line(names_))
-      throw std::runtime_error(fmt::format("{}: unexpected columns '{}'", path_, line));
-    std::size_t n = 2;
-    std::uintmax_t complete = std::uintmax_t(in.tellg());  // bytes up to the last complete line
-    while (std::getline(in, line)) {
-      if (in.eof()) break;  // no newline: a line torn by a kill; dropped below, its evaluation runs again
-      complete = std::uintmax_t(in.tellg());
-      ++n;
-      const auto cells = split(line);
-      // A line cut short by a kill is ignored: that evaluation is simply run again.
-      if (cells.size() != names_.size() + 6) continue;
-      Evaluation e;
-      try {
-        e.stage = cells[0];
-        e.index = std::stoi(cells[1]);
-        for (std::size_t k = 0; k < names_.size(); ++k) e.params.push_back(std::stod(cells[2 + k]));
-        e.cost = std::stod(cells[2 + names_.size()]);
-        e.cost_load = std::stod(cells[3 + names_.size()]);
-        e.cost_unload = std::stod(cells[4 + names_.size()]);
-        e.wall_seconds = std::stod(cells[5 + names_.size()]);
-      } catch (const std::exception&) {
-        continue;
-      }
-      check_row(e, path_, n);
-      index_[{e.stage, e.params}] = entries_.size();
-      entries_.push_back(e);
-    }
+    if (!in) throw_system_error(path_, "cannot read the calibration log");
+    std::stringstream buf;
+    buf << in.rdbuf();
     in.close();
-    if (std::filesystem::file_size(path_) != complete) std::filesystem::resize_file(path_, complete);
+    const std::string text = buf.str();
+    std::size_t complete = 0;
+    entries_ = parse_evaluation_log(text, path_, fingerprint_, names_, &complete);
+    for (std::size_t k = 0; k < entries_.size(); ++k) index_[{entries_[k].stage, entries_[k].params}] = k;
+    if (text.size() != complete) std::filesystem::resize_file(path_, complete);
   } else {
     std::filesystem::create_directories(std::filesystem::path(path_).parent_path().empty()
                                             ? std::filesystem::path(".")

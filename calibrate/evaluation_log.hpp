@@ -42,6 +42,15 @@ class EvaluationLog {
   mutable std::size_t replayed_ = 0;
 };
 
+// The evaluations logged in `text`, the content of a log file (named `path` in errors), with the constructor's
+// checks: the fingerprint and the parameter names must match, an edited row is refused, a row cut short is
+// skipped. `complete` (if given) receives the length of text up to its last complete line: a torn last line,
+// without its newline, is not part of it.
+std::vector<Evaluation> parse_evaluation_log(const std::string& text, const std::string& path,
+                                             const std::string& fingerprint,
+                                             const std::vector<std::string>& parameter_names,
+                                             std::size_t* complete = nullptr);
+
 // FNV-1a 64-bit hash as 16 hex digits (to fingerprint configs and data files).
 std::string fingerprint(const std::string& text);
 
