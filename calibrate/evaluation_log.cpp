@@ -64,6 +64,10 @@ std::vector<Evaluation> parse_evaluation_log(const std::string& text, const std:
   std::getline(in, line);
   if (line != columns_line(names))
     throw std::runtime_error(fmt::format("{}: unexpected columns '{}'", path, line));
+  // Without its newline the stream has no position to give (tellg below), and a row appended would continue it.
+  if (in.eof())
+    throw std::runtime_error(fmt::format("{}: the columns line is cut short (no newline). Delete the log, or pass "
+                                         "--restart, to start a new calibration.", path));
   std::vector<Evaluation> entries;
   std::size_t n = 2;
   std::size_t complete = std::size_t(in.tellg());  // bytes up to the last complete line

@@ -37,3 +37,30 @@ TEST_CASE("evaluation log: append, reopen, find exactly, refuse another calibrat
   CHECK(again.find("simplex", {0.04, -0.3, 30.0})->cost == 2e5);
   std::filesystem::remove(path);
 }
+
+TEST_CASE("evaluation log: a columns line without its newline is refused, the file left as it is", "[log]") {
+  // Found by tests/fuzz/fuzz_evaluation_log.cpp: the complete part was taken as -1 bytes, and the file resized
+  // to that.
+  const std::string text = "# aerobpm calibration log; fingerprint abc\nstage,evaluation,x,cost,cost_load,cost_unload,"
+                           "wall_seconds";
+  CHECK_THROWS_WITH(parse_evaluation_log(text, "log.csv", "abc", {"x"}), Catch::Contains("log.csv: the columns line is cut short"));
+  const std::string path = (std::filesystem::temp_directory_path() / "aerobpm_test_torn_columns.csv").string();
+  std::ofstream(path) << text;
+  CHECK_THROWS_WITH(EvaluationLog(path, "abc", {"x"}), Catch::Contains("cut short"));
+  CHECK(std::filesystem::file_size(path) == text.size());
+  std::filesystem::remove(path);
+}
+
+TEST_CASE("evaluation log: the text reader keeps complete rows and reports where they end", "[log]") {
+  const std::string head = "# aerobpm calibration log; fingerprint abc\nstage,evaluation,x,cost,cost_load,cost_unload,"
+                           "wall_seconds\n";
+  const std::string rows = head + "simplex,1,0.5,3,1,2,0.100\nmodulus,1,0.25,7e6,0,0,1.000\n";
+  std::size_t complete = 0;
+  const auto entries = parse_evaluation_log(rows + "simplex,2,0.", "log.csv", "abc", {"x"}, &complete);
+  REQUIRE(entries.size() == 2);
+  CHECK(entries[1].stage == "modulus");
+  CHECK(entries[1].cost == 7e6);
+  CHECK(complete == rows.size());  // the torn last line is not part of it
+  CHECK_THROWS_WITH(parse_evaluation_log(head + "simplex,1,0.5,4,1,2,0.1\n", "log.csv", "abc", {"x"}),
+                    Catch::Contains("log.csv:3") && Catch::Contains("was edited"));
+}
