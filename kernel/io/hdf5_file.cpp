@@ -69,6 +69,39 @@ H5::StrType text_type() {
   return t;
 }
 
+// HDF5 reads every element of a dataset or attribute into the buffer it is given: one value is read only from
+// an object that holds one.
+void require_one_value(const std::string& file, const std::string& what, const H5::AbstractDs& obj) {
+  const hssize_t n = obj.getSpace().getSimpleExtentNpoints();
+  if (n != 1) fail(file, what, fmt::format("holds {} values, expected one", n));
+}
+
+// The string of a dataset or an attribute. Variable-length strings go through the C API: one never written reads
+// as a null pointer, which the C++ API's read into a std::string hands to strlen.
+template <class Object>
+std::string read_text(const std::string& file, const std::string& what, const Object& obj) {
+  require_one_value(file, what, obj);
+  const H5::StrType type = obj.getStrType();
+  auto read = [&](void* buffer) {
+    herr_t rc = 0;
+    if constexpr (std::is_same_v<Object, H5::DataSet>)
+      rc = H5Dread(obj.getId(), type.getId(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer);
+    else
+      rc = H5Aread(obj.getId(), type.getId(), buffer);
+    if (rc < 0) fail(file, what, "cannot read the string");
+  };
+  if (type.isVariableStr()) {
+    char* text = nullptr;
+    read(&text);
+    const std::string out = text ? text : "";
+    H5free_memory(text);
+    return out;
+  }
+  std::string out(type.getSize(), '\0');
+  read(out.data());
+  return out.substr(0, out.find('\0'));  // as the C++ API reads it: up to the first null character
+}
+
 }  // namespace
 
 File::File(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -205,6 +238,11 @@ H5::DataSet open_checked(const File& file, const H5::H5File& f, const std::strin
                                     rank == 2 ? dims[1] : 0, columns));
   n_rows = static_cast<std::size_t>(dims[0]);
   if (rows && n_rows != *rows) fail(file.path(), name, fmt::format("has {} rows, expected {}", n_rows, *rows));
+  // Values never written read as the fill value: without this, a few bytes of file could claim any number of
+  // rows, and the reader would allocate the memory for them.
+  H5D_space_status_t stored = H5D_SPACE_STATUS_ERROR;
+  if (n_rows > 0 && (H5Dget_space_status(ds.getId(), &stored) < 0 || stored != H5D_SPACE_STATUS_ALLOCATED))
+    fail(file.path(), name, fmt::format("has {} rows, but their values are not stored in the file", n_rows));
   return ds;
 }
 }  // namespace
@@ -240,9 +278,7 @@ std::string File::read_string(const std::string& name) const {
   try {
     const H5::DataSet ds = impl_->file.openDataSet(name);
     if (ds.getTypeClass() != H5T_STRING) fail(impl_->path, name, "expected a string dataset");
-    std::string s;
-    ds.read(s, ds.getStrType());
-    return s;
+    return read_text(impl_->path, name, ds);
   } catch (const H5::Exception& e) {
     fail(impl_->path, name, "cannot read the string (" + e.getDetailMsg() + ")");
   }
@@ -313,10 +349,15 @@ T get_attribute(const File& file, H5::H5File& f, const std::string& object, cons
     if (a.getTypeClass() != want)
       fail(file.path(), object,
            fmt::format("attribute {} holds {}, expected {}", name, kind_name(a.getTypeClass()), kind_name(want)));
-    T value{};
-    if constexpr (std::is_same_v<T, std::string>) a.read(a.getStrType(), value);
-    else a.read(native_type<T>(), &value);
-    return value;
+    const std::string what = fmt::format("{} attribute {}", object, name);
+    if constexpr (std::is_same_v<T, std::string>) {
+      return read_text(file.path(), what, a);
+    } else {
+      require_one_value(file.path(), what, a);
+      T value{};
+      a.read(native_type<T>(), &value);
+      return value;
+    }
   });
 }
 }  // namespace

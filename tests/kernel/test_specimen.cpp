@@ -589,6 +589,22 @@ TEST_CASE("HDF5 helpers: shapes, kinds and attributes are checked", "[specimen][
   std::filesystem::remove(path);
 }
 
+TEST_CASE("hostile specimen files are refused, not crashed on (found by fuzzing)", "[specimen][io]") {
+  // tests/fuzz/corpus/specimen/, written by tests/fuzz/hostile_specimens.py.
+  const std::string dir = AEROBPM_SOURCE_DIR "/tests/fuzz/corpus/specimen/";
+  // A string never written reads as a null pointer, which HDF5's C++ API handed to strlen.
+  CHECK(load_specimen(dir + "null_config_string.h5").config_text.empty());
+  // Arrays where one value belongs: HDF5 wrote them all into the one value's memory.
+  CHECK_THAT(message_of([&] { load_specimen(dir + "array_version_attribute.h5"); }),
+             Catch::Contains("/ attribute format_version: holds 4 values, expected one"));
+  CHECK_THAT(message_of([&] { load_specimen(dir + "array_string_attribute.h5"); }),
+             Catch::Contains("/ attribute aerobpm_version: holds 4 values, expected one"));
+  // 2^27 rows claimed with no data stored: refused before the 3 GB for them are allocated.
+  CHECK_THAT(message_of([&] { load_specimen(dir + "unstored_rows.h5"); }),
+             Catch::Contains("/particles/position: has 134217728 rows, but their values are not stored"));
+  CHECK(load_specimen(dir + "three_particles.h5").particles.size() == 3);
+}
+
 TEST_CASE("packing that cannot converge in the allowed sweeps is reported", "[specimen]") {
   GeneratorSpec s = small_spec();
   s.max_iterations = 5;
