@@ -30,7 +30,7 @@ struct Object {
   hid_t type = -1;              // its type in the file
   std::vector<hsize_t> dims;    // empty: a scalar
   std::vector<unsigned char> values;
-  std::vector<std::string> texts;  // the values of a variable-length string
+  std::vector<std::string> texts;  // instead of values, for a variable-length string
 };
 
 struct Template {
@@ -50,7 +50,7 @@ hid_t string_type(std::size_t size) {  // H5T_VARIABLE for a variable-length one
   return t;
 }
 
-// Writes (or, dataset false, reads) the values of a dataset or an attribute in the type `type`.
+// Writes (or, write false, reads) all values of a dataset or an attribute, in the type `type`.
 herr_t transfer(hid_t id, bool dataset, hid_t type, void* buffer, bool write) {
   if (dataset)
     return write ? H5Dwrite(id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer)
