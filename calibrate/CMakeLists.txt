@@ -5,6 +5,7 @@ add_library(aerobpm_calibrate
   cost.cpp
   evaluation_log.cpp
   fidelity_study.cpp
+  global_design.cpp
   measured_curve.cpp
   modulus.cpp
   report.cpp

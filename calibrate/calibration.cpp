@@ -9,6 +9,10 @@
 #include <exception>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <stdexcept>
+
+#include "calibrate/global_design.hpp"
 
 namespace aerobpm {
 
@@ -18,9 +22,6 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 
 // A log row's key: E_b and every law parameter, the fitted ones and those held at the model's value, in the
 // law's order (the columns of log_columns()).
-// The stages whose rows hold the Eq. 3 cost of a curve (the modulus stage holds a modulus).
-constexpr const char* kCurveStages[] = {"simplex", "noise", "uncertainty"};
-
 std::vector<double> log_key(const ModelSpec& model) {
   std::vector<double> key = {model.bond_youngs};
   for (std::size_t k = 0; k < parameter_count(model.bond_law); ++k) key.push_back(parameter(model.bond_law, k));
@@ -34,40 +35,54 @@ std::vector<std::size_t> fit_indices(const BondLaw& law, const CalibrationSpec& 
   return all;
 }
 
-// Step 1. The elastic scene: linear elastic bonds, no particle contacts, loading only, to just past the window.
-double fit_modulus(const CalibrationProblem& p, const CalibrationSpec& spec, EvaluationLog& log, ModelSpec& model,
-                   CalibrationResult& out) {
-  ModelSpec elastic = model;
-  elastic.bond_law = LinearElasticLaw{};
-  elastic.effects.particle_contacts = elastic.effects.rolling_resistance = elastic.effects.tensile_breakage = false;
-  CompressionSpec short_run = p.compression;
-  short_run.max_strain = spec.window.to + 2.0 * short_run.strain_spacing;
-  short_run.unload = false;
-  short_run.punch_speed *= spec.modulus_speed_ratio;
+// The scene of step 1 and of its check: loading only, to just past the window, slower than the full runs. Step 1
+// proper runs linear elastic bonds without particle contacts; the check runs the model as it is, since bonds that
+// yield inside the window, and the contacts of the particles they release, are what it checks.
+struct ModulusScene {
+  ModelSpec model;
+  CompressionSpec compression;
+};
+ModulusScene modulus_scene(const CalibrationProblem& p, const CalibrationSpec& spec, const ModelSpec& model,
+                           const ModulusWindow& window, bool elastic) {
+  ModulusScene s{model, p.compression};
+  if (elastic) {
+    s.model.bond_law = LinearElasticLaw{};
+    s.model.effects.particle_contacts = s.model.effects.rolling_resistance = s.model.effects.tensile_breakage = false;
+  }
+  s.compression.max_strain = window.to + 2.0 * s.compression.strain_spacing;
+  s.compression.unload = false;
+  s.compression.punch_speed *= spec.modulus_speed_ratio;
+  return s;
+}
+
+// The simulated modulus of `model` in the window, from the log under `stage` when it holds it.
+double simulated_modulus(const CalibrationProblem& p, const CalibrationSpec& spec, EvaluationLog& log,
+                         const ModelSpec& model, const ModulusWindow& window, const std::string& stage, int index) {
+  const std::vector<double> key = log_key(model);
+  if (auto logged = log.find(stage, key)) return logged->cost;
+  const auto t0 = Clock::now();
+  const ModulusScene s = modulus_scene(p, spec, model, window, stage == "modulus");
+  const double e_sim = youngs_modulus(run_compression_ensemble(p.specimens, s.model, s.compression).mean, window);
+  log.append({stage, index, key, e_sim, 0.0, 0.0, seconds_since(t0)});
+  return e_sim;
+}
+
+// Step 1. Linear elastic bonds: E_sim is proportional to E_b, so one run and one check usually suffice.
+void fit_modulus(const CalibrationProblem& p, const CalibrationSpec& spec, EvaluationLog& log, ModelSpec& model,
+                 CalibrationResult& out) {
   const double target = out.measured_modulus;
   for (int run = 1; run <= spec.max_modulus_runs; ++run) {
-    const std::vector<double> key = log_key(model);
-    double e_sim;
-    if (auto logged = log.find("modulus", key)) {
-      e_sim = logged->cost;
-    } else {
-      const auto t0 = Clock::now();
-      elastic.bond_youngs = model.bond_youngs;
-      const EnsembleRun r = run_compression_ensemble(p.specimens, elastic, short_run);
-      e_sim = youngs_modulus(r.mean, spec.window);
-      log.append({"modulus", run, key, e_sim, 0.0, 0.0, seconds_since(t0)});
-    }
+    const double e_sim = simulated_modulus(p, spec, log, model, out.modulus_window, "modulus", run);
     out.modulus_runs = run;
     out.simulated_modulus = e_sim;
     spdlog::info("step 1, run {}: E_b = {:.6g} MPa gives E = {:.6g} MPa (measured {:.6g} MPa, {:+.2f} %)", run,
                  model.bond_youngs * 1e-6, e_sim * 1e-6, target * 1e-6, 100.0 * (e_sim / target - 1.0));
-    if (std::abs(e_sim / target - 1.0) <= spec.modulus_tolerance) return e_sim;
+    if (std::abs(e_sim / target - 1.0) <= spec.modulus_tolerance) return;
     if (run == spec.max_modulus_runs) break;
-    model.bond_youngs *= target / e_sim;  // E_sim is proportional to E_b in the elastic regime
+    model.bond_youngs *= target / e_sim;
   }
   spdlog::warn("step 1: the modulus is still {:+.2f} % off after {} runs", 100.0 * (out.simulated_modulus / target - 1.0),
                spec.max_modulus_runs);
-  return out.simulated_modulus;
 }
 
 struct Objective {
@@ -90,6 +105,32 @@ struct Objective {
   std::exception_ptr error;  // what stopped the optimiser, if the objective threw
   int noise_index = 0;       // noise evaluations so far (their log index)
 
+  // The best point of one start, kept while the others run.
+  struct Best {
+    double cost;
+    std::vector<double> x;
+    CostTerms terms;
+    Curve curve;
+    std::vector<CompressionRun> runs;
+    bool in_memory;
+  };
+  Best take_best() {
+    Best b{best, best_x, best_terms, std::move(best_curve), std::move(best_runs), best_in_memory};
+    forget_best();
+    return b;
+  }
+  void restore_best(Best b) {
+    best = b.cost, best_x = std::move(b.x), best_terms = b.terms, best_curve = std::move(b.curve);
+    best_runs = std::move(b.runs), best_in_memory = b.in_memory;
+  }
+
+  // After E_b changed, or before another start: the best point so far belongs to another cost or another start.
+  void forget_best() {
+    best = std::numeric_limits<double>::infinity();
+    best_in_memory = false;
+    best_curve = {}, best_runs.clear();
+  }
+
   // The Eq. 3 cost at x (the fitted parameters), from the log when any curve stage holds it (the simplex, the
   // noise and the design points all evaluate the same cost), else simulated and logged under `stage`.
   struct Cost {
@@ -103,8 +144,8 @@ struct Objective {
     ModelSpec m = model;
     for (std::size_t k = 0; k < fit.size(); ++k) set_parameter(m.bond_law, fit[k], x[k]);
     const std::vector<double> key = log_key(m);
-    for (const char* s : kCurveStages)
-      if (auto logged = log->find(s, key)) {
+    for (std::string_view s : kCurveStages)
+      if (auto logged = log->find(std::string(s), key)) {
         c.terms = {logged->cost_load, logged->cost_unload};
         c.logged_as = s;
         return c;
@@ -244,44 +285,11 @@ const char* result_name(nlopt::result r) {
     default: return "stopped";
   }
 }
-}  // namespace
 
-std::vector<std::string> log_columns(const BondLaw& law) {
-  std::vector<std::string> names = {"bond_youngs_modulus_Pa"};
-  for (std::size_t k = 0; k < parameter_count(law); ++k) names.emplace_back(parameter_spec(law, k).key);
-  return names;
-}
-
-std::vector<std::string> fitted_names(const BondLaw& law, const CalibrationSpec& spec) {
-  std::vector<std::string> names;
-  for (std::size_t k : fit_indices(law, spec)) names.emplace_back(parameter_spec(law, k).key);
-  return names;
-}
-
-CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& spec, EvaluationLog& log) {
-  const auto t0 = Clock::now();
-  CalibrationResult out;
-  out.model = p.model;
-  out.measured_modulus = youngs_modulus(p.measured.curve, spec.window);
-  out.measured_area = curve_area(p.measured.curve, spec.cost_grid);
-  if (spec.fit_modulus) fit_modulus(p, spec, log, out.model, out);
-
-  Objective obj;
-  obj.problem = &p, obj.spec = &spec, obj.log = &log, obj.model = out.model;
-  obj.fit = fit_indices(p.model.bond_law, spec);
-  obj.names = fitted_names(p.model.bond_law, spec);
-  const std::size_t n = obj.fit.size();
-  obj.max_evaluations = spec.max_evaluations > 0 ? spec.max_evaluations : int(200 * n);
-  std::vector<double> x(n);
-  for (std::size_t k = 0; k < n; ++k) x[k] = parameter(out.model.bond_law, obj.fit[k]);
-  out.names = obj.names;
-  out.start = x;
-  if (spec.noise_samples > 0) {
-    out.start_noise = measure_noise(obj, x, obj.extra_cost(x, "noise", 0, spec.noise_samples), spec.noise_samples);
-    spdlog::info("step 2: cost noise at the start {:.3g} MPa (sd over {} realisations): the simplex stops once its "
-                 "vertices' costs differ by less than {:.3g} MPa",
-                 out.start_noise->sd * 1e-6, out.start_noise->samples.size(), out.start_noise->threshold() * 1e-6);
-  }
+// Step 2: the simplex from x, restarted from its best point while a restart still lowers the cost (by ftol_rel),
+// within what is left of the budget. x ends at the best point.
+void run_simplex(Objective& obj, const CalibrationSpec& spec, std::vector<double>& x, CalibrationResult& out) {
+  const std::size_t n = x.size();
   for (int round = 0; round <= spec.restarts; ++round) {
     const double before = obj.best;
     const int left = obj.max_evaluations - obj.evaluations;
@@ -315,8 +323,169 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
     if (round > 0 && !(obj.best < before * (1.0 - spec.ftol_rel))) break;  // the restart found nothing better
     if (round < spec.restarts) spdlog::info("step 2: simplex stopped ({}); restarting from the best point", out.stop_reason);
   }
+}
+
+// The check of step 1: the fitted law's own modulus in the window (its bonds may yield there; step 1's are
+// elastic). When it misses the measured one by more than modulus_tolerance, E_b is rescaled (the modulus is
+// proportional to E_b for a law of strains) and step 2 runs again from the fitted point, until the two agree.
+// Each round of step 2 has the budget of a start (per_start).
+void make_modulus_consistent(const CalibrationProblem& p, const CalibrationSpec& spec, EvaluationLog& log,
+                             Objective& obj, std::vector<double>& x, int per_start, CalibrationResult& out) {
+  const double target = out.measured_modulus;
+  for (int round = 1;; ++round) {
+    ModelSpec fitted = obj.model;
+    for (std::size_t k = 0; k < obj.fit.size(); ++k) set_parameter(fitted.bond_law, obj.fit[k], obj.best_x[k]);
+    const double e_law = simulated_modulus(p, spec, log, fitted, out.modulus_window, "modulus_check", round);
+    out.law_modulus = e_law;
+    const double miss = e_law / target - 1.0;
+    spdlog::info("step 1 check {}: the fitted law gives E = {:.6g} MPa at E_b = {:.6g} MPa ({:+.2f} % of the measured)",
+                 round, e_law * 1e-6, obj.model.bond_youngs * 1e-6, 100.0 * miss);
+    if (std::abs(miss) <= spec.modulus_tolerance) return;
+    if (round > spec.max_consistency_rounds) {
+      spdlog::warn("step 1: the fitted law's modulus is still {:+.2f} % off the measured after {} more round(s) of "
+                   "step 2; E_b is biased by about as much (raise max_consistency_rounds)",
+                   100.0 * miss, out.consistency_rounds);
+      return;
+    }
+    obj.max_evaluations = obj.evaluations + per_start;
+    obj.model.bond_youngs *= target / e_law;
+    obj.forget_best();
+    ++out.consistency_rounds;
+    spdlog::info("step 1: E_b rescaled to {:.6g} MPa; step 2 again from the fitted point", obj.model.bond_youngs * 1e-6);
+    run_simplex(obj, spec, x, out);
+  }
+}
+
+
+// The global phase: the design's costs (logged as "global"), then the points the simplexes start from: the user's
+// start, then the best design points.
+std::vector<std::vector<double>> global_starts(Objective& obj, const CalibrationSpec& spec,
+                                               const std::vector<double>& x0, CalibrationResult& out) {
+  std::vector<std::pair<double, std::vector<double>>> ranked;
+  const auto design = latin_hypercube(std::size_t(spec.global_points), x0.size(), spec.global_seed);
+  for (std::size_t j = 0; j < design.size(); ++j) {
+    std::vector<double> point = map_to_box(design[j], spec.lower, spec.upper);
+    const double cost = obj.extra_cost(point, "global", int(j) + 1, int(design.size()));
+    ranked.emplace_back(cost, std::move(point));
+  }
+  out.global_evaluations = int(design.size());
+  std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::vector<double>> starts = {x0};
+  for (const auto& r : ranked)
+    if (int(starts.size()) < spec.starts && r.second != x0) starts.push_back(r.second);
+  return starts;
+}
+
+// A simplex from each start, each with max_evaluations of its own; the best optimum is kept in obj.
+void run_starts(Objective& obj, const CalibrationSpec& spec, const std::vector<std::vector<double>>& starts,
+                int per_start, CalibrationResult& out) {
+  std::optional<Objective::Best> best;
+  std::string best_reason;
+  for (std::size_t s = 0; s < starts.size(); ++s) {
+    if (starts.size() > 1)
+      spdlog::info("step 2, start {}/{}:{}", s + 1, starts.size(), obj.params_text(starts[s]));
+    StartResult r;
+    r.from = starts[s];
+    const int before = obj.evaluations;
+    obj.max_evaluations = before + per_start;
+    std::vector<double> x = starts[s];
+    run_simplex(obj, spec, x, out);
+    r.fitted = obj.best_x, r.cost = obj.best, r.stop_reason = out.stop_reason;
+    r.evaluations = obj.evaluations - before;
+    // Its first evaluation logged it (none when no budget was left for this start).
+    r.from_cost = r.evaluations > 0 ? obj.cost_at(starts[s], "simplex", before + 1).terms.total() : std::nan("");
+    out.starts.push_back(r);
+    if (!best || obj.best < best->cost) {
+      best = obj.take_best(), best_reason = out.stop_reason;
+    } else {
+      obj.forget_best();
+    }
+  }
+  obj.restore_best(std::move(*best));
+  out.stop_reason = best_reason;
+}
+
+// Whether each start's optimum lies within the intervals of the best (within 5 % of it, parameter by parameter,
+// where no interval was assessed).
+void judge_starts(const std::vector<double>& best, CalibrationResult& out) {
+  out.starts_agree = true;
+  for (StartResult& s : out.starts) {
+    s.agrees = true;
+    for (std::size_t k = 0; k < best.size(); ++k) {
+      const double v = s.fitted[k];
+      bool inside;
+      if (k < out.intervals.size())
+        inside = (!out.intervals[k].lower || v >= *out.intervals[k].lower) &&
+                 (!out.intervals[k].upper || v <= *out.intervals[k].upper);
+      else
+        inside = std::abs(v / best[k] - 1.0) <= 0.05;
+      s.agrees = s.agrees && inside;
+    }
+    out.starts_agree = out.starts_agree && s.agrees;
+  }
+  if (out.starts.size() > 1 && !out.starts_agree)
+    spdlog::warn("the {} starts of step 2 do not agree: some ended outside the best optimum's intervals (report.md, "
+                 "\"Starts\"); the cost has more than one valley within the bounds", out.starts.size());
+}
+}  // namespace
+
+std::vector<std::string> log_columns(const BondLaw& law) {
+  std::vector<std::string> names = {"bond_youngs_modulus_Pa"};
+  for (std::size_t k = 0; k < parameter_count(law); ++k) names.emplace_back(parameter_spec(law, k).key);
+  return names;
+}
+
+std::vector<std::string> fitted_names(const BondLaw& law, const CalibrationSpec& spec) {
+  std::vector<std::string> names;
+  for (std::size_t k : fit_indices(law, spec)) names.emplace_back(parameter_spec(law, k).key);
+  return names;
+}
+
+CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& spec, EvaluationLog& log) {
+  const auto t0 = Clock::now();
+  CalibrationResult out;
+  out.model = p.model;
+  out.configured_window = out.modulus_window = spec.window;
+  out.linearity_tolerance = spec.linearity_tolerance;
+  out.window_linear = true;
+  if (spec.linearity_tolerance > 0.0) {
+    const LinearWindow w = linear_window(p.measured.curve, spec.window, spec.linearity_tolerance);
+    out.modulus_window = w.window, out.window_linear = w.linear;
+    spdlog::info("step 1: the measured curve is linear from {:.3g} % to {:.3g} % strain ({} points{})",
+                 100 * w.window.from, 100 * w.window.to, w.points, w.linear ? "" : "; it bends beyond");
+  }
+  out.measured_modulus = youngs_modulus(p.measured.curve, out.modulus_window);
+  out.measured_area = curve_area(p.measured.curve, spec.cost_grid);
+  if (spec.fit_modulus) fit_modulus(p, spec, log, out.model, out);
+  out.elastic_bond_youngs = out.model.bond_youngs;
+
+  Objective obj;
+  obj.problem = &p, obj.spec = &spec, obj.log = &log, obj.model = out.model;
+  obj.fit = fit_indices(p.model.bond_law, spec);
+  obj.names = fitted_names(p.model.bond_law, spec);
+  const std::size_t n = obj.fit.size();
+  obj.max_evaluations = spec.max_evaluations > 0 ? spec.max_evaluations : int(200 * n);
+  if (obj.max_evaluations < int(n) + 2)  // the config reader names the key; this guards other callers
+    throw std::invalid_argument(fmt::format("calibrate: max_evaluations {} is below n + 2 = {} for {} parameters",
+                                            obj.max_evaluations, n + 2, n));
+  std::vector<double> x(n);
+  for (std::size_t k = 0; k < n; ++k) x[k] = parameter(out.model.bond_law, obj.fit[k]);
+  out.names = obj.names;
+  out.start = x;
+  if (spec.noise_samples > 0) {
+    out.start_noise = measure_noise(obj, x, obj.extra_cost(x, "noise", 0, spec.noise_samples), spec.noise_samples);
+    spdlog::info("step 2: cost noise at the start {:.3g} MPa (sd over {} realisations): the simplex stops once its "
+                 "vertices' costs differ by less than {:.3g} MPa",
+                 out.start_noise->sd * 1e-6, out.start_noise->samples.size(), out.start_noise->threshold() * 1e-6);
+  }
+  const int per_start = obj.max_evaluations;
+  run_starts(obj, spec, global_starts(obj, spec, x, out), per_start, out);
+  x = obj.best_x;
+  if (spec.fit_modulus && spec.max_consistency_rounds > 0) make_modulus_consistent(p, spec, log, obj, x, per_start, out);
   if (spec.assess_uncertainty) assess_uncertainty(obj, spec, out);
+  judge_starts(obj.best_x, out);
   out.fitted = obj.best_x;
+  out.model.bond_youngs = obj.model.bond_youngs;  // step 1's, or its check's when that rescaled it
   for (std::size_t k = 0; k < n; ++k) set_parameter(out.model.bond_law, obj.fit[k], obj.best_x[k]);
   out.start_cost = obj.first_terms;
   out.best_cost = obj.best_terms;

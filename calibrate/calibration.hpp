@@ -1,11 +1,13 @@
 #pragma once
 // The two-step calibration of docs/model.md section 6.
 //   Step 1: scale the bond and particle moduli until the simulated Young's modulus (least-squares slope of the
-//           loading branch, 1 % to 4 %) matches the measured one within a tolerance. These runs are short (to
-//           4 % strain) and switch off what they do not need: a linear elastic bond law (no plasticity
-//           bookkeeping, no unloading) and no particle contacts (bonded particles touch at ~11 % bond strain on
-//           average, docs/specimen.md, far beyond the 4 % of these runs). In that regime E_sim is proportional
-//           to E_b, so one run and one check usually suffice.
+//           loading branch over the part of 1 % to 4 % where the measured curve is linear) matches the measured
+//           one within a tolerance. These runs are short (to the window's end) and switch off what they do not
+//           need: a linear elastic bond law (no plasticity bookkeeping, no unloading) and no particle contacts
+//           (bonded particles touch at ~11 % bond strain on average, docs/specimen.md). In that regime E_sim is
+//           proportional to E_b, so one run and one check usually suffice. After step 2 the fitted law's own
+//           modulus is checked the same way, and step 2 repeated with E_b rescaled until the two agree: bonds
+//           that yield inside the window bias an elastic step 1, not this check.
 //   Step 2: NLopt's Nelder-Mead simplex (LN_NELDERMEAD) over the bond law parameters (eps_y, beta, alpha) with
 //           bounds, minimising the Eq. 3 cost of the full load/unload curve averaged over K specimens with fixed
 //           seeds. The initial simplex is fminsearch's: x0 and x0 with one coordinate multiplied by 1.05.
@@ -25,17 +27,32 @@ namespace aerobpm {
 
 struct CalibrationSpec {
   bool fit_modulus = true;
+  // The modulus is the slope over the part of `window` where the measured curve is linear (modulus.hpp: no
+  // point more than linearity_tolerance below the line through the window's first points); 0: all of `window`.
   ModulusWindow window;
+  double linearity_tolerance = 0.01;
   double modulus_tolerance = 0.005;  // relative
   int max_modulus_runs = 3;
+  // After step 2, the fitted law's own modulus in that window is checked against the measured one; while they
+  // differ by more than modulus_tolerance, E_b is rescaled and step 2 runs again from the fitted point, at most
+  // this many times (0: no check).
+  int max_consistency_rounds = 2;
   // The elastic runs go this much slower than the punch speed of the full runs: the initial slope needs more
   // quasi-static loading than the whole curve does (docs/calibration.md), and these runs are short anyway.
   double modulus_speed_ratio = 0.25;
   std::vector<std::size_t> fit;      // field indices of the bond law parameters to fit (default: all)
   std::vector<double> lower, upper;  // bounds of the fitted parameters (SI)
+  // The global phase: before the simplex, global_points evaluations on a maximin Latin hypercube over the box of
+  // the bounds (global_design.hpp, seed global_seed); then a simplex from the user's start and from each of the
+  // (starts - 1) best points of the design, and the best of their optima is the result. The starts agree when each optimum
+  // lies within the best one's intervals (or, without the assessment, within 5 % of it). 0 points and 1 start:
+  // the simplex from the user's start only, as in the paper.
+  int global_points = 12;
+  int starts = 2;
+  std::uint64_t global_seed = 1;
   double initial_step = 0.05;        // the simplex: each coordinate x (1 + initial_step)
   double xtol_rel = 1e-4, ftol_rel = 1e-4;
-  int max_evaluations = 0;           // 0: 200 per fitted parameter (fminsearch's default); over all restarts
+  int max_evaluations = 0;           // 0: 200 per fitted parameter (fminsearch's default); per start, restarts included
   // Nelder-Mead can collapse its simplex in a curved valley before reaching the minimum. After it stops, it is
   // restarted from the best point with a fresh simplex, up to `restarts` times, while a restart still improves
   // the cost by more than ftol_rel. A restart's simplex is larger (restart_step), so that it spans the flat
@@ -61,16 +78,34 @@ struct CalibrationProblem {
   CompressionSpec compression;
 };
 
+// One simplex of the global phase: where it started and where it ended.
+struct StartResult {
+  std::vector<double> from, fitted;
+  double from_cost = 0.0, cost = 0.0;
+  int evaluations = 0;
+  std::string stop_reason;
+  bool agrees = true;  // its optimum lies within the best one's intervals
+};
+
 struct CalibrationResult {
   ModelSpec model;  // fitted
-  double measured_modulus = 0.0, simulated_modulus = 0.0;
-  int modulus_runs = 0;
+  ModulusWindow configured_window;  // the spec's window and linearity tolerance ...
+  double linearity_tolerance = 0.0;
+  ModulusWindow modulus_window;    // ... and where the modulus was taken
+  bool window_linear = true;       // the measured curve is linear over the whole configured window
+  double measured_modulus = 0.0, simulated_modulus = 0.0;  // the curve's; step 1's elastic runs'
+  double law_modulus = 0.0;        // the fitted law's (0: not checked)
+  double elastic_bond_youngs = 0.0;  // E_b as step 1's elastic runs left it, before the check rescaled it
+  int modulus_runs = 0, consistency_rounds = 0;
   std::vector<std::string> names;   // fitted parameter keys
   std::vector<double> start, fitted;
   CostTerms start_cost, best_cost;
   double measured_area = 0.0;       // area under the measured curve (scale of the cost)
   int evaluations = 0, replayed = 0;
   std::string stop_reason;
+  int global_evaluations = 0;       // the space-filling design's
+  std::vector<StartResult> starts;  // in the order they ran; the best one is the result
+  bool starts_agree = true;
   std::optional<CostNoise> start_noise, optimum_noise;
   std::vector<ParameterInterval> intervals;  // with assess_uncertainty ...
   double design_step = 0.0;                  // ... from a design of +-this (relative) around the optimum

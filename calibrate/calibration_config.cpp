@@ -11,7 +11,12 @@
 namespace aerobpm {
 
 namespace {
-constexpr std::array<Field<CalibrationSpec>, 12> kCalibration{{
+constexpr std::array<Field<CalibrationSpec>, 17> kCalibration{{
+    {{"global_points", 1.0, 0, 10000, "the global phase: this many costs on a Latin hypercube over the bounds"},
+     &CalibrationSpec::global_points},
+    {{"starts", 1.0, 1, 100, "a simplex from the start and from the best (starts - 1) points of the global phase"},
+     &CalibrationSpec::starts},
+    {{"global_seed", 1.0, 0, 1e15, "the seed of the global phase's Latin hypercube"}, &CalibrationSpec::global_seed},
     {{"initial_step", 1.0, 1e-6, 10.0, "initial simplex: each coordinate x (1 + initial_step) (fminsearch)"},
      &CalibrationSpec::initial_step},
     {{"xtol_rel", 1.0, 0.0, 1.0, "stop when the simplex moves the parameters less than this (relative)"},
@@ -32,6 +37,12 @@ constexpr std::array<Field<CalibrationSpec>, 12> kCalibration{{
     {{"modulus_tolerance", 1.0, 1e-6, 1.0, "step 1 ends when E_sim is within this of E_measured"},
      &CalibrationSpec::modulus_tolerance},
     {{"max_modulus_runs", 1.0, 1, 100, "at most this many step-1 runs"}, &CalibrationSpec::max_modulus_runs},
+    {{"linearity_tolerance", 1.0, 0.0, 0.5,
+      "step 1 takes the part of modulus_window where the curve stays within this of a line (relative; 0: all)"},
+     &CalibrationSpec::linearity_tolerance},
+    {{"max_consistency_rounds", 1.0, 0, 20,
+      "after step 2: rescale E_b and repeat step 2 while the fitted law's modulus misses by > modulus_tolerance"},
+     &CalibrationSpec::max_consistency_rounds},
     {{"modulus_speed_ratio", 1.0, 1e-3, 1.0, "step-1 elastic runs at this fraction of the punch speed"},
      &CalibrationSpec::modulus_speed_ratio},
 }};
@@ -147,6 +158,9 @@ CalibrationConfig read_calibration_config(const ConfigTable& root, const BondLaw
   check_start_inside(t, law, s);
   t.read(kCalibration, s);
   read_modulus_window(t, s.window);
+  if (s.starts > 1 + s.global_points)
+    t.fail("starts", fmt::format("{} starts need at least {} global_points (the user's start and one design point per "
+                                 "further start); found global_points = {}", s.starts, s.starts - 1, s.global_points));
   return c;
 }
 

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <filesystem>
@@ -40,18 +41,23 @@ std::vector<std::string> split(const std::string& line) {
 // simplex would follow costs that no run produced. The total of a simplex row is written as the sum of its two
 // parts and read back exactly, so the check is exact.
 void check_row(const Evaluation& e, const std::string& path, std::size_t line) {
-  // The stages: the elastic runs of step 1 (their "cost" is a modulus), then three that hold a curve's cost:
-  // the simplex and the noise and design points around its start and its optimum.
-  const bool curve = e.stage == "simplex" || e.stage == "noise" || e.stage == "uncertainty";
-  if (!curve && e.stage != "modulus")
-    throw std::runtime_error(fmt::format("{}:{}: stage '{}' is none of 'modulus', 'simplex', 'noise', 'uncertainty'",
-                                         path, line, e.stage));
+  const bool curve = is_curve_stage(e.stage);
+  if (!curve && std::find(kModulusStages.begin(), kModulusStages.end(), e.stage) == kModulusStages.end()) {
+    std::string known;
+    for (auto s : kModulusStages) known += fmt::format(" {}", s);
+    for (auto s : kCurveStages) known += fmt::format(" {}", s);
+    throw std::runtime_error(fmt::format("{}:{}: stage '{}' is none of{}", path, line, e.stage, known));
+  }
   if (curve && e.cost != e.cost_load + e.cost_unload)
     throw std::runtime_error(fmt::format("{}:{}: cost {} is not the sum of cost_load {} and cost_unload {}: the log "
                                          "was edited. Delete that row (it is then run again) or pass --restart.",
                                          path, line, e.cost, e.cost_load, e.cost_unload));
 }
 }  // namespace
+
+bool is_curve_stage(std::string_view stage) {
+  return std::find(kCurveStages.begin(), kCurveStages.end(), stage) != kCurveStages.end();
+}
 
 std::vector<Evaluation> parse_evaluation_log(const std::string& text, const std::string& path,
                                              const std::string& fp, const std::vector<std::string>& names,

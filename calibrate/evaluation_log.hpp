@@ -3,19 +3,28 @@
 // A restarted calibration reads the log and answers the optimiser's requests for logged parameters from it, so
 // it replays the finished part without simulating and continues where the run stopped. The optimiser is
 // deterministic and the costs are deterministic functions of the parameters, so the replay is exact.
+#include <array>
 #include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace aerobpm {
 
+// The stages of a calibration, as logged. Two hold a modulus (Pa) in `cost`: step 1's elastic runs and the check
+// of the fitted law. The others hold an Eq. 3 cost: the global phase's space-filling design, the simplex, and the
+// noise and design points around the start and the optimum.
+inline constexpr std::array<std::string_view, 2> kModulusStages = {"modulus", "modulus_check"};
+inline constexpr std::array<std::string_view, 4> kCurveStages = {"global", "simplex", "noise", "uncertainty"};
+bool is_curve_stage(std::string_view stage);
+
 struct Evaluation {
-  std::string stage;            // "modulus" or "simplex"
+  std::string stage;            // one of kModulusStages or kCurveStages
   int index = 0;                // 1-based within its stage
   std::vector<double> params;   // E_b and every law parameter, in the log's column order
-  double cost = 0.0;            // Eq. 3 cost (simplex), or the simulated modulus in Pa (modulus stage)
+  double cost = 0.0;            // Eq. 3 cost (curve stages), or the simulated modulus in Pa (modulus stages)
   double cost_load = 0.0, cost_unload = 0.0;
   double wall_seconds = 0.0;
 };

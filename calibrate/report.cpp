@@ -35,21 +35,23 @@ std::string uncertainty_toml(const CalibrationResult& r) {
   noise("noise_at_optimum", r.optimum_noise);
   for (const ParameterInterval& iv : r.intervals) {
     s += fmt::format("\n[fit.interval.{}]\nverdict = \"{}\"\n", iv.name, to_string(iv.verdict));
-    if (iv.lower) s += fmt::format("lower = {:.6g}\nupper = {:.6g}\n", *iv.lower, *iv.upper);
+    if (iv.lower) s += fmt::format("lower = {:.6g}\n", *iv.lower);
+    if (iv.upper) s += fmt::format("upper = {:.6g}\n", *iv.upper);
     s += fmt::format("reason = \"{}\"\n", iv.reason);
   }
   return s;
 }
 
 std::string history_csv(const EvaluationLog& log, const std::vector<std::string>& names) {
-  std::string s = "# every evaluation of the calibration, in order (stage modulus: cost is the simulated modulus in MPa; "
-                  "noise and uncertainty: the points around the start and the optimum, not candidates)\n";
+  std::string s = "# every evaluation of the calibration, in order (stages modulus and modulus_check: cost is "
+                  "the simulated modulus in MPa; global: the space-filling design of the first phase; noise and "
+                  "uncertainty: the points around the start and the optimum, not candidates)\n";
   s += "stage,evaluation,bond_youngs_modulus_MPa";
   for (const auto& n : names) s += "," + n;
   s += ",cost_MPa,cost_load_MPa,cost_unload_MPa,best_cost_MPa,wall_seconds\n";
   double best = 1e300;
   for (const auto& e : log.entries()) {
-    const bool simplex = e.stage == "simplex", curve = e.stage != "modulus";
+    const bool simplex = e.stage == "simplex", curve = is_curve_stage(e.stage);
     if (simplex) best = std::min(best, e.cost);
     s += fmt::format("{},{},{:.10g}", e.stage, e.index, e.params[0] * 1e-6);
     for (std::size_t k = 1; k < e.params.size(); ++k) s += fmt::format(",{:.10g}", e.params[k]);
@@ -60,6 +62,57 @@ std::string history_csv(const EvaluationLog& log, const std::vector<std::string>
       s += fmt::format(",{:.10g},,,,{:.3f}\n", e.cost * 1e-6, e.wall_seconds);
   }
   return s;
+}
+// Step 1's window and its check, and the global phase, as tables of fitted.toml.
+std::string step1_and_starts_toml(const CalibrationResult& r) {
+  std::string s = fmt::format("\n[fit.modulus]\nwindow = [{:.6g}, {:.6g}]\nwindow_linear = {}\nlaw_modulus_MPa = {:.10g}\n"
+                              "consistency_rounds = {}\n",
+                              r.modulus_window.from, r.modulus_window.to, r.window_linear, r.law_modulus * 1e-6,
+                              r.consistency_rounds);
+  s += fmt::format("\n[fit.starts]\nglobal_points = {}\ncount = {}\nagree = {}\n", r.global_evaluations,
+                   r.starts.size(), r.starts_agree);
+  return s;
+}
+
+std::string step1_markdown(const CalibrationResult& r) {
+  std::string md = fmt::format(
+      "## Step 1: bond modulus\nMeasured Young's modulus (least-squares slope from {:.3g} % to {:.3g} % strain{}): "
+      "**{:.4g} MPa**. Fitted bond modulus E_b = **{:.6g} MPa** (particle E = {:.6g} MPa); the elastic runs gave "
+      "{:.4g} MPa ({:+.2f} %) after {} run(s).",
+      100 * r.modulus_window.from, 100 * r.modulus_window.to,
+      r.linearity_tolerance > 0.0
+          ? fmt::format(", the part of {:.3g}-{:.3g} % where the curve is linear to {:.2g} %{}",
+                        100 * r.configured_window.from, 100 * r.configured_window.to, 100 * r.linearity_tolerance,
+                        r.window_linear ? "" : "; it bends beyond")
+          : "",
+      r.measured_modulus * 1e-6, r.model.bond_youngs * 1e-6, r.model.particle_youngs() * 1e-6,
+      r.simulated_modulus * 1e-6, 100.0 * (r.simulated_modulus / r.measured_modulus - 1.0), r.modulus_runs);
+  if (r.law_modulus > 0.0)
+    md += fmt::format(" The fitted law's own modulus in that window: {:.4g} MPa ({:+.2f} % of the measured){}.",
+                      r.law_modulus * 1e-6, 100.0 * (r.law_modulus / r.measured_modulus - 1.0),
+                      r.consistency_rounds ? fmt::format(", after {} round(s) of E_b rescaled and step 2 repeated",
+                                                         r.consistency_rounds)
+                                           : "");
+  return md + "\n\n";
+}
+
+std::string starts_markdown(const CalibrationResult& r) {
+  if (r.starts.size() < 2) return "";
+  std::string md = fmt::format(
+      "## Starts\n\n{} simplexes: from the configured start and from the best points of a {}-point Latin hypercube "
+      "over the bounds. {}\n\n| start | from | cost there (MPa) | fitted | cost (MPa) | evaluations | stopped | "
+      "within the best's intervals |\n|---|---|---|---|---|---|---|---|\n",
+      r.starts.size(), r.global_evaluations,
+      r.starts_agree ? "**They agree**: every optimum lies within the intervals of the best."
+                     : "**They do not agree**: the cost has more than one valley within the bounds, or the "
+                       "simplexes stopped before their minimum; the result is the lowest optimum found.");
+  for (std::size_t s = 0; s < r.starts.size(); ++s) {
+    const StartResult& st = r.starts[s];
+    md += fmt::format("| {} | {} | {:.5g} | {} | {:.5g} | {} | {} | {} |\n", s + 1, params_text(r.names, st.from),
+                      st.from_cost * 1e-6, params_text(r.names, st.fitted), st.cost * 1e-6, st.evaluations,
+                      st.stop_reason, st.agrees ? "yes" : "**no**");
+  }
+  return md + "\n";
 }
 }  // namespace
 
@@ -84,6 +137,7 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
       "measured_modulus_MPa = {:.10g}\nsimulated_modulus_MPa = {:.10g}\nevaluations = {}\nstop_reason = \"{}\"\n",
       p.measured.path, r.best_cost.total() * 1e-6, r.start_cost.total() * 1e-6, r.best_cost.total() / r.measured_area,
       r.measured_modulus * 1e-6, r.simulated_modulus * 1e-6, r.evaluations, r.stop_reason);
+  fitted += step1_and_starts_toml(r);
   fitted += uncertainty_toml(r);
   write_file_atomically(o.fitted_toml, fitted);
   write_file_atomically(o.history_csv, history_csv(log, r.names));
@@ -98,13 +152,8 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
   std::string md = fmt::format("# Calibration report\n\nConfig `{}`, measured curve `{}`, {} specimen(s) (seeds:",
                                config_path, p.measured.path, p.specimens.size());
   for (auto s : seeds) md += fmt::format(" {}", s);
-  md += fmt::format(
-      "), aerobpm {}.\n\n## Step 1: bond modulus\nMeasured Young's modulus (least-squares slope, {:.0f} % to {:.0f} % "
-      "strain): **{:.4g} MPa**. Fitted bond modulus E_b = **{:.6g} MPa** (particle E = {:.6g} MPa), simulated modulus "
-      "{:.4g} MPa ({:+.2f} %) after {} elastic run(s).\n\n",
-      AEROBPM_VERSION, 100 * 0.01, 100 * 0.04, r.measured_modulus * 1e-6, r.model.bond_youngs * 1e-6,
-      r.model.particle_youngs() * 1e-6, r.simulated_modulus * 1e-6, 100.0 * (r.simulated_modulus / r.measured_modulus - 1.0),
-      r.modulus_runs);
+  md += fmt::format("), aerobpm {}.\n\n", AEROBPM_VERSION);
+  md += step1_markdown(r);
   md += fmt::format(
       "## Step 2: Nelder-Mead simplex\n| | start | fitted |\n|---|---|---|\n");
   for (std::size_t k = 0; k < r.names.size(); ++k)
@@ -116,6 +165,7 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
       r.start_cost.total() * 1e-6, r.best_cost.total() * 1e-6, r.start_cost.total() / r.measured_area,
       r.best_cost.total() / r.measured_area, r.best_cost.load * 1e-6, r.best_cost.unload * 1e-6, r.evaluations,
       r.replayed, r.stop_reason, r.wall_seconds);
+  md += starts_markdown(r);
   if (r.optimum_noise)
     md += fmt::format("## What the curve determines\n\nA quadratic model of the cost fitted to a design of +-{:.3g} % "
                       "around the optimum and the logged evaluations near it; each interval is where the cost, "

@@ -44,7 +44,9 @@ status=0
 for n in "${names[@]}"; do
   out="$build/fuzz-runs/$n"
   rm -rf "$out" && mkdir -p "$out/corpus"
-  cp "$root/tests/fuzz/corpus/$n/"* "$out/corpus/"
+  corpus="$root/tests/fuzz/corpus/$n"
+  [ "$n" != specimen ] || corpus="$build/tests/fuzz/corpus/specimen"  # HDF5: written by the build, not in git
+  cp "$corpus/"* "$out/corpus/"
   start=$SECONDS
   rc=0
   # One process at a time, niced: the machine is shared. A finding stops the run and is saved in $out.

@@ -24,19 +24,25 @@ aerobpm_test_program(kernel_tests
 aerobpm_test_program(specimen_tests
   kernel/test_specimen.cpp
 )
+target_link_libraries(specimen_tests PRIVATE hdf5::hdf5)  # writes the hostile files it loads
 
 aerobpm_test_program(calibrate_tests
   calibrate/test_config_defaults.cpp
   calibrate/test_cost.cpp
   calibrate/test_evaluation_log.cpp
+  calibrate/test_global_design.cpp
   calibrate/test_inputs.cpp
   calibrate/test_jobs.cpp
   calibrate/test_measured_curve.cpp
+  calibrate/test_modulus_step.cpp
   calibrate/test_prediction.cpp
   calibrate/test_report.cpp
   calibrate/test_uncertainty.cpp
   calibrate/test_recovery.cpp
+  calibrate/test_recovery_sweep.cpp
 )
+target_compile_definitions(calibrate_tests PRIVATE AEROBPM_EXECUTABLE="$<TARGET_FILE:aerobpm>")
+add_dependencies(calibrate_tests aerobpm)  # the recovery sweep runs the command line
 
 aerobpm_test_program(experiment_tests
   experiments/test_bending.cpp

@@ -36,7 +36,9 @@ Recovery recover(const std::vector<double>& truth, const std::vector<double>& st
   p.model.bond_law = AerogelLaw{start[0], start[1], start[2]};
 
   CalibrationSpec spec;
-  spec.fit_modulus = false;  // E_b is known here; step 1 has its own test
+  spec.fit_modulus = false;  // E_b is known here; step 1 has its own test (test_modulus_step.cpp)
+  // From the given start only: these points test the simplex; the global phase is the recovery sweep's.
+  spec.global_points = 0, spec.starts = 1;
   const std::vector<double> lower = {0.005, -3.0, 1.0}, upper = {0.2, -0.01, 300.0};
   spec.fit = fit;
   for (std::size_t k : fit) spec.lower.push_back(lower[k]), spec.upper.push_back(upper[k]);
@@ -68,7 +70,9 @@ void check(const Recovery& r) {
   CHECK(std::abs(x[0] / r.truth[0] - 1.0) <= 0.02);
   CHECK(std::abs(x[1] / r.truth[1] - 1.0) <= 0.05);
   CHECK(std::abs(x[2] / r.truth[2] - 1.0) <= 0.05);
-  CHECK(r.result.best_cost.total() * 100.0 <= r.result.start_cost.total());
+  // Stopped by a tolerance or the noise criterion, not the budget. (The cost ratio is no criterion: a true
+  // recovery stopped by the noise has ended 76x below its start, false valleys 18x and 57x, docs/calibration.md.)
+  CHECK(r.result.stop_reason.find("maximum number of evaluations") == std::string::npos);
 }
 }  // namespace
 
@@ -89,5 +93,36 @@ TEST_CASE("recovery: eps_y alone (3.52 %) from 2.5 %, beta and alpha held", "[re
   const Recovery r = recover({0.0352, -0.3, 30.0}, {0.025, -0.3, 30.0}, "partial", {0});
   REQUIRE(r.result.fitted.size() == 1);
   CHECK(std::abs(r.result.fitted[0] / 0.0352 - 1.0) <= 0.02);
-  CHECK(r.result.best_cost.total() * 100.0 <= r.result.start_cost.total());
+  CHECK(r.result.stop_reason.find("maximum number of evaluations") == std::string::npos);
+}
+
+// Stability of the answer: a start moved by 1e-9 (relative) is another realisation of the same calibration; its
+// optimum must lie within the intervals the first run reports (where it reports one), and the first's within the
+// second's. Slow: two calibrations of the first point.
+TEST_CASE("recovery: a start perturbed by 1e-9 lands within the reported intervals", "[recovery][slow]") {
+  const std::vector<double> start = {0.025, -0.5, 15.0};
+  std::vector<double> moved = start;
+  for (double& v : moved) v *= 1.0 + 1e-9;
+  const Recovery a = recover({0.0352, -0.3, 30.0}, start, "stable_a");
+  const Recovery b = recover({0.0352, -0.3, 30.0}, moved, "stable_b");
+  REQUIRE(a.result.intervals.size() == 3);
+  REQUIRE(b.result.intervals.size() == 3);
+  int bounded = 0;
+  for (std::size_t k = 0; k < 3; ++k)
+    for (const auto& [from, to] : {std::pair{&a, &b}, std::pair{&b, &a}}) {
+      const ParameterInterval& iv = from->result.intervals[k];
+      const double v = to->result.fitted[k];
+      std::printf("%s: %.6g in [%s, %s] (%s)\n", iv.name.c_str(), v,
+                  iv.lower ? std::to_string(*iv.lower).c_str() : "-", iv.upper ? std::to_string(*iv.upper).c_str() : "-",
+                  to_string(iv.verdict));
+      if (iv.lower) {
+        CHECK(v >= *iv.lower);
+        ++bounded;
+      }
+      if (iv.upper) {
+        CHECK(v <= *iv.upper);
+        ++bounded;
+      }
+    }
+  CHECK(bounded > 0);  // at least one parameter is determined, else the test would check nothing
 }

@@ -1,6 +1,6 @@
 // Fuzzes the specimen loader (load_specimen) on well-formed HDF5 files with fuzzed content. fuzz_specimen feeds it
 // raw bytes, which mostly exercise libhdf5's decoder of the file format and stop at its own bugs; here HDF5 writes
-// every file, so each input reaches the loader's own checks. A file is the template (corpus/specimen/
+// every file, so each input reaches the loader's own checks. A file is the template (the build's corpus/specimen/
 // three_particles.h5, written by save_specimen) rebuilt object by object, and for each group, attribute and
 // dataset the input chooses: as in the template, missing, other values, another type, another shape, a huge
 // shape with no data stored, or a string never written. An empty input gives the template itself.
@@ -189,7 +189,7 @@ void write_file(const Template& t, FuzzedDataProvider& in) {
 
 const Template& the_template() {
   static const Template t = [] {
-    Template t = read_template(AEROBPM_SOURCE_DIR "/tests/fuzz/corpus/specimen/three_particles.h5");
+    Template t = read_template(AEROBPM_SPECIMEN_CORPUS "/three_particles.h5");
     // The harness itself: rebuilt from an empty input, the template must load, else no input gets far.
     FuzzedDataProvider none(nullptr, 0);
     write_file(t, none);

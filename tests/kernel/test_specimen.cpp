@@ -1,5 +1,6 @@
 // Specimen generator (issue 3): packing, bonds, ordering, determinism, statistics, config, HDF5/XDMF.
 #include <catch2/catch.hpp>
+#include <hdf5.h>
 #include <omp.h>
 #include <unistd.h>
 
@@ -589,20 +590,89 @@ TEST_CASE("HDF5 helpers: shapes, kinds and attributes are checked", "[specimen][
   std::filesystem::remove(path);
 }
 
+namespace {
+// The hostile files the fuzzer found (docs/fuzzing.md), rebuilt here: a three-particle specimen saved by
+// save_specimen, then one object replaced through HDF5's C API, as a hand-made or foreign file might have it.
+Specimen three_particles() {
+  Specimen s;
+  s.version = AEROBPM_VERSION;
+  s.config_text = "seed = 1\n";
+  const SpecimenMaterial m;
+  const double r = s.spec.particle_radius;
+  for (std::size_t i = 0; i < 3; ++i)
+    s.particles.add(Vec3(2.0 * r * double(i), 0.0, r), r, m.particle_density, m.particle_youngs, m.particle_poisson);
+  for (std::uint32_t i = 0; i + 1 < 3; ++i) s.bonds.add(i, i + 1, 2.0 * r, s.spec.bond_radius, m.bond_youngs, m.bond_poisson);
+  s.stats.particles = 3;
+  s.stats.bonds = s.bonds.size();
+  return s;
+}
+
+// Saves the three particles at `path`, then lets `edit` change the open file.
+void hostile_file(const std::string& path, const std::function<void(hid_t)>& edit) {
+  save_specimen(path, three_particles());
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  REQUIRE(f >= 0);
+  edit(f);
+  H5Fclose(f);
+}
+
+hid_t string_type() {
+  const hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, H5T_VARIABLE);
+  return t;
+}
+
+// Replaces the attribute `name` of the root by an array of four values of type `type` (a string or an integer).
+void replace_root_attribute(hid_t f, const char* name, hid_t type, const void* values) {
+  H5Adelete(f, name);
+  const hsize_t four = 4;
+  const hid_t space = H5Screate_simple(1, &four, nullptr);
+  const hid_t a = H5Acreate2(f, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, type, values);
+  H5Aclose(a), H5Sclose(space);
+}
+}  // namespace
+
 TEST_CASE("hostile specimen files are refused, not crashed on (found by fuzzing)", "[specimen][io]") {
-  // tests/fuzz/corpus/specimen/, written by tests/fuzz/hostile_specimens.py.
-  const std::string dir = AEROBPM_SOURCE_DIR "/tests/fuzz/corpus/specimen/";
+  const std::string dir = (std::filesystem::temp_directory_path() / ("aerobpm_hostile_" + std::to_string(::getpid()))).string();
+  std::filesystem::create_directories(dir);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // the loader reports; HDF5's own stack traces are noise here
   // A string never written reads as a null pointer, which HDF5's C++ API handed to strlen.
-  CHECK(load_specimen(dir + "null_config_string.h5").config_text.empty());
+  hostile_file(dir + "/null_config_string.h5", [](hid_t f) {
+    H5Ldelete(f, "config", H5P_DEFAULT);
+    const hid_t type = string_type(), space = H5Screate(H5S_SCALAR);
+    H5Dclose(H5Dcreate2(f, "config", type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    H5Sclose(space), H5Tclose(type);
+  });
+  CHECK(load_specimen(dir + "/null_config_string.h5").config_text.empty());
   // Arrays where one value belongs: HDF5 wrote them all into the one value's memory.
-  CHECK_THAT(message_of([&] { load_specimen(dir + "array_version_attribute.h5"); }),
+  hostile_file(dir + "/array_version_attribute.h5", [](hid_t f) {
+    const std::int64_t ones[4] = {1, 1, 1, 1};
+    replace_root_attribute(f, "format_version", H5T_NATIVE_INT64, ones);
+  });
+  CHECK_THAT(message_of([&] { load_specimen(dir + "/array_version_attribute.h5"); }),
              Catch::Contains("/ attribute format_version: holds 4 values, expected one"));
-  CHECK_THAT(message_of([&] { load_specimen(dir + "array_string_attribute.h5"); }),
+  hostile_file(dir + "/array_string_attribute.h5", [](hid_t f) {
+    const char* versions[4] = {"0.1.0", "0.1.0", "0.1.0", "0.1.0"};
+    const hid_t type = string_type();
+    replace_root_attribute(f, "aerobpm_version", type, versions);
+    H5Tclose(type);
+  });
+  CHECK_THAT(message_of([&] { load_specimen(dir + "/array_string_attribute.h5"); }),
              Catch::Contains("/ attribute aerobpm_version: holds 4 values, expected one"));
   // 2^27 rows claimed with no data stored: refused before the 3 GB for them are allocated.
-  CHECK_THAT(message_of([&] { load_specimen(dir + "unstored_rows.h5"); }),
+  hostile_file(dir + "/unstored_rows.h5", [](hid_t f) {
+    H5Ldelete(f, "particles/position", H5P_DEFAULT);
+    const hsize_t dims[2] = {hsize_t(1) << 27, 3};
+    const hid_t space = H5Screate_simple(2, dims, nullptr);
+    H5Dclose(H5Dcreate2(f, "particles/position", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    H5Sclose(space);
+  });
+  CHECK_THAT(message_of([&] { load_specimen(dir + "/unstored_rows.h5"); }),
              Catch::Contains("/particles/position: has 134217728 rows, but their values are not stored"));
-  CHECK(load_specimen(dir + "three_particles.h5").particles.size() == 3);
+  save_specimen(dir + "/three_particles.h5", three_particles());
+  CHECK(load_specimen(dir + "/three_particles.h5").particles.size() == 3);
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("packing that cannot converge in the allowed sweeps is reported", "[specimen]") {

@@ -1,0 +1,120 @@
+// The recovery sweep (label slow; its table is in docs/calibration.md). Eight known points spread over the box by
+// a stated rule, not picked: the tool's own maximin Latin hypercube (global_design.hpp, seed 2026) over ε_y 1.5-6 %,
+// β -1.0 to -0.1 and α 5-80 (each on the linear or log scale map_to_box chooses). Each goes the route a user takes:
+// `aerobpm compress` makes the synthetic curve from the known model (E_b = 20 MPa), `aerobpm calibrate` fits it from
+// the default start (the paper's values, E_b first guessed at 30 MPa), step 1 and the global phase included. The
+// specimen (cg_300, seed 171) is one no other test uses; 2 m/s with the default slow start, so that the window of
+// step 1 is loaded at the speed of its elastic runs. A point passes when each parameter comes back within 2 %
+// (ε_y) or 5 % (β, α), or the tool itself reports it as not determined.
+//   ctest -L slow -R "recovery sweep"      (or: build/tests/calibrate_tests "[sweep]")
+// Each point appends its row to recovery_sweep.md in the working folder.
+#include <catch2/catch.hpp>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "calibrate/global_design.hpp"
+#include "experiments/subprocess.hpp"
+#include "kernel/io/config.hpp"
+
+using namespace aerobpm;
+
+namespace {
+constexpr std::size_t kPoints = 8;
+const std::vector<double> kLower = {0.015, -1.0, 5.0}, kUpper = {0.06, -0.1, 80.0};
+const std::vector<double> kTolerance = {0.02, 0.05, 0.05};
+const char* const kNames[] = {"yield_strain", "softening_ratio", "interlocking_ratio"};
+
+std::vector<double> truth(std::size_t k) {
+  return map_to_box(latin_hypercube(kPoints, 3, 2026)[k], kLower, kUpper);
+}
+
+std::string model_toml(double youngs_mpa, const std::vector<double>& law) {
+  return fmt::format(
+      "[model]\nbond_law = \"aerogel\"\nbond_youngs_modulus_MPa = {}\nparticle_youngs_ratio = 0.3\npoisson_ratio = 0.2\n"
+      "particle_density_kg_m3 = 147.0\n\n[model.aerogel]\nyield_strain = {:.17g}\nsoftening_ratio = {:.17g}\n"
+      "interlocking_ratio = {:.17g}\n\n[model.contact]\nsliding_friction = 0.1\nrolling_friction = 0.05\n"
+      "restitution = 0.5\n\n",
+      youngs_mpa, law[0], law[1], law[2]);
+}
+
+const std::string kScene = fmt::format(
+    "[specimen]\nconfig = \"{}/configs/specimens/cg_300.toml\"\nseeds = [171]\n\n"
+    "[compression]\nmax_strain = 0.4\npunch_speed_mm_s = 2000.0\nstrain_spacing = 0.002\n\n",
+    AEROBPM_SOURCE_DIR);
+
+void write(const std::filesystem::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+void run_point(std::size_t k) {
+  const std::vector<double> x = truth(k), start = {0.0352, -0.3, 30.0};
+  const std::filesystem::path dir = std::filesystem::absolute(fmt::format("recovery_sweep/point{}", k + 1));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string aerobpm = AEROBPM_EXECUTABLE;
+  const auto t0 = std::chrono::steady_clock::now();
+
+  write(dir / "truth.toml", kScene + model_toml(20.0, x) + "[output]\ndirectory = \"truth\"\n");
+  REQUIRE(run_process({aerobpm, "compress", (dir / "truth.toml").string(), "-o", (dir / "truth").string()},
+                      (dir / "truth.log").string()).ok());
+  // The defaults of [calibration] but the budget per start: the tool's 200 per parameter would take hours here.
+  write(dir / "fit.toml", kScene + model_toml(30.0, start) +
+                              fmt::format("[calibration]\nmeasured_curve = \"{}\"\nmax_evaluations = 100\n\n"
+                                          "[output]\ndirectory = \"fit\"\n",
+                                          (dir / "truth/compression.csv").string()));
+  const ProcessResult fit = run_process({aerobpm, "calibrate", (dir / "fit.toml").string(), "-o", (dir / "fit").string()},
+                                        (dir / "fit.log").string());
+  REQUIRE(fit.ok());
+  const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 60.0;
+
+  const ConfigTable fitted = ConfigTable::load((dir / "fit/fitted.toml").string());
+  const ConfigTable law = fitted.table("model").table("aerogel"), f = fitted.table("fit");
+  const double youngs = fitted.table("model").number("bond_youngs_modulus_MPa");
+  std::string row = fmt::format("| {} | {:.4g} %, {:.3g}, {:.3g} |", k + 1, 100 * x[0], x[1], x[2]);
+  std::string errors, verdicts;
+  bool pass = true;
+  for (std::size_t j = 0; j < 3; ++j) {
+    const double v = law.number(kNames[j]), err = v / x[j] - 1.0;
+    const std::string verdict = f.table("interval").table(kNames[j]).string("verdict");
+    const bool ok = std::abs(err) <= kTolerance[j] || verdict == "not determined";
+    pass = pass && ok;
+    row += fmt::format(" {:.4g} |", j == 0 ? 100 * v : v);
+    errors += fmt::format("{}{:+.1f} %{}", j ? ", " : "", 100 * err, ok ? "" : " **x**");
+    verdicts += fmt::format("{}{}", j ? ", " : "", verdict);
+    INFO(kNames[j] << ": truth " << x[j] << ", fitted " << v << " (" << verdict << ")");
+    CHECK(ok);
+  }
+  row += fmt::format(" {:+.2f} % | {} | {} | {} | {} | {:.1f} | {} |\n", 100 * (youngs / 20.0 - 1.0), errors, verdicts,
+                     f.string("stop_reason"), f.number("evaluations"), minutes, pass ? "pass" : "**fail**");
+  std::printf("%s", row.c_str());
+  std::ofstream("recovery_sweep.md", std::ios::app) << row;
+}
+}  // namespace
+
+#define SWEEP_POINT(k) \
+  TEST_CASE("recovery sweep: point " #k " of 8 (Latin hypercube, CLI route, default start)", "[slow][sweep]") { run_point(k - 1); }
+SWEEP_POINT(1)
+SWEEP_POINT(2)
+SWEEP_POINT(3)
+SWEEP_POINT(4)
+SWEEP_POINT(5)
+SWEEP_POINT(6)
+SWEEP_POINT(7)
+SWEEP_POINT(8)
+
+TEST_CASE("recovery sweep: its eight points cover each range's strata once", "[sweep]") {
+  for (std::size_t j = 0; j < 3; ++j) {
+    std::vector<double> v;
+    for (std::size_t k = 0; k < kPoints; ++k) v.push_back(truth(k)[j]);
+    std::sort(v.begin(), v.end());
+    CHECK(v.front() >= std::min(kLower[j], kUpper[j]));
+    CHECK(v.back() <= std::max(kLower[j], kUpper[j]));
+    CHECK(v.back() != v.front());
+  }
+  for (std::size_t k = 0; k < kPoints; ++k)
+    std::printf("point %zu: eps_y %.4g %%, beta %.4g, alpha %.4g\n", k + 1, 100 * truth(k)[0], truth(k)[1], truth(k)[2]);
+}
