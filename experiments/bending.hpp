@@ -24,6 +24,13 @@ struct BendingSpec {
   double ramp_displacement = 0.05 * units::mm; // travel over which the punch speed rises from zero (each direction)
   double spacing = 0.02 * units::mm;           // grid of the recorded curve
   bool unload = false;
+  // Materials of the two supports and the punch: steel unless given, or the particles' own (the model's particle
+  // modulus and Poisson ratio) with walls_of_particle_material.
+  double supports_youngs = kSteelYoungsModulus;
+  double supports_poisson = kSteelPoisson;
+  double punch_youngs = kSteelYoungsModulus;
+  double punch_poisson = kSteelPoisson;
+  bool walls_of_particle_material = false;
 
   double support_radius() const { return 0.5 * support_diameter; }
   double punch_radius() const { return 0.5 * punch_diameter; }

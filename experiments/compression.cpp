@@ -21,11 +21,27 @@ std::pair<double, double> vertical_extent(const Particles& p) {
   return {lo, hi};
 }
 
+// The largest distance of a sphere's surface from the vertical axis through the centre of the spheres' extent.
+double packing_radius(const Particles& p) {
+  double lo_x = std::numeric_limits<double>::infinity(), hi_x = -lo_x, lo_y = lo_x, hi_y = -lo_x;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    lo_x = std::min(lo_x, p.position[i].x() - p.radius[i]), hi_x = std::max(hi_x, p.position[i].x() + p.radius[i]);
+    lo_y = std::min(lo_y, p.position[i].y() - p.radius[i]), hi_y = std::max(hi_y, p.position[i].y() + p.radius[i]);
+  }
+  const double cx = 0.5 * (lo_x + hi_x), cy = 0.5 * (lo_y + hi_y);
+  double r = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    r = std::max(r, std::hypot(p.position[i].x() - cx, p.position[i].y() - cy) + p.radius[i]);
+  return r;
+}
+
+void set_material(Wall& w, double youngs, double poisson) { w.youngs_modulus = youngs, w.poisson = poisson; }
+
 class CompressionProtocol {
  public:
   CompressionProtocol(const Specimen& specimen, const ModelSpec& model, const CompressionSpec& spec)
-      : spec_(spec), sim_(make_compression_scene(specimen, model, height_, top_)),
-        area_(std::numbers::pi * specimen.spec.shape.radius() * specimen.spec.shape.radius()),
+      : spec_(spec), sim_(compression_scene(specimen, model, spec, height_, top_)),
+        area_(compression_area(specimen, spec)),
         load_(spec.strain_spacing), unload_(spec.strain_spacing) {}
 
   // Time steps the punch takes at full speed to cross one interval of the strain grid, at the initial time step.
@@ -61,20 +77,6 @@ class CompressionProtocol {
   }
 
  private:
-  static Scene make_compression_scene(const Specimen& specimen, const ModelSpec& model, double& height,
-                                      double& top) {
-    if (specimen.spec.shape.horizontal)
-      throw std::invalid_argument("compression needs a vertical specimen (shape.horizontal = false)");
-    Scene s = make_scene(specimen, model);
-    const auto [lo, hi] = vertical_extent(s.particles);
-    height = hi - lo;
-    top = hi;
-    s.walls.push_back(Wall::plane("platform", Vec3(0, 0, lo), Vec3::UnitZ()));
-    s.walls.push_back(Wall::plane("punch", Vec3(0, 0, hi), -Vec3::UnitZ()));
-    s.effects.wall_contacts = true;  // the experiment needs them whatever the model says
-    return s;
-  }
-
   double strain() const { return (top_ - sim_.scene().walls[1].point.z()) / height_; }
   double punch_force() const { return sim_.scene().walls[1].force.z(); }
   // The energy ratio is large and meaningless while the first contacts form (little elastic energy yet): it is
@@ -105,7 +107,9 @@ class CompressionProtocol {
       // Speed rising linearly in time until the punch has moved `ramp`: then s ~ t^2, so v(s) = v sqrt(s / ramp)
       // (started at a thousandth of v, since v(0) = 0 would never move).
       const double moved = std::abs(strain() - start);
-      const double ramp_factor = moved >= ramp ? 1.0 : std::max(std::sqrt(moved / ramp), 1e-3);
+      // ramp_strain = 0: the full speed from the first step.
+      const double ramp_factor =
+          spec_.ramp_strain <= 0.0 || moved >= ramp ? 1.0 : std::max(std::sqrt(moved / ramp), 1e-3);
       const double slow = slow_factor(moved, loading ? spec_.slow_strain : spec_.slow_unload_strain);
       sim_.wall(1).velocity = Vec3(0, 0, v * ramp_factor * slow);
       const double before = strain();
@@ -148,6 +152,31 @@ class CompressionProtocol {
   double residual_strain_ = 0.0, turn_strain_ = 0.0;
 };
 }  // namespace
+
+Scene compression_scene(const Specimen& specimen, const ModelSpec& model, const CompressionSpec& spec, double& height,
+                        double& top) {
+  if (specimen.spec.shape.horizontal)
+    throw std::invalid_argument("compression needs a vertical specimen (shape.horizontal = false)");
+  Scene s = make_scene(specimen, model);
+  const auto [lo, hi] = vertical_extent(s.particles);
+  height = hi - lo;
+  top = hi;
+  s.walls.push_back(Wall::plane("platform", Vec3(0, 0, lo), Vec3::UnitZ()));
+  s.walls.push_back(Wall::plane("punch", Vec3(0, 0, hi), -Vec3::UnitZ()));
+  if (spec.walls_of_particle_material) {
+    for (Wall& w : s.walls) set_material(w, model.particle_youngs(), model.poisson);
+  } else {
+    set_material(s.walls[0], spec.platform_youngs, spec.platform_poisson);
+    set_material(s.walls[1], spec.punch_youngs, spec.punch_poisson);
+  }
+  s.effects.wall_contacts = true;  // the experiment needs them whatever the model says
+  return s;
+}
+
+double compression_area(const Specimen& specimen, const CompressionSpec& spec) {
+  const double r = spec.particle_cross_section ? packing_radius(specimen.particles) : specimen.spec.shape.radius();
+  return std::numbers::pi * r * r;
+}
 
 CompressionRun run_compression(const Specimen& specimen, const ModelSpec& model, const CompressionSpec& spec,
                                Progress& progress, std::size_t task) {

@@ -33,6 +33,17 @@ struct CompressionSpec {
   double slow_unload_strain = 0.0;
   double slow_speed_ratio = 0.25;
   double slow_transition_strain = 0.02;  // ... from which the speed rises linearly (in strain) to the full one
+  // Materials of the platform and the punch: steel unless given, or the particles' own (the model's particle
+  // modulus and Poisson ratio) with walls_of_particle_material.
+  double platform_youngs = kSteelYoungsModulus;
+  double platform_poisson = kSteelPoisson;
+  double punch_youngs = kSteelYoungsModulus;
+  double punch_poisson = kSteelPoisson;
+  bool walls_of_particle_material = false;
+  // Stress = punch force / pi R^2: R the nominal cylinder's radius (the specimen config's), or with
+  // particle_cross_section the packing's own, the largest distance of a sphere's surface from its axis (the centre
+  // of the spheres' extent in x and y); an imported packing need not fill its config's cylinder.
+  bool particle_cross_section = false;
 };
 
 struct CompressionRun {
@@ -40,6 +51,14 @@ struct CompressionRun {
   RunSummary summary;
   FinalState final_state;
 };
+
+// The scene of the test: the specimen with the model's materials, the platform touching its lowest sphere from
+// below and the punch its highest from above, each wall of its configured material. height and top receive the
+// specimen's initial height and the punch's initial position.
+Scene compression_scene(const Specimen& specimen, const ModelSpec& model, const CompressionSpec& spec, double& height,
+                        double& top);
+// The cross-section the punch force is divided by (see CompressionSpec::particle_cross_section).
+double compression_area(const Specimen& specimen, const CompressionSpec& spec);
 
 CompressionRun run_compression(const Specimen& specimen, const ModelSpec& model, const CompressionSpec& spec,
                                Progress& progress = Progress::silent(), std::size_t task = 0);

@@ -27,7 +27,7 @@ struct ParamSpec {
 // Config units as factors to SI. A default written `26.0 * units::mm` is bit for bit what reading 26 from a key
 // in mm gives.
 namespace units {
-inline constexpr double mm = 1e-3, um = 1e-6, MPa = 1e6, mm_per_s = 1e-3;
+inline constexpr double mm = 1e-3, um = 1e-6, MPa = 1e6, GPa = 1e9, mm_per_s = 1e-3;
 }
 
 // A boolean key.

@@ -9,6 +9,11 @@ namespace aerobpm {
 
 enum class WallShape { plane, cylinder };
 
+// Steel, the material of every wall unless an experiment's config gives another (the paper's rig: a steel platform
+// and punch; the bending supports alike). The experiments declare their walls' keys with these defaults.
+inline constexpr double kSteelYoungsModulus = 210e9;  // Pa
+inline constexpr double kSteelPoisson = 0.3;
+
 struct Wall {
   WallShape shape = WallShape::plane;
   std::string name;
@@ -17,8 +22,8 @@ struct Wall {
   double radius = 0.0;             // cylinder
   double half_length = 0.0;        // cylinder
   Vec3 velocity = Vec3::Zero();    // m/s, prescribed
-  double youngs_modulus = 210e9;   // Pa (steel)
-  double poisson = 0.3;
+  double youngs_modulus = kSteelYoungsModulus;  // Pa, enters the Hertz-Mindlin E* and G* and so the time step
+  double poisson = kSteelPoisson;
   Vec3 force = Vec3::Zero();       // N, total force the particles exert on the wall (last force evaluation)
 
   static Wall plane(std::string name, const Vec3& point, const Vec3& normal);

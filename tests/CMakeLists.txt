@@ -43,6 +43,7 @@ aerobpm_test_program(experiment_tests
   experiments/test_compression.cpp
   experiments/test_ensemble.cpp
   experiments/test_experiment_jobs.cpp
+  experiments/test_wall_material.cpp
 )
 
 add_test(NAME "calibration: killed and restarted, it resumes and ends like an uninterrupted run"
