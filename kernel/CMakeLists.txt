@@ -17,6 +17,7 @@ add_library(aerobpm_kernel
   io/config.cpp
   io/folder_lock.cpp
   io/hdf5_file.cpp
+  io/sha256.cpp
   io/toml_document.cpp
   io/xdmf.cpp
   ${AEROBPM_SPECIMEN_SOURCES}
