@@ -7,7 +7,9 @@ add_executable(aerobpm
   cmd_calibrate.cpp
   cmd_compress.cpp
   cmd_distance.cpp
+  cmd_export.cpp
   cmd_generate.cpp
+  cmd_import.cpp
   cmd_predict.cpp
   cmd_profile.cpp
   cmd_study.cpp

@@ -6,6 +6,8 @@ class App;
 
 namespace aerobpm::cli {
 void add_generate_command(CLI::App& app);
+void add_import_command(CLI::App& app);
+void add_export_command(CLI::App& app);
 void add_compress_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
 void add_predict_command(CLI::App& app);

@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(AEROBPM_VERSION));
   app.require_subcommand(1);
   aerobpm::cli::add_generate_command(app);
+  aerobpm::cli::add_import_command(app);
+  aerobpm::cli::add_export_command(app);
   aerobpm::cli::add_compress_command(app);
   aerobpm::cli::add_bend_command(app);
   aerobpm::cli::add_calibrate_command(app);

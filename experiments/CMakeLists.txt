@@ -8,6 +8,7 @@ add_library(aerobpm_experiments
   compression_job.cpp
   curve.cpp
   experiment_config.cpp
+  export_job.cpp
   model.cpp
   model_file.cpp
   outputs.cpp

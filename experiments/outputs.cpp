@@ -64,6 +64,11 @@ void write_state(h5::File& f, const std::string& g, const FinalState& s) {
   f.write(g + "/bond_particles", std::span<const std::uint32_t>(pairs), 2);
   f.write(g + "/bond_status", std::span<const std::uint8_t>(s.bond_status));
   f.write(g + "/bond_strain", std::span<const double>(s.bond_strain));
+  // The bonds' L0 and radius let `aerobpm export` write the final state as a specimen (run_result.hpp).
+  if (s.bond_length0.size() == s.bond_first.size() && s.bond_radius.size() == s.bond_first.size()) {
+    f.write(g + "/bond_length0", std::span<const double>(s.bond_length0));
+    f.write(g + "/bond_radius", std::span<const double>(s.bond_radius));
+  }
 }
 }  // namespace
 
@@ -109,6 +114,41 @@ ResultPaths write_results(const std::string& dir, const std::string& stem, const
   }
   xdmf::write(paths.xdmf, std::filesystem::path(paths.h5).filename().string(), grids);
   return paths;
+}
+
+FinalState read_final_state(const std::string& path, std::size_t k) {
+  const h5::File f = h5::File::open(path);
+  if (!f.has_attribute("/", "format") || f.string_attribute("/", "format") != "aerobpm-result")
+    throw std::runtime_error(fmt::format("{}: not an aerobpm result (attribute format is not \"aerobpm-result\")", path));
+  const std::string g = fmt::format("/final_state/specimen_{}", k);
+  if (!f.exists(g + "/position")) {
+    std::size_t n = 0;
+    while (f.exists(fmt::format("/final_state/specimen_{}/position", n))) ++n;
+    throw std::runtime_error(fmt::format("{}: {} does not exist; the file holds the final states of {} specimen(s), "
+                                         "0 to {}",
+                                         path, g, n, n == 0 ? 0 : n - 1));
+  }
+  FinalState s;
+  s.position = f.read_vec3(g + "/position");
+  const std::size_t n = s.position.size();
+  s.radius = f.read<double>(g + "/radius", n);
+  const std::vector<std::uint32_t> ends = f.read<std::uint32_t>(g + "/bond_particles", {}, 2);
+  const std::size_t nb = ends.size() / 2;
+  for (std::size_t q = 0; q < nb; ++q) {
+    if (ends[2 * q] >= ends[2 * q + 1] || ends[2 * q + 1] >= n)
+      throw std::runtime_error(fmt::format("{}: {}/bond_particles: bond {} joins particles {} and {}; need first < "
+                                           "second < {} (the particle count)",
+                                           path, g, q, ends[2 * q], ends[2 * q + 1], n));
+    s.bond_first.push_back(ends[2 * q]), s.bond_second.push_back(ends[2 * q + 1]);
+  }
+  s.bond_status = f.read<std::uint8_t>(g + "/bond_status", nb);
+  s.bond_strain = f.read<double>(g + "/bond_strain", nb);
+  if (f.exists(g + "/bond_length0")) s.bond_length0 = f.read<double>(g + "/bond_length0", nb);
+  if (f.exists(g + "/bond_radius")) s.bond_radius = f.read<double>(g + "/bond_radius", nb);
+  for (std::size_t i = 0; i < n; ++i)
+    if (!s.position[i].allFinite() || !(s.radius[i] > 0.0))
+      throw std::runtime_error(fmt::format("{}: {}: particle {} has a non-finite position or a radius <= 0", path, g, i));
+  return s;
 }
 
 bool plot_curves(const std::string& png, const std::vector<std::pair<std::string, std::string>>& series,

@@ -45,6 +45,11 @@ ResultPaths write_results(const std::string& dir, const std::string& stem, const
   return write_results(dir, stem, mean, curves, states, record, columns);
 }
 
+// The final state of specimen k of a result file (write_results), checked: shapes, bond ends, finite positions,
+// positive radii. bond_length0 and bond_radius stay empty for files written before they were stored. Errors name
+// the file and the dataset (and the specimens the file holds).
+FinalState read_final_state(const std::string& path, std::size_t k);
+
 // Plots CSV curves (label, path) into png with scripts/plot_curves.py; returns false (and logs why) when Python
 // or matplotlib is missing, so that a missing plot never fails a run.
 bool plot_curves(const std::string& png, const std::vector<std::pair<std::string, std::string>>& series,

@@ -12,6 +12,8 @@ FinalState final_state(const Simulation& sim) {
   f.bond_second = b.second;
   f.bond_status.resize(b.size());
   f.bond_strain.resize(b.size());
+  f.bond_length0 = b.length0;
+  f.bond_radius = b.radius;
   for (std::size_t q = 0; q < b.size(); ++q) {
     f.bond_status[q] = static_cast<std::uint8_t>(b.status[q]);
     f.bond_strain[q] = (p.position[b.second[q]] - p.position[b.first[q]]).norm() / b.length0[q] - 1.0;

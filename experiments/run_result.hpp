@@ -33,6 +33,7 @@ struct FinalState {
   std::vector<std::uint32_t> bond_first, bond_second;
   std::vector<std::uint8_t> bond_status;
   std::vector<double> bond_strain;  // (L - L0) / L0
+  std::vector<double> bond_length0, bond_radius;  // m, as the specimen had them (empty in files written before)
 };
 
 // The parts of a run's summary every experiment fills the same way: sizes, steps, times, bond states.

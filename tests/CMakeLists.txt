@@ -23,6 +23,7 @@ aerobpm_test_program(kernel_tests
 )
 aerobpm_test_program(specimen_tests
   kernel/test_specimen.cpp
+  kernel/test_specimen_import.cpp
 )
 
 aerobpm_test_program(calibrate_tests
@@ -43,6 +44,7 @@ aerobpm_test_program(experiment_tests
   experiments/test_compression.cpp
   experiments/test_ensemble.cpp
   experiments/test_experiment_jobs.cpp
+  experiments/test_export_job.cpp
   experiments/test_wall_material.cpp
 )
 

@@ -7,5 +7,7 @@ set(AEROBPM_SPECIMEN_SOURCES
   specimen/packing.cpp
   specimen/spatial_order.cpp
   specimen/specimen_config.cpp
+  specimen/specimen_export.cpp
+  specimen/specimen_import.cpp
   specimen/specimen_io.cpp
 )

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "kernel/bonds.hpp"
 #include "kernel/params.hpp"
@@ -62,11 +63,30 @@ struct SpecimenStats {
   double seconds = 0.0;                // wall-clock time of generate()
 };
 
+// Where an imported specimen came from (`aerobpm import`, specimen_import.hpp); empty for a generated one.
+struct SourceFile {
+  std::string role;    // "particles", "bonds" (CSV) or "lammps-data"
+  std::string path;    // as given on the command line
+  std::string sha256;  // of the file's bytes, 64 hex digits
+};
+struct Provenance {
+  std::string format;  // "csv" or "lammps-data"; empty: the specimen was generated
+  std::vector<SourceFile> sources;
+  std::string config_path;  // the specimen config that gave the material (its text is the specimen's config_text)
+  std::string atom_style;   // LAMMPS: the style the Atoms section was read as
+  double length_unit = 1.0;          // metres per length unit of the sources
+  double density_unit = 1.0;         // kg/m^3 per density unit of a LAMMPS file
+  double overlap_tolerance = 0.0;    // largest overlap accepted, of the smaller radius of a pair
+  bool bonds_by_distance = false;    // the bonds were made from the config's distance, not read
+  bool empty() const { return format.empty(); }
+};
+
 struct Specimen {
   GeneratorSpec spec;
   SpecimenStats stats;
-  std::string version;      // aerobpm version that generated it
+  std::string version;      // aerobpm version that generated (or imported) it
   std::string config_text;  // the TOML it was generated from (empty when built in code)
+  Provenance provenance;    // imported specimens only
   Particles particles;
   Bonds bonds;
 };

@@ -130,6 +130,44 @@ void check_bonds(const h5::File& f, const std::string& g, const Bonds& b, std::s
   }
 }
 
+void write_provenance(h5::File& f, const Provenance& p) {
+  const std::string g = "/provenance";
+  f.set_attribute(g, "format", p.format);
+  f.set_attribute(g, "config_path", p.config_path);
+  f.set_attribute(g, "atom_style", p.atom_style);
+  f.set_attribute(g, "length_unit_m", p.length_unit);
+  f.set_attribute(g, "density_unit_kg_m3", p.density_unit);
+  f.set_attribute(g, "overlap_tolerance", p.overlap_tolerance);
+  f.set_attribute(g, "bonds_by_distance", static_cast<std::uint64_t>(p.bonds_by_distance));
+  f.set_attribute(g, "sources", static_cast<std::uint64_t>(p.sources.size()));
+  for (std::size_t k = 0; k < p.sources.size(); ++k) {
+    f.set_attribute(g, fmt::format("source_{}_role", k), p.sources[k].role);
+    f.set_attribute(g, fmt::format("source_{}_path", k), p.sources[k].path);
+    f.set_attribute(g, fmt::format("source_{}_sha256", k), p.sources[k].sha256);
+  }
+}
+
+Provenance read_provenance(const h5::File& f) {
+  Provenance p;
+  const std::string g = "/provenance";
+  if (!f.exists(g)) return p;
+  p.format = f.string_attribute(g, "format");
+  if (p.format.empty()) bad(f, g, "attribute format is empty");
+  p.config_path = f.string_attribute(g, "config_path");
+  p.atom_style = f.string_attribute(g, "atom_style");
+  p.length_unit = f.double_attribute(g, "length_unit_m");
+  p.density_unit = f.double_attribute(g, "density_unit_kg_m3");
+  p.overlap_tolerance = f.double_attribute(g, "overlap_tolerance");
+  p.bonds_by_distance = f.uint_attribute(g, "bonds_by_distance") != 0;
+  const std::uint64_t n = f.uint_attribute(g, "sources");
+  if (n > 16) bad(f, g, fmt::format("records {} source files; an import has at most 2", n));
+  for (std::uint64_t k = 0; k < n; ++k)
+    p.sources.push_back({f.string_attribute(g, fmt::format("source_{}_role", k)),
+                         f.string_attribute(g, fmt::format("source_{}_path", k)),
+                         f.string_attribute(g, fmt::format("source_{}_sha256", k))});
+  return p;
+}
+
 }  // namespace
 
 void write_particles(h5::File& f, const Particles& p, const std::string& g) {
@@ -225,11 +263,11 @@ std::vector<xdmf::Grid> xdmf_grids(std::size_t n, std::size_t nb, const std::str
   return {particles, bonds};
 }
 
-void check_writable_folder(const std::string& path) {
+void check_writable_folder(const std::string& path, const std::string& what) {
   namespace fs = std::filesystem;
   const fs::path folder = fs::path(path).parent_path();
   const auto refuse = [&](const std::string& why) {
-    throw std::runtime_error(fmt::format("{}: cannot write the specimen: {}", path, why));
+    throw std::runtime_error(fmt::format("{}: cannot write {}: {}", path, what, why));
   };
   std::error_code error;  // a name too long, a folder that is a file: the system's reason, not an exception
   const fs::file_status status = fs::status(path, error);
@@ -254,6 +292,7 @@ void save_specimen(const std::string& path, const Specimen& s) {
   visit_stats(s.stats, attribute_writer(f, "/stats"));
   write_particles(f, s.particles);
   write_bonds(f, s.bonds);
+  if (!s.provenance.empty()) write_provenance(f, s.provenance);
   f.close();
   const auto grids = xdmf_grids(s.particles.size(), s.bonds.size());
   xdmf::write(xdmf::path_beside(path), std::filesystem::path(path).filename().string(), grids);
@@ -274,6 +313,7 @@ Specimen load_specimen(const std::string& path) {
   visit_stats(s.stats, attribute_reader(f, "/stats"));
   s.particles = read_particles(f);
   s.bonds = read_bonds(f, s.particles.size());
+  s.provenance = read_provenance(f);
   if (s.stats.particles != s.particles.size() || s.stats.bonds != s.bonds.size())
     bad(f, "/stats", fmt::format("records {} particles and {} bonds, but the datasets hold {} and {}",
                                  s.stats.particles, s.stats.bonds, s.particles.size(), s.bonds.size()));

@@ -9,6 +9,9 @@
 //   /bonds/...        particles (B x 2 uint32: first, second), length0, radius, youngs_modulus, poisson,
 //                     max_compression, torsion_moment (B), status (B, uint8), tangential_force,
 //                     bending_moment (B x 3)
+//   /provenance       imported specimens only: attributes format, config_path, atom_style, length_unit_m,
+//                     density_unit_kg_m3, overlap_tolerance, bonds_by_distance, sources, and per source k
+//                     source_<k>_role, source_<k>_path, source_<k>_sha256
 // Forces and moments of the particles are not stored: they are recomputed by the first step of a run.
 #include <string>
 #include <vector>
@@ -22,8 +25,9 @@ namespace aerobpm {
 // Writes path (HDF5) and path_beside(path) (XDMF), each atomically: nothing half-written is left on failure.
 void save_specimen(const std::string& path, const Specimen& specimen);
 
-// Throws if the folder of path does not exist (to check before a long generation).
-void check_writable_folder(const std::string& path);
+// Throws if the folder of path does not exist (to check before a long generation). `what` names the output in
+// the message.
+void check_writable_folder(const std::string& path, const std::string& what = "the specimen");
 
 // Reads and validates a specimen file. Errors name the file and the dataset or attribute that is missing or
 // inconsistent (shapes, counts, particle indices, bond status values).

@@ -54,7 +54,8 @@ double hertz(double e1, double nu1, double e2, double nu2, double radius, double
 }
 }  // namespace
 
-TEST_CASE("platform and punch of a configured material: the Hertz force of their effective modulus", "[walls][compression]") {
+TEST_CASE("platform and punch of a configured material: the Hertz force of their effective modulus",
+          "[walls][compression]") {
   const ModelSpec model = soft_model();
   const double r = 0.5e-3, delta = 0.01 * r, e_p = model.particle_youngs(), nu_p = model.poisson;
   const CompressionSpec spec = compression_from(

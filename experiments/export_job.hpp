@@ -1,0 +1,30 @@
+#pragma once
+// `aerobpm export`: a specimen file (generate, import) or the final state of one specimen of a result file
+// (compress, bend) as the CSV files and / or the LAMMPS data file of docs/import_export.md.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "kernel/specimen/specimen_export.hpp"
+
+namespace aerobpm {
+
+struct ExportJob {
+  std::string input;                    // specimen.h5 or a result's .h5 (told apart by its format attribute)
+  std::size_t specimen = 0;             // which final state of a result file
+  std::string particles_csv, bonds_csv;  // both or neither
+  std::string lammps_data;               // optional
+  ExportOptions options;
+};
+
+struct ExportJobResult {
+  std::string source;  // "specimen" or "final state k of compression" ...
+  std::size_t particles = 0, bonds = 0, broken_left_out = 0;
+  std::vector<std::string> written, warnings;
+};
+
+// Checks the output folders first, reads the input, writes every requested file atomically. Throws
+// std::runtime_error naming the file (and the dataset or option) when something is wrong.
+ExportJobResult run_export_job(const ExportJob& job);
+
+}  // namespace aerobpm
