@@ -70,3 +70,8 @@ add_test(NAME "hostile inputs: each refused with the culprit named (file, key or
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_inputs_test.sh $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR})
 set_tests_properties("hostile inputs: each refused with the culprit named (file, key or option, and the valid range)"
                      PROPERTIES TIMEOUT 600)
+
+add_test(NAME "import: a LAMMPS data file that aerobpm did not write, every centre, bond and checksum as the script wrote it"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kernel/lammps_import_test.sh $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR})
+set_tests_properties("import: a LAMMPS data file that aerobpm did not write, every centre, bond and checksum as the script wrote it"
+                     PROPERTIES TIMEOUT 120)

@@ -231,6 +231,32 @@ printf '\xef\xbb\xbf' | cat - good.csv > bom.csv
 expect 0 "relative" "a UTF-8 byte-order mark (skipped)" -- "$aerobpm" distance bom.csv good.csv
 expect 109 "unknown command 'simulate'.*generate" "unknown subcommand" -- "$aerobpm" simulate
 
+# --- import and export
+printf 'id,x,y,z,radius\n1,0,0,0.005,4e-4\n2,1e-3,0,0.005,4e-4\n' > particles.csv
+printf 'id,x,y,z,radius\n1,0,0,0.005,4e-4\n1,1e-3,0,0.005,4e-4\n' > dup_ids.csv
+printf 'id1,id2\n1,2\n2,1\n' > dup_bonds.csv
+printf 'id1,id2\n1,3\n' > missing.csv
+printf 'id1,id2\n1,2\n' > bonds.csv
+printf 't\n\n2 atoms\n1 bonds\n\nAtoms # hybrid\n\n1 1 0 0 0.005 1 0.0008 147\n' > hybrid.data
+expect 1 "dup_ids.csv:3: particle id 1 is also on line 2" "a duplicate particle id" -- \
+  "$aerobpm" import spec_ok.toml --csv dup_ids.csv bonds.csv -o imp.h5
+expect 1 "dup_bonds.csv:3: .*duplicates the bond on line 2" "a bond a-b and b-a" -- \
+  "$aerobpm" import spec_ok.toml --csv particles.csv dup_bonds.csv -o imp.h5
+expect 1 "missing.csv:2: bond to particle id 3" "a bond to a missing particle" -- \
+  "$aerobpm" import spec_ok.toml --csv particles.csv missing.csv -o imp.h5
+expect 1 "hybrid.data:6: .*--atom-style" "hybrid without its sub-styles" -- "$aerobpm" import spec_ok.toml --lammps hybrid.data -o imp.h5
+expect 1 "--overlap-tolerance: 2 is outside the valid range \[0, 0.5\]" "--overlap-tolerance 2" -- \
+  "$aerobpm" import spec_ok.toml --csv particles.csv bonds.csv --overlap-tolerance 2 -o imp.h5
+expect 1 "nowhere/imp.h5: cannot write the specimen: folder nowhere does not exist" "import into a missing folder" -- \
+  "$aerobpm" import spec_ok.toml --csv particles.csv bonds.csv -o nowhere/imp.h5
+expect 106 "one source" "import without a source" -- "$aerobpm" import spec_ok.toml -o imp.h5
+expect 0 "wrote imp.h5" "import of two bonded particles" -- "$aerobpm" import spec_ok.toml --csv particles.csv bonds.csv -o imp.h5
+expect 1 "nowhere/x.data: cannot write the export" "export into a missing folder" -- \
+  "$aerobpm" export imp.h5 --lammps nowhere/x.data
+expect 1 "particles.csv: .*not an HDF5|particles.csv" "export of a file that is no specimen" -- \
+  "$aerobpm" export particles.csv --lammps x.data
+expect 114 "--csv: At least 2 required" "export --csv with one file" -- "$aerobpm" export imp.h5 --csv only.csv
+
 echo
 echo "$cases cases, $failures failed"
 [ "$failures" -eq 0 ]

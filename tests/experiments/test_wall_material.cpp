@@ -11,6 +11,7 @@
 #include "experiments/bending_config.hpp"
 #include "experiments/compression.hpp"
 #include "experiments/compression_config.hpp"
+#include "experiments/compression_job.hpp"
 #include "kernel/simulation.hpp"
 
 using namespace aerobpm;
@@ -151,4 +152,36 @@ TEST_CASE("the stress over the packing's own cross-section or the nominal cylind
   CHECK(nominal == std::numbers::pi * 2e-3 * 2e-3);
   // Extent in x [-0.5, 1.5] mm, centre 0.5 mm: each sphere reaches 1 mm from the axis.
   CHECK(std::abs(own / (std::numbers::pi * 1e-3 * 1e-3) - 1.0) < 1e-15);
+}
+
+TEST_CASE("the peer protocol: constant speed from the first step, no local damping, walls of the particles' "
+          "material, the packing's own cross-section",
+          "[walls][compression]") {
+  const CompressionJob job =
+      read_compression_job(std::string(AEROBPM_SOURCE_DIR) + "/configs/compression/peer_protocol.toml");
+  CHECK(job.spec.ramp_strain == 0.0);
+  CHECK(job.spec.slow_strain == 0.0);
+  CHECK(job.spec.slow_unload_strain == 0.0);
+  CHECK(job.spec.walls_of_particle_material);
+  CHECK(job.spec.particle_cross_section);
+  CHECK(job.spec.max_strain == 0.05);
+  CHECK_FALSE(job.config.model.effects.damping);
+}
+
+TEST_CASE("ramp_strain = 0: the punch moves at its full speed from the first step", "[compression]") {
+  // A bonded pair standing on the platform: travel = speed * simulated time exactly when the speed never varied.
+  Specimen s;
+  s.spec.shape = {.diameter = 1e-3, .length = 2e-3, .horizontal = false};
+  s.particles.add(Vec3(0, 0, 0.5e-3), 0.5e-3, 147.0, 100e6, 0.2);
+  s.particles.add(Vec3(0, 0, 1.6e-3), 0.5e-3, 147.0, 100e6, 0.2);
+  s.bonds.add(0, 1, 1.1e-3, 0.4e-3, 100e6, 0.2);
+  CompressionSpec spec = compression_from("max_strain = 0.01\nstrain_spacing = 0.001\nunload = false\n"
+                                          "punch_speed_mm_s = 20\nramp_strain = 0\nslow_strain = 0\n");
+  const RunSummary r = run_compression(s, soft_model(), spec).summary;
+  CHECK(r.steps > 100);
+  CHECK(std::abs(r.simulated_seconds * spec.punch_speed / r.height / r.turn_strain - 1.0) < 1e-9);
+  // With a ramp the punch travels less in the same time.
+  spec.ramp_strain = 0.005;
+  const RunSummary ramped = run_compression(s, soft_model(), spec).summary;
+  CHECK(ramped.simulated_seconds * spec.punch_speed / ramped.height / ramped.turn_strain > 1.2);
 }
