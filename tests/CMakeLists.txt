@@ -23,6 +23,7 @@ aerobpm_test_program(kernel_tests
 )
 aerobpm_test_program(specimen_tests
   kernel/test_specimen.cpp
+  kernel/test_specimen_import.cpp
 )
 target_link_libraries(specimen_tests PRIVATE hdf5::hdf5)  # writes the hostile files it loads
 
@@ -49,6 +50,8 @@ aerobpm_test_program(experiment_tests
   experiments/test_compression.cpp
   experiments/test_ensemble.cpp
   experiments/test_experiment_jobs.cpp
+  experiments/test_export_job.cpp
+  experiments/test_wall_material.cpp
 )
 
 add_test(NAME "calibration: killed and restarted, it resumes and ends like an uninterrupted run"
@@ -73,3 +76,8 @@ add_test(NAME "hostile inputs: each refused with the culprit named (file, key or
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_inputs_test.sh $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR})
 set_tests_properties("hostile inputs: each refused with the culprit named (file, key or option, and the valid range)"
                      PROPERTIES TIMEOUT 600)
+
+add_test(NAME "import: a LAMMPS data file that aerobpm did not write, every centre, bond and checksum as the script wrote it"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kernel/lammps_import_test.sh $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR})
+set_tests_properties("import: a LAMMPS data file that aerobpm did not write, every centre, bond and checksum as the script wrote it"
+                     PROPERTIES TIMEOUT 120)
