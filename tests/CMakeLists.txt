@@ -81,3 +81,8 @@ add_test(NAME "import: a LAMMPS data file that aerobpm did not write, every cent
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kernel/lammps_import_test.sh $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR})
 set_tests_properties("import: a LAMMPS data file that aerobpm did not write, every centre, bond and checksum as the script wrote it"
                      PROPERTIES TIMEOUT 120)
+
+add_test(NAME "ParaView: its Xdmf3 reader opens a specimen's and a compression's XDMF files, counts and ranges as in the HDF5"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paraview/paraview_test.sh $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR})
+set_tests_properties("ParaView: its Xdmf3 reader opens a specimen's and a compression's XDMF files, counts and ranges as in the HDF5"
+                     PROPERTIES LABELS slow TIMEOUT 600)
