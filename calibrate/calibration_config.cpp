@@ -158,6 +158,10 @@ CalibrationConfig read_calibration_config(const ConfigTable& root, const BondLaw
   check_start_inside(t, law, s);
   t.read(kCalibration, s);
   read_modulus_window(t, s.window);
+  if (s.global_points > 0 && s.starts < 2)
+    t.fail("global_points", fmt::format("{} design points would not be used with starts = 1: the design only "
+                                        "supplies the further starts (give starts >= 2, or global_points = 0)",
+                                        s.global_points));
   if (s.starts > 1 + s.global_points)
     t.fail("starts", fmt::format("{} starts need at least {} global_points (the user's start and one design point per "
                                  "further start); found global_points = {}", s.starts, s.starts - 1, s.global_points));

@@ -190,6 +190,12 @@ expect 1 "shortsim.toml.*max_strain.*0.2.*0.4" "simulated test shorter than the 
   "$aerobpm" calibrate shortsim.toml -o "cal$cases"
 calibrate_with window.toml 's/^max_evaluations = .*/max_evaluations = 24\nmodulus_window = [0.04, 0.01]/'
 expect 1 "window.toml.*modulus_window" "modulus window reversed" -- "$aerobpm" calibrate window.toml -o "cal$cases"
+calibrate_with starts.toml 's/^global_points = .*/global_points = 1\nstarts = 3/'
+expect 1 "starts.toml.*starts.*3 starts need at least 2 global_points" "more starts than design points" -- \
+  "$aerobpm" calibrate starts.toml -o "cal$cases"
+calibrate_with unused.toml 's/^global_points = .*/global_points = 5\nstarts = 1/'
+expect 1 "unused.toml.*global_points.*would not be used with starts = 1" "a global design no start uses" -- \
+  "$aerobpm" calibrate unused.toml -o "cal$cases"
 calibrate_with ok_cal.toml 's/x/x/'
 expect 1 "no_model.toml.*\[model\]" "--start file without [model]" -- "$aerobpm" calibrate ok_cal.toml --start no_model.toml -o "cal$cases"
 expect 1 "--initial-step: nan is outside the valid range \[1e-06, 10\]" "--initial-step nan" -- \

@@ -61,11 +61,14 @@ void run_point(std::size_t k) {
   write(dir / "truth.toml", kScene + model_toml(20.0, x) + "[output]\ndirectory = \"truth\"\n");
   REQUIRE(run_process({aerobpm, "compress", (dir / "truth.toml").string(), "-o", (dir / "truth").string()},
                       (dir / "truth.log").string()).ok());
-  // The defaults of [calibration] but the budget per start: the tool's 200 per parameter would take hours here.
-  write(dir / "fit.toml", kScene + model_toml(30.0, start) +
-                              fmt::format("[calibration]\nmeasured_curve = \"{}\"\nmax_evaluations = 100\n\n"
-                                          "[output]\ndirectory = \"fit\"\n",
-                                          (dir / "truth/compression.csv").string()));
+  // The defaults of [calibration] (global phase, two starts, step 1 and its check, the assessment) but the box,
+  // the tolerances and the budget: the main job's bounds, the recovery tests' tolerances, 100 evaluations per
+  // start (the tool's 200 per parameter would take hours here).
+  write(dir / "fit.toml",
+        kScene + model_toml(30.0, start) +
+            fmt::format("[calibration]\nmeasured_curve = \"{}\"\nlower = [0.005, -3.0, 1.0]\nupper = [0.2, -0.01, 300.0]\n"
+                        "xtol_rel = 1e-3\nftol_rel = 1e-3\nmax_evaluations = 100\n\n[output]\ndirectory = \"fit\"\n",
+                        (dir / "truth/compression.csv").string()));
   const ProcessResult fit = run_process({aerobpm, "calibrate", (dir / "fit.toml").string(), "-o", (dir / "fit").string()},
                                         (dir / "fit.log").string());
   REQUIRE(fit.ok());
