@@ -66,9 +66,10 @@ CalibrationJob read_calibration_job(const std::string& path, const CalibrationOv
 
 std::string calibration_fingerprint(const CalibrationJob& job) {
   // The stop criteria do not change any cost, only where the simplex stops: without them in the fingerprint, a
-  // calibration stopped by its budget continues, exactly, when the budget is raised.
+  // calibration stopped by its budget continues, exactly, when the budget is raised (or more restarts allowed:
+  // the evaluations with fewer restarts are the first ones of those with more).
   TomlDocument config = TomlDocument::parse(job.config.root.text(), job.config.path);
-  for (const char* key : {"max_evaluations", "xtol_rel", "ftol_rel"}) config.erase("calibration", key);
+  for (const char* key : {"max_evaluations", "xtol_rel", "ftol_rel", "restarts"}) config.erase("calibration", key);
   return fingerprint(config.text() + file_text(job.calibration.measured_curve) +
                      job.config.specimens.config_text + AEROBPM_VERSION + job.start_model_text +
                      fmt::format("{}", job.calibration.spec.initial_step));
