@@ -26,6 +26,17 @@ find_package(tomlplusplus REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(spdlog REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
+# MPI is optional: with it, `mpirun -np R aerobpm ...` spreads a command's independent work over R ranks
+# (kernel/ranks.hpp, docs/cluster.md); without it the same commands run in one process, with the same results.
+if(NOT DEFINED AEROBPM_MPI OR AEROBPM_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+option(AEROBPM_MPI "Spread commands over MPI ranks (needs an MPI, e.g. Debian's libopenmpi-dev)" ${MPI_CXX_FOUND})
+if(AEROBPM_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "AEROBPM_MPI is on but CMake found no MPI for C++: install libopenmpi-dev (scripts/setup.sh) "
+                      "or configure with -DAEROBPM_MPI=OFF")
+endif()
+message(STATUS "aerobpm: MPI ${AEROBPM_MPI}")
 
 # Warnings and optimisation flags shared by every target of the project.
 add_library(aerobpm_flags INTERFACE)

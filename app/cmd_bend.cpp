@@ -36,7 +36,7 @@ void add_bend_command(CLI::App& app) {
   cmd->add_option("-o,--output", opt->overrides.output, "output folder (default: [output] directory of the config)");
   cmd->footer(experiment_keys_help("[bending]\n" + describe(bending_params())));
   cmd->callback([opt] {
-    const BendingJobResult r = run_bending_job(read_bending_job(opt->config, opt->overrides));
+    const BendingJobResult r = run_bending_job(read_bending_job(opt->config, opt->overrides), Ranks::world());
     spdlog::info("{} specimen(s) in {:.1f} s; wrote {}, {} (+ .xdmf), {} and {}", r.run.runs.size(),
                  r.run.wall_seconds, r.paths.csv, r.paths.h5, r.supports_csv, r.paths.png);
   });

@@ -41,7 +41,7 @@ void add_compress_command(CLI::App& app) {
   cmd->footer(experiment_keys_help("[compression]\n" + describe(compression_params())));
   cmd->callback([opt] {
     const CompressionJob job = read_compression_job(opt->config, opt->overrides, opt->speed_mm_s);
-    const CompressionJobResult r = run_compression_job(job);
+    const CompressionJobResult r = run_compression_job(job, Ranks::world());
     spdlog::info("wrote {}, {} (+ .xdmf) and {}", r.paths.csv, r.paths.h5, r.paths.png);
   });
 }

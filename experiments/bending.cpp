@@ -155,9 +155,10 @@ BendingRun run_bending(const Specimen& specimen, const ModelSpec& model, const B
 }
 
 BendingEnsemble run_bending_ensemble(const std::vector<Specimen>& specimens, const ModelSpec& model,
-                                     const BendingSpec& spec, Progress& progress) {
+                                     const BendingSpec& spec, Progress& progress, const Ranks& ranks) {
   return run_ensemble<BendingRun>(
-      specimens, [&](const Specimen& s, std::size_t k) { return run_bending(s, model, spec, progress, k); });
+      specimens, [&](const Specimen& s, std::size_t task) { return run_bending(s, model, spec, progress, task); },
+      ranks);
 }
 
 }  // namespace aerobpm

@@ -46,12 +46,17 @@ struct BendingRun {
   double peak_force = 0.0;
   double peak_displacement = 0.0;
 };
+inline auto wire_fields(BendingRun& r) {
+  return std::tie(r.curve, r.support_a, r.support_b, r.broken, r.summary, r.final_state, r.peak_force,
+                  r.peak_displacement);
+}
 
 BendingRun run_bending(const Specimen& specimen, const ModelSpec& model, const BendingSpec& spec,
                        Progress& progress = Progress::silent(), std::size_t task = 0);
 
 using BendingEnsemble = Ensemble<BendingRun>;
 BendingEnsemble run_bending_ensemble(const std::vector<Specimen>& specimens, const ModelSpec& model,
-                                     const BendingSpec& spec, Progress& progress = Progress::silent());
+                                     const BendingSpec& spec, Progress& progress = Progress::silent(),
+                                     const Ranks& ranks = Ranks::single());
 
 }  // namespace aerobpm

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 
 #include "experiments/bending_config.hpp"
 #include "experiments/run_log.hpp"
@@ -37,32 +38,36 @@ std::string support_forces_csv(const BendingEnsemble& e) {
   return s;
 }
 
-BendingJobResult run_bending_job(const BendingJob& job) {
+BendingJobResult run_bending_job(const BendingJob& job, const Ranks& ranks) {
   const ExperimentConfig& c = job.config;
   const BendingSpec& spec = job.spec;
-  const FolderLock lock(c.output.directory, "aerobpm bend " + c.path);
+  std::optional<FolderLock> lock;
+  ranks.on_root([&] { lock.emplace(c.output.directory, "aerobpm bend " + c.path); });
   log_model(c.model);
   spdlog::info("three-point bending: span {:.6g} mm, supports and punch {:.6g} / {:.6g} mm, punch {:.6g} mm/s to {:.6g} mm",
                spec.span * 1e3, 2e3 * spec.support_radius(), 2e3 * spec.punch_radius(), spec.punch_speed * 1e3,
                spec.max_displacement * 1e3);
   const std::vector<Specimen> specimens = make_specimens_logged(c.specimens);
-  Progress progress("bend", specimens.size());
-  BendingJobResult out{run_bending_ensemble(specimens, c.model, spec, progress), {}, {}};
+  Progress progress("bend", ranks.own_items(specimens.size()).size());
+  BendingJobResult out{run_bending_ensemble(specimens, c.model, spec, progress, ranks), {}, {}};
   progress.finish();
   for (const auto& r : out.run.runs) {
     log_summary(r.summary);
     spdlog::info("  peak force {:.4g} N at {:.3f} mm; {} bonds broken", r.peak_force, r.peak_displacement * 1e3,
                  r.summary.bonds_broken);
   }
-  const CurveColumns columns{"displacement_mm", "force_N", "force_std_N", 1e3, 1.0};
-  out.paths = write_results(c.output.directory, "bending", out.run.mean, out.run.runs,
-                            {"three-point bending", c.root.text(), c.specimens.seeds, {}}, columns);
-  out.supports_csv = (std::filesystem::path(c.output.directory) / "supports.csv").string();
-  write_file_atomically(out.supports_csv, support_forces_csv(out.run));
-  std::vector<std::pair<std::string, std::string>> series = {{"simulated (mean of specimens)", out.paths.csv}};
-  if (!c.output.measured_curve.empty()) series.insert(series.begin(), {"measured", c.output.measured_curve});
-  plot_curves(out.paths.png, series, "three-point bending",
-              {"--xlabel", "punch displacement [mm]", "--ylabel", "force [N]"});
+  log_ensemble_time(out.run, ranks);
+  ranks.on_root([&] {
+    const CurveColumns columns{"displacement_mm", "force_N", "force_std_N", 1e3, 1.0};
+    out.paths = write_results(c.output.directory, "bending", out.run.mean, out.run.runs,
+                              {"three-point bending", c.root.text(), c.specimens.seeds, {}}, columns);
+    out.supports_csv = (std::filesystem::path(c.output.directory) / "supports.csv").string();
+    write_file_atomically(out.supports_csv, support_forces_csv(out.run));
+    std::vector<std::pair<std::string, std::string>> series = {{"simulated (mean of specimens)", out.paths.csv}};
+    if (!c.output.measured_curve.empty()) series.insert(series.begin(), {"measured", c.output.measured_curve});
+    plot_curves(out.paths.png, series, "three-point bending",
+                {"--xlabel", "punch displacement [mm]", "--ylabel", "force [N]"});
+  });
   return out;
 }
 

@@ -21,8 +21,9 @@ struct BendingJobResult {
   std::string supports_csv;  // path of supports.csv
 };
 
-// Makes the specimens, runs them, writes <output>/bending.{csv,h5,xdmf,png} and supports.csv.
-BendingJobResult run_bending_job(const BendingJob& job);
+// Makes the specimens, runs them, writes <output>/bending.{csv,h5,xdmf,png} and supports.csv. The specimens
+// are spread over the ranks; the root alone locks the folder and writes.
+BendingJobResult run_bending_job(const BendingJob& job, const Ranks& ranks = Ranks::single());
 
 // supports.csv: the mean over the specimens of the punch force, the upward force on each support and the
 // number of broken bonds, against the punch displacement (over the displacements every run reached).

@@ -201,10 +201,22 @@ std::string punch_speed_problem(double steps, const CompressionSpec& spec) {
                          (steps < kMinStepsPerGridInterval ? kMinStepsPerGridInterval : kQuasiStaticStepsPerGridInterval));
 }
 
+std::vector<EnsembleRun> run_compression_ensembles(const std::vector<Specimen>& specimens,
+                                                   const std::vector<ModelSpec>& models, const CompressionSpec& spec,
+                                                   const Ranks& ranks, Progress& progress) {
+  return run_ensembles<CompressionRun>(
+      specimens, models.size(),
+      [&](const Specimen& s, std::size_t, std::size_t m, std::size_t task) {
+        return run_compression(s, models[m], spec, progress, task);
+      },
+      [&](std::size_t m) { return fmt::format("model {} of {}", m + 1, models.size()); }, ranks);
+}
+
 EnsembleRun run_compression_ensemble(const std::vector<Specimen>& specimens, const ModelSpec& model,
-                                     const CompressionSpec& spec, Progress& progress) {
+                                     const CompressionSpec& spec, Progress& progress, const Ranks& ranks) {
   return run_ensemble<CompressionRun>(
-      specimens, [&](const Specimen& s, std::size_t k) { return run_compression(s, model, spec, progress, k); });
+      specimens, [&](const Specimen& s, std::size_t task) { return run_compression(s, model, spec, progress, task); },
+      ranks);
 }
 
 }  // namespace aerobpm

@@ -51,6 +51,7 @@ struct CompressionRun {
   RunSummary summary;
   FinalState final_state;
 };
+inline auto wire_fields(CompressionRun& r) { return std::tie(r.curve, r.summary, r.final_state); }
 
 // The scene of the test: the specimen with the model's materials, the platform touching its lowest sphere from
 // below and the punch its highest from above, each wall of its configured material. height and top receive the
@@ -75,9 +76,17 @@ std::string punch_speed_problem(double steps, const CompressionSpec& spec);
 
 using EnsembleRun = Ensemble<CompressionRun>;
 
-// Runs every specimen and averages the curves. Specimens run side by side (one thread each) when there are
-// several and they are small enough that this beats threads inside one run (see docs/compression.md).
+// The ensembles of several models on the same specimens at once (a profile's points, a calibration's
+// independent evaluations): every (model, specimen) pair is an item spread over the ranks.
+std::vector<EnsembleRun> run_compression_ensembles(const std::vector<Specimen>& specimens,
+                                                   const std::vector<ModelSpec>& models, const CompressionSpec& spec,
+                                                   const Ranks& ranks, Progress& progress = Progress::silent());
+
+// Runs every specimen and averages the curves. The specimens are spread over the ranks; a rank's run side by
+// side (one thread each) when it has several and they are small enough that this beats threads inside one run
+// (see docs/compression.md).
 EnsembleRun run_compression_ensemble(const std::vector<Specimen>& specimens, const ModelSpec& model,
-                                     const CompressionSpec& spec, Progress& progress = Progress::silent());
+                                     const CompressionSpec& spec, Progress& progress = Progress::silent(),
+                                     const Ranks& ranks = Ranks::single());
 
 }  // namespace aerobpm

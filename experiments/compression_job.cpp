@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
+#include <optional>
 
 #include "experiments/compression_config.hpp"
 #include "experiments/run_log.hpp"
@@ -24,27 +25,29 @@ CompressionJob read_compression_job(const std::string& path, const ExperimentOve
   return job;
 }
 
-CompressionJobResult run_compression_job(const CompressionJob& job) {
+CompressionJobResult run_compression_job(const CompressionJob& job, const Ranks& ranks) {
   const ExperimentConfig& c = job.config;
-  const FolderLock lock(c.output.directory, "aerobpm compress " + c.path);
+  std::optional<FolderLock> lock;
+  ranks.on_root([&] { lock.emplace(c.output.directory, "aerobpm compress " + c.path); });
   log_model(c.model);
   spdlog::info("compression to strain {} at {} mm/s, grid {}", job.spec.max_strain, job.spec.punch_speed * 1e3,
                job.spec.strain_spacing);
   const std::vector<Specimen> specimens = make_specimens_logged(c.specimens);
   check_punch_speed(c.root, specimens, c.model, job.spec, job.speed_option);
-  Progress progress("compress", specimens.size());
-  CompressionJobResult out{run_compression_ensemble(specimens, c.model, job.spec, progress), {}};
+  Progress progress("compress", ranks.own_items(specimens.size()).size());
+  CompressionJobResult out{run_compression_ensemble(specimens, c.model, job.spec, progress, ranks), {}};
   progress.finish();
 
   for (const auto& r : out.run.runs) log_summary(r.summary);
-  spdlog::info("{} specimen(s) in {:.1f} s wall time ({})", out.run.runs.size(), out.run.wall_seconds,
-               out.run.parallel_specimens ? "specimens in parallel, one thread each" : "threads inside each run");
-  out.paths = write_results(c.output.directory, "compression", out.run.mean, out.run.runs,
-                            {"compression", c.root.text(), c.specimens.seeds, {}});
-  std::vector<std::pair<std::string, std::string>> series = {{"simulated (mean of specimens)", out.paths.csv}};
-  if (!c.output.measured_curve.empty()) series.insert(series.begin(), {"measured", c.output.measured_curve});
-  plot_curves(out.paths.png, series,
-              fmt::format("uniaxial compression, {}", std::filesystem::path(c.path).stem().string()));
+  log_ensemble_time(out.run, ranks);
+  ranks.on_root([&] {
+    out.paths = write_results(c.output.directory, "compression", out.run.mean, out.run.runs,
+                              {"compression", c.root.text(), c.specimens.seeds, {}});
+    std::vector<std::pair<std::string, std::string>> series = {{"simulated (mean of specimens)", out.paths.csv}};
+    if (!c.output.measured_curve.empty()) series.insert(series.begin(), {"measured", c.output.measured_curve});
+    plot_curves(out.paths.png, series,
+                fmt::format("uniaxial compression, {}", std::filesystem::path(c.path).stem().string()));
+  });
   return out;
 }
 

@@ -25,7 +25,9 @@ struct CompressionJobResult {
   ResultPaths paths;
 };
 
-// Makes the specimens, runs them (progress on stderr), writes <output>/compression.{csv,h5,xdmf,png}.
-CompressionJobResult run_compression_job(const CompressionJob& job);
+// Makes the specimens, runs them (progress on stderr), writes <output>/compression.{csv,h5,xdmf,png}. The
+// specimens are spread over the ranks; the root alone locks the folder and writes (its paths are empty on the
+// others).
+CompressionJobResult run_compression_job(const CompressionJob& job, const Ranks& ranks = Ranks::single());
 
 }  // namespace aerobpm

@@ -2,6 +2,7 @@
 // A load/unload curve: stress against strain for each branch (SI inside: stress in Pa), with the standard
 // deviation over the averaged specimens. Written as CSV with columns strain, stress_MPa, stress_std_MPa, branch.
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace aerobpm {
@@ -16,6 +17,10 @@ struct CurveBranch {
 struct Curve {
   CurveBranch load, unload;
 };
+
+// Their fields, to pass them between ranks (kernel/wire.hpp).
+inline auto wire_fields(CurveBranch& b) { return std::tie(b.strain, b.stress, b.stress_std); }
+inline auto wire_fields(Curve& c) { return std::tie(c.load, c.unload); }
 
 // Mean and standard deviation (over curves) at every strain point; the curves must share the strain grid of the
 // loading branch; unloading branches are cut to the shortest (the force is zero beyond their residual strain).

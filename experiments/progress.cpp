@@ -1,5 +1,7 @@
 #include "experiments/progress.hpp"
 
+#include "kernel/ranks.hpp"
+
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -19,7 +21,7 @@ std::string format_duration(double s) {
 Progress::Progress(std::string label, std::size_t tasks, double log_every)
     : label_(std::move(label)), fraction_(std::max<std::size_t>(1, tasks), 0.0),
       status_(fraction_.size()), start_(std::chrono::steady_clock::now()), last_(start_), log_every_(log_every),
-      tty_(isatty(fileno(stderr)) != 0) {}
+      tty_(isatty(fileno(stderr)) != 0), quiet_(!Ranks::world().root()) {}  // the root alone reports
 
 Progress::Progress() : Progress("", 1) { quiet_ = true; }
 

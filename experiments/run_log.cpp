@@ -23,6 +23,12 @@ std::vector<Specimen> make_specimens_logged(const SpecimenSource& source) {
   return s;
 }
 
+void log_ensemble_time(std::size_t runs, double wall_seconds, bool side_by_side, const Ranks& ranks) {
+  const std::string threads = side_by_side ? "specimens in parallel, one thread each" : "threads inside each run";
+  spdlog::info("{} specimen(s) in {:.1f} s wall time ({})", runs, wall_seconds,
+               ranks.size() > 1 ? fmt::format("over {} ranks; on rank 0 {}", ranks.size(), threads) : threads);
+}
+
 void log_summary(const RunSummary& s) {
   std::string energy = fmt::format("kinetic/elastic energy at most {:.3g} during loading", s.max_kinetic_ratio);
   if (s.turn_strain > 0.0)  // compression

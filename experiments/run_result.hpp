@@ -3,6 +3,7 @@
 // the specimen. Compression and bending fill them the same way.
 #include <cstdint>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -35,6 +36,20 @@ struct FinalState {
   std::vector<double> bond_strain;  // (L - L0) / L0
   std::vector<double> bond_length0, bond_radius;  // m, as the specimen had them (empty in files written before)
 };
+
+// Their fields, to pass them between ranks (kernel/wire.hpp). A field added to either struct must be added here:
+// the sizes below fail to compile until it is.
+inline auto wire_fields(RunSummary& s) {
+  static_assert(sizeof(RunSummary) == 17 * 8, "RunSummary changed: update its wire_fields");
+  return std::tie(s.particles, s.bonds, s.steps, s.wall_seconds, s.simulated_seconds, s.dt_min, s.dt_max,
+                  s.bonds_collapsed, s.bonds_broken, s.max_kinetic_ratio, s.kinetic_ratio_from, s.final_kinetic_ratio,
+                  s.turn_strain, s.residual_strain, s.peak_force, s.height, s.area);
+}
+inline auto wire_fields(FinalState& f) {
+  static_assert(sizeof(FinalState) == 8 * sizeof(std::vector<double>), "FinalState changed: update its wire_fields");
+  return std::tie(f.position, f.radius, f.bond_first, f.bond_second, f.bond_status, f.bond_strain, f.bond_length0,
+                  f.bond_radius);
+}
 
 // The parts of a run's summary every experiment fills the same way: sizes, steps, times, bond states.
 RunSummary simulation_summary(const Simulation& sim, double wall_seconds, double dt_min, double dt_max);

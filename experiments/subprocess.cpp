@@ -10,10 +10,27 @@
 #include <chrono>
 #include <cstring>
 #include <stdexcept>
+#include <string_view>
+#include <vector>
 
 extern char** environ;
 
 namespace aerobpm {
+
+namespace {
+// Our environment without what an MPI launcher put there: a child started by a rank (a study's `aerobpm
+// compress`) is a process of its own, and with these variables it would take itself for a rank of our job.
+std::vector<char*> child_environment() {
+  std::vector<char*> env;
+  for (char** e = environ; *e; ++e) {
+    const std::string_view v(*e);
+    if (v.starts_with("OMPI_") || v.starts_with("PMIX_") || v.starts_with("PMI_")) continue;
+    env.push_back(*e);
+  }
+  env.push_back(nullptr);
+  return env;
+}
+}  // namespace
 
 ProcessResult run_process(const std::vector<std::string>& argv, const std::string& log_path) {
   if (argv.empty()) throw std::invalid_argument("run_process: no program given");
@@ -28,7 +45,8 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
   }
   const auto t0 = std::chrono::steady_clock::now();
   pid_t pid = 0;
-  const int err = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+  std::vector<char*> env = child_environment();
+  const int err = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), env.data());
   posix_spawn_file_actions_destroy(&actions);
   ProcessResult r;
   if (err != 0) {

@@ -10,6 +10,7 @@ add_library(aerobpm_kernel
   neighbor_list.cpp
   params.cpp
   particles.cpp
+  ranks.cpp
   simulation.cpp
   time_step.cpp
   walls.cpp
@@ -24,3 +25,10 @@ add_library(aerobpm_kernel
 )
 target_link_libraries(aerobpm_kernel PUBLIC aerobpm_flags Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt
                       PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5_cpp hdf5::hdf5)
+# The ranks' transport: MPI, or the build without it (kernel/ranks_transport.hpp).
+if(AEROBPM_MPI)
+  target_sources(aerobpm_kernel PRIVATE ranks_mpi.cpp)
+  target_link_libraries(aerobpm_kernel PRIVATE MPI::MPI_CXX)
+else()
+  target_sources(aerobpm_kernel PRIVATE ranks_serial.cpp)
+endif()

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <omp.h>
 
+#include <tuple>
 #include <vector>
 
 #include "experiments/ensemble.hpp"
@@ -14,6 +15,7 @@ struct Probe {
   int level = -1;  // nesting level of parallel regions around the run
   int team = 0;    // threads a parallel region inside the run gets
 };
+auto wire_fields(Probe& p) { return std::tie(p.curve, p.level, p.team); }
 
 Probe probe(const Specimen&, std::size_t) {
   Probe r;
