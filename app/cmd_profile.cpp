@@ -33,7 +33,8 @@ void add_profile_command(CLI::App& app) {
   cmd->add_option("--steps", opt->steps, "relative steps (default -0.3 -0.2 -0.1 -0.05 0 0.05 0.1 0.2 0.3)");
   cmd->add_option("-o,--output", opt->overrides.output, "output folder (default: [output] directory of the config)");
   cmd->callback([opt] {
-    const ProfileJobResult r = run_profile_job(read_profile_job(opt->config, opt->overrides, opt->steps));
+    const ProfileJobResult r =
+        run_profile_job(read_profile_job(opt->config, opt->overrides, opt->steps), Ranks::world());
     spdlog::info("wrote {} and {}", r.csv, r.png);
   });
 }

@@ -30,7 +30,7 @@ void add_study_command(CLI::App& app) {
   cmd->callback([opt] {
     // The children are this very executable, so that a study never mixes builds.
     const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
-    run_study(read_study_config(opt->config, opt->output), self, opt->report_only);
+    run_study(read_study_config(opt->config, opt->output), self, opt->report_only, Ranks::world());
   });
 }
 

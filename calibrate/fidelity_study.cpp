@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -190,28 +191,38 @@ FinishedSettings parse_finished_settings(const std::string& csv_text) {
   return done;
 }
 
-void run_study(const StudyConfig& c, const std::string& aerobpm, bool report_only) {
-  const FolderLock lock(c.output, "aerobpm study");
+void run_study(const StudyConfig& c, const std::string& aerobpm, bool report_only, const Ranks& ranks) {
+  std::optional<FolderLock> lock;
   const std::string table = (fs::path(c.output) / "study.csv").string();
-  FinishedSettings done = fs::exists(table) ? parse_finished_settings(file_text(table)) : FinishedSettings{};
-  bool ran = false;
+  // The root's reading of the table is every rank's: they must agree on which settings are missing.
+  FinishedSettings done = parse_finished_settings(ranks.from_root([&] {
+    lock.emplace(c.output, "aerobpm study");
+    return fs::exists(table) ? file_text(table) : std::string();
+  }));
+  std::vector<StudySetting> missing;
   for (const StudySetting& s : c.settings) {
-    if (done.count(s.name())) {
+    if (done.count(s.name()))
       spdlog::info("study: {} done earlier ({:.1f} s)", s.name(), done[s.name()].wall_seconds);
-      continue;
-    }
-    if (report_only) {
+    else if (report_only)
       spdlog::info("study: {} not run yet", s.name());
-      continue;
-    }
-    spdlog::info("study: running {} ...", s.name());
-    done[s.name()] = run_setting(aerobpm, c, s);
-    spdlog::info("study: {} took {:.1f} s, {:.0f} MB", s.name(), done[s.name()].wall_seconds,
-                 done[s.name()].peak_memory_mb);
-    write_report(c, done);
-    ran = true;
+    else
+      missing.push_back(s);
   }
-  if (!ran) write_report(c, done);  // nothing new: the table of what is there
+  const std::size_t round = std::size_t(ranks.size());
+  for (std::size_t first = 0; first < missing.size(); first += round) {
+    const std::size_t count = std::min(round, missing.size() - first);
+    for (std::size_t j = 0; j < count; ++j) spdlog::info("study: running {} ...", missing[first + j].name());
+    const std::vector<StudyCost> costs = ranks.map<StudyCost>(
+        count, [&](std::size_t j) { return run_setting(aerobpm, c, missing[first + j]); },
+        [&](std::size_t j) { return "setting " + missing[first + j].name(); });
+    for (std::size_t j = 0; j < count; ++j) {
+      const StudySetting& s = missing[first + j];
+      done[s.name()] = costs[j];
+      spdlog::info("study: {} took {:.1f} s, {:.0f} MB", s.name(), costs[j].wall_seconds, costs[j].peak_memory_mb);
+    }
+    ranks.on_root([&] { write_report(c, done); });
+  }
+  if (missing.empty()) ranks.on_root([&] { write_report(c, done); });  // nothing new: the table of what is there
 }
 
 }  // namespace aerobpm

@@ -8,7 +8,10 @@
 //           specimens = [..]; [study.baseline], [study.reference], [[study.extra]]: settings
 #include <map>
 #include <string>
+#include <tuple>
 #include <vector>
+
+#include "kernel/ranks.hpp"
 
 namespace aerobpm {
 
@@ -39,6 +42,7 @@ std::string setting_specimen_config(const StudyConfig& c, const StudySetting& s)
 struct StudyCost {
   double wall_seconds = 0.0, peak_memory_mb = 0.0;
 };
+inline auto wire_fields(StudyCost& c) { return std::tie(c.wall_seconds, c.peak_memory_mb); }
 using FinishedSettings = std::map<std::string, StudyCost>;  // setting name -> its cost
 
 // study.csv: a row per finished setting with its error against the reference (the first setting; both
@@ -47,8 +51,11 @@ using FinishedSettings = std::map<std::string, StudyCost>;  // setting name -> i
 std::string study_table(const StudyConfig& c, const FinishedSettings& done);
 FinishedSettings parse_finished_settings(const std::string& csv_text);
 
-// Runs the missing settings (none with report_only) with the executable `aerobpm`; after each one study.csv,
-// study.md and pareto.png are rewritten, so an interruption loses one setting at most.
-void run_study(const StudyConfig& c, const std::string& aerobpm, bool report_only);
+// Runs the missing settings (none with report_only) with the executable `aerobpm`. They are spread over the
+// ranks in rounds of R (the j-th missing setting of a round on rank j, as a child process of that rank); after
+// each round the root rewrites study.csv, study.md and pareto.png, so an interruption loses one round at most.
+// The settings' folders must be on a file system every rank sees (the root reads their curves).
+void run_study(const StudyConfig& c, const std::string& aerobpm, bool report_only,
+               const Ranks& ranks = Ranks::single());
 
 }  // namespace aerobpm

@@ -1,6 +1,7 @@
 #include "calibrate/profile.hpp"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <filesystem>
 #include <optional>
@@ -29,23 +30,39 @@ void check_profile_steps(const ModelSpec& optimum, const std::vector<std::size_t
 }
 
 std::vector<ProfilePoint> cost_profile(const ModelSpec& optimum, const std::vector<std::size_t>& fit,
-                                       const std::vector<double>& steps, const ModelCost& cost, Progress& progress) {
+                                       const std::vector<double>& steps, const ModelCosts& costs) {
   check_profile_steps(optimum, fit, steps);
+  // The distinct models in the order of the points (the optimum at its first step 0), and each point's model.
+  std::vector<ModelSpec> models;
+  std::vector<std::size_t> model_of;
+  std::optional<std::size_t> centre;
   std::vector<ProfilePoint> points;
-  std::optional<CostTerms> at_optimum;
   for (std::size_t k : fit)
     for (double step : steps) {
       ModelSpec m = optimum;
       set_parameter(m.bond_law, k, parameter(m.bond_law, k) * (1.0 + step));
-      const bool centre = step == 0.0;
-      if (centre && !at_optimum) at_optimum = cost(m);
-      const CostTerms t = centre ? *at_optimum : cost(m);
       const ParamSpec& p = parameter_spec(m.bond_law, k);
-      points.push_back({std::string(p.key), step, parameter(m.bond_law, k) / p.to_si, t});
-      progress.update(0, double(points.size()) / double(fit.size() * steps.size()),
-                      fmt::format("{} {:+.0f} %: cost {:.4g} MPa", p.key, 100 * step, t.total() * 1e-6));
+      points.push_back({std::string(p.key), step, parameter(m.bond_law, k) / p.to_si, {}});
+      if (step == 0.0 && centre) {
+        model_of.push_back(*centre);
+        continue;
+      }
+      if (step == 0.0) centre = models.size();
+      model_of.push_back(models.size());
+      models.push_back(m);
     }
+  const std::vector<CostTerms> t = costs(models);
+  for (std::size_t j = 0; j < points.size(); ++j) points[j].cost = t[model_of[j]];
   return points;
+}
+
+std::vector<ProfilePoint> cost_profile(const ModelSpec& optimum, const std::vector<std::size_t>& fit,
+                                       const std::vector<double>& steps, const ModelCost& cost) {
+  return cost_profile(optimum, fit, steps, [&](const std::vector<ModelSpec>& models) {
+    std::vector<CostTerms> t;
+    for (const ModelSpec& m : models) t.push_back(cost(m));
+    return t;
+  });
 }
 
 std::string profile_csv(const std::vector<ProfilePoint>& points, double area, const std::string& around) {
@@ -70,25 +87,34 @@ ProfileJob read_profile_job(const std::string& path, const ExperimentOverrides& 
   return job;
 }
 
-ProfileJobResult run_profile_job(const ProfileJob& job) {
+ProfileJobResult run_profile_job(const ProfileJob& job, const Ranks& ranks) {
   const ExperimentConfig& c = job.config;
-  const FolderLock lock(c.output.directory, "aerobpm profile " + c.path);
+  std::optional<FolderLock> lock;
+  ranks.on_root([&] { lock.emplace(c.output.directory, "aerobpm profile " + c.path); });
   const MeasuredCurve measured = read_measured_curve(job.calibration.measured_curve);
   const std::vector<Specimen> specimens = make_specimens_logged(c.specimens);
   check_punch_speed(c.root, specimens, c.model, job.compression);
   log_model(c.model);
   const CalibrationSpec& spec = job.calibration.spec;
-  const ModelCost cost = [&](const ModelSpec& m) {
-    return curve_distance(measured.curve, run_compression_ensemble(specimens, m, job.compression).mean, spec.cost_grid);
+  std::optional<Progress> progress;
+  const ModelCosts costs = [&](const std::vector<ModelSpec>& models) {
+    progress.emplace("profile", ranks.own_items(models.size() * specimens.size()).size());
+    std::vector<CostTerms> t;
+    for (const EnsembleRun& e : run_compression_ensembles(specimens, models, job.compression, ranks, *progress))
+      t.push_back(curve_distance(measured.curve, e.mean, spec.cost_grid));
+    progress->finish();
+    return t;
   };
-  Progress progress("profile", 1);
   ProfileJobResult out;
-  out.points = cost_profile(c.model, spec.fit, job.steps, cost, progress);
-  progress.finish();
-  const std::filesystem::path dir(c.output.directory);
-  out.csv = (dir / "profile.csv").string(), out.png = (dir / "profile.png").string();
-  write_file_atomically(out.csv, profile_csv(out.points, curve_area(measured.curve), job.optimum_file));
-  run_python_script("plot_profile.py", {out.csv, out.png});
+  out.points = cost_profile(c.model, spec.fit, job.steps, costs);
+  for (const ProfilePoint& p : out.points)
+    spdlog::info("{} {:+.0f} %: cost {:.4g} MPa", p.parameter, 100 * p.step, p.cost.total() * 1e-6);
+  ranks.on_root([&] {
+    const std::filesystem::path dir(c.output.directory);
+    out.csv = (dir / "profile.csv").string(), out.png = (dir / "profile.png").string();
+    write_file_atomically(out.csv, profile_csv(out.points, curve_area(measured.curve), job.optimum_file));
+    run_python_script("plot_profile.py", {out.csv, out.png});
+  });
   return out;
 }
 

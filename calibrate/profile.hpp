@@ -10,6 +10,7 @@
 #include "calibrate/cost.hpp"
 #include "experiments/experiment_config.hpp"
 #include "experiments/outputs.hpp"
+#include "kernel/ranks.hpp"
 
 namespace aerobpm {
 
@@ -20,8 +21,10 @@ struct ProfilePoint {
   CostTerms cost;
 };
 
-// The cost of a model (e.g. the Eq. 3 distance of its simulated curve to the measured one).
+// The cost of a model (e.g. the Eq. 3 distance of its simulated curve to the measured one), or of several
+// independent models at once (which may spread them over ranks), in their order.
 using ModelCost = std::function<CostTerms(const ModelSpec&)>;
+using ModelCosts = std::function<std::vector<CostTerms>(const std::vector<ModelSpec>&)>;
 
 // The default relative steps: -30 % to +30 %.
 std::vector<double> default_profile_steps();
@@ -30,11 +33,13 @@ std::vector<double> default_profile_steps();
 // step, the parameter and the range).
 void check_profile_steps(const ModelSpec& optimum, const std::vector<std::size_t>& fit, const std::vector<double>& steps);
 
-// Evaluates every (parameter, step), after checking the steps; the optimum itself (step 0) is evaluated once for
-// all parameters.
+// Evaluates every (parameter, step), after checking the steps, in one call of `costs`; the optimum itself
+// (step 0) is evaluated once for all parameters.
 std::vector<ProfilePoint> cost_profile(const ModelSpec& optimum, const std::vector<std::size_t>& fit,
-                                       const std::vector<double>& steps, const ModelCost& cost,
-                                       Progress& progress = Progress::silent());
+                                       const std::vector<double>& steps, const ModelCosts& costs);
+// The same with a cost of one model at a time.
+std::vector<ProfilePoint> cost_profile(const ModelSpec& optimum, const std::vector<std::size_t>& fit,
+                                       const std::vector<double>& steps, const ModelCost& cost);
 
 // profile.csv: a row per point, with the cost relative to `area` (the area under the measured curve).
 std::string profile_csv(const std::vector<ProfilePoint>& points, double area, const std::string& around);
@@ -55,7 +60,8 @@ struct ProfileJobResult {
   std::string csv, png;
 };
 
-// Makes the specimens, runs the profile, writes profile.csv and profile.png into the output folder.
-ProfileJobResult run_profile_job(const ProfileJob& job);
+// Makes the specimens, runs the profile, writes profile.csv and profile.png into the output folder. Every
+// (point, specimen) is an item spread over the ranks; the root alone locks the folder and writes.
+ProfileJobResult run_profile_job(const ProfileJob& job, const Ranks& ranks = Ranks::single());
 
 }  // namespace aerobpm
