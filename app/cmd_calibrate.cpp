@@ -54,7 +54,9 @@ void add_calibrate_command(CLI::App& app) {
                   "initial simplex: each coordinate x (1 + this); e.g. 0.02 when starting from a coarse fit "
                   "([calibration] initial_step, same range)");
   cmd->footer(experiment_keys_help(describe_calibration_keys() + "\n[compression]\n" + describe(compression_params())));
-  cmd->callback([opt] { print_result(run_calibration_job(read_calibration_job(opt->config, opt->overrides))); });
+  cmd->callback([opt] {
+    print_result(run_calibration_job(read_calibration_job(opt->config, opt->overrides), Ranks::world()));
+  });
 }
 
 }  // namespace aerobpm::cli

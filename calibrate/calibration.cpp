@@ -9,6 +9,7 @@
 #include <exception>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <optional>
 #include <stdexcept>
 
@@ -57,22 +58,25 @@ ModulusScene modulus_scene(const CalibrationProblem& p, const CalibrationSpec& s
 
 // The simulated modulus of `model` in the window, from the log under `stage` when it holds it.
 double simulated_modulus(const CalibrationProblem& p, const CalibrationSpec& spec, EvaluationLog& log,
-                         const ModelSpec& model, const ModulusWindow& window, const std::string& stage, int index) {
+                         const ModelSpec& model, const ModulusWindow& window, const std::string& stage, int index,
+                         const Ranks& ranks) {
   const std::vector<double> key = log_key(model);
   if (auto logged = log.find(stage, key)) return logged->cost;
   const auto t0 = Clock::now();
   const ModulusScene s = modulus_scene(p, spec, model, window, stage == "modulus");
-  const double e_sim = youngs_modulus(run_compression_ensemble(p.specimens, s.model, s.compression).mean, window);
+  const double e_sim =
+      youngs_modulus(run_compression_ensemble(p.specimens, s.model, s.compression, Progress::silent(), ranks).mean,
+                     window);
   log.append({stage, index, key, e_sim, 0.0, 0.0, seconds_since(t0)});
   return e_sim;
 }
 
 // Step 1. Linear elastic bonds: E_sim is proportional to E_b, so one run and one check usually suffice.
 void fit_modulus(const CalibrationProblem& p, const CalibrationSpec& spec, EvaluationLog& log, ModelSpec& model,
-                 CalibrationResult& out) {
+                 const Ranks& ranks, CalibrationResult& out) {
   const double target = out.measured_modulus;
   for (int run = 1; run <= spec.max_modulus_runs; ++run) {
-    const double e_sim = simulated_modulus(p, spec, log, model, out.modulus_window, "modulus", run);
+    const double e_sim = simulated_modulus(p, spec, log, model, out.modulus_window, "modulus", run, ranks);
     out.modulus_runs = run;
     out.simulated_modulus = e_sim;
     spdlog::info("step 1, run {}: E_b = {:.6g} MPa gives E = {:.6g} MPa (measured {:.6g} MPa, {:+.2f} %)", run,
@@ -89,6 +93,7 @@ struct Objective {
   const CalibrationProblem* problem = nullptr;
   const CalibrationSpec* spec = nullptr;
   EvaluationLog* log = nullptr;
+  const Ranks* ranks = &Ranks::single();
   ModelSpec model;
   std::vector<std::size_t> fit;
   std::vector<std::string> names;
@@ -104,6 +109,14 @@ struct Objective {
   int simulated = 0;
   std::exception_ptr error;  // what stopped the optimiser, if the objective threw
   int noise_index = 0;       // noise evaluations so far (their log index)
+
+  // Costs computed ahead of their request (prefetch()), by log key; cost_at() takes them from here.
+  struct Ahead {
+    CostTerms terms;
+    EnsembleRun run;
+    double seconds = 0.0;  // the batch's wall time per evaluation
+  };
+  std::map<std::vector<double>, Ahead> ahead;
 
   // The best point of one start, kept while the others run.
   struct Best {
@@ -139,10 +152,46 @@ struct Objective {
     std::string logged_as;  // the stage of the log row it came from
     EnsembleRun run;
   };
-  Cost cost_at(const std::vector<double>& x, const std::string& stage, int index) {
-    Cost c;
+  ModelSpec model_at(const std::vector<double>& x) const {
     ModelSpec m = model;
     for (std::size_t k = 0; k < fit.size(); ++k) set_parameter(m.bond_law, fit[k], x[k]);
+    return m;
+  }
+  bool logged(const std::vector<double>& key) const {
+    for (std::string_view s : kCurveStages)
+      if (log->contains(std::string(s), key)) return true;
+    return false;
+  }
+
+  // Evaluates at once, spread over the ranks as (point, specimen) items, the points of xs that neither the log
+  // nor an earlier batch holds. The simplex and the assessment ask for them later, one at a time; cost_at()
+  // answers from here and logs them then, so the log's rows and their order are those of one process computing
+  // them on request. A point never asked for costs time only: nothing depends on these guesses being right.
+  void prefetch(const std::vector<std::vector<double>>& xs) {
+    std::vector<ModelSpec> models;
+    std::vector<std::vector<double>> keys;
+    for (const auto& x : xs) {
+      ModelSpec m = model_at(x);
+      std::vector<double> key = log_key(m);
+      if (logged(key) || ahead.count(key) || std::find(keys.begin(), keys.end(), key) != keys.end()) continue;
+      models.push_back(std::move(m)), keys.push_back(std::move(key));
+    }
+    if (models.size() < 2 && ranks->size() == 1) return;  // nothing to gain from a batch
+    if (models.empty()) return;
+    const auto t0 = Clock::now();
+    std::vector<EnsembleRun> runs = run_compression_ensembles(problem->specimens, models, problem->compression, *ranks);
+    const double per_point = seconds_since(t0) / double(models.size());
+    for (std::size_t j = 0; j < models.size(); ++j) {
+      const CostTerms terms = curve_distance(problem->measured.curve, runs[j].mean, spec->cost_grid);
+      ahead[keys[j]] = {terms, std::move(runs[j]), per_point};
+    }
+    spdlog::info("{} evaluation(s) computed ahead, {} run(s) over {} rank(s), {:.1f} s", models.size(),
+                 models.size() * problem->specimens.size(), ranks->size(), per_point * double(models.size()));
+  }
+
+  Cost cost_at(const std::vector<double>& x, const std::string& stage, int index) {
+    Cost c;
+    const ModelSpec m = model_at(x);
     const std::vector<double> key = log_key(m);
     for (std::string_view s : kCurveStages)
       if (auto logged = log->find(std::string(s), key)) {
@@ -150,10 +199,16 @@ struct Objective {
         c.logged_as = s;
         return c;
       }
-    const auto t0 = Clock::now();
-    c.run = run_compression_ensemble(problem->specimens, m, problem->compression);
-    c.terms = curve_distance(problem->measured.curve, c.run.mean, spec->cost_grid);
-    const double secs = seconds_since(t0);
+    double secs = 0.0;
+    if (auto a = ahead.find(key); a != ahead.end()) {
+      c.run = std::move(a->second.run), c.terms = a->second.terms, secs = a->second.seconds;
+      ahead.erase(a);
+    } else {
+      const auto t0 = Clock::now();
+      c.run = run_compression_ensemble(problem->specimens, m, problem->compression, Progress::silent(), *ranks);
+      c.terms = curve_distance(problem->measured.curve, c.run.mean, spec->cost_grid);
+      secs = seconds_since(t0);
+    }
     log->append({stage, index, key, c.terms.total(), c.terms.load, c.terms.unload, secs});
     simulated_seconds += secs, ++simulated, c.ran = true;
     return c;
@@ -202,6 +257,21 @@ CostNoise measure_noise(Objective& obj, const std::vector<double>& x, double cos
   return cost_noise(std::move(samples));
 }
 
+// The points of the local design around x (without x itself), clamped into the bounds.
+std::vector<std::vector<double>> local_design_points(const std::vector<double>& x, const CalibrationSpec& spec) {
+  const std::size_t n = x.size();
+  const auto design = local_design(n, spec.uncertainty.design_step);
+  std::vector<std::vector<double>> points;
+  for (std::size_t d = 1; d < design.size(); ++d) {  // design[0] is the optimum itself
+    std::vector<double> point(n);
+    for (std::size_t k = 0; k < n; ++k)
+      point[k] = std::clamp(x[k] * (1.0 + design[d][k]), std::min(spec.lower[k], spec.upper[k]),
+                            std::max(spec.lower[k], spec.upper[k]));
+    points.push_back(std::move(point));
+  }
+  return points;
+}
+
 // The local model around the optimum: the design points, the noise points and the logged simplex evaluations
 // near it (reused), then an interval and a verdict per parameter.
 void assess_uncertainty(Objective& obj, const CalibrationSpec& spec, CalibrationResult& out) {
@@ -216,18 +286,17 @@ void assess_uncertainty(Objective& obj, const CalibrationSpec& spec, Calibration
     u.push_back(std::move(rel));
     costs.push_back(cost);
   };
-  out.optimum_noise = measure_noise(obj, x, obj.best, std::max(spec.noise_samples, 3));
+  const int noise_count = std::max(spec.noise_samples, 3);
+  const auto design = local_design_points(x, spec);
+  std::vector<std::vector<double>> batch = noise_points(x, std::size_t(noise_count));
+  batch.insert(batch.end(), design.begin(), design.end());
+  obj.prefetch(batch);
+  out.optimum_noise = measure_noise(obj, x, obj.best, noise_count);
   const auto noise = noise_points(x, out.optimum_noise->samples.size() - 1);
   add(x, obj.best);
   for (std::size_t j = 0; j < noise.size(); ++j) add(noise[j], out.optimum_noise->samples[j + 1]);
-  const auto design = local_design(n, h);
-  for (std::size_t d = 1; d < design.size(); ++d) {  // design[0] is the optimum itself
-    std::vector<double> point(n);
-    for (std::size_t k = 0; k < n; ++k)
-      point[k] = std::clamp(x[k] * (1.0 + design[d][k]), std::min(spec.lower[k], spec.upper[k]),
-                            std::max(spec.lower[k], spec.upper[k]));
-    add(point, obj.extra_cost(point, "uncertainty", int(d), int(design.size()) - 1));
-  }
+  for (std::size_t d = 0; d < design.size(); ++d)
+    add(design[d], obj.extra_cost(design[d], "uncertainty", int(d) + 1, int(design.size())));
   // Reused: the simplex's own evaluations within twice the design step (same E_b and held parameters).
   const std::vector<double> key = log_key(obj.model);
   for (const Evaluation& e : obj.log->entries()) {
@@ -286,6 +355,13 @@ const char* result_name(nlopt::result r) {
   }
 }
 
+// Each coordinate's initial step: rel x, signed, like fminsearch.
+std::vector<double> simplex_step(const std::vector<double>& x, double rel) {
+  std::vector<double> step(x.size());
+  for (std::size_t k = 0; k < x.size(); ++k) step[k] = rel * x[k];
+  return step;
+}
+
 // Step 2: the simplex from x, restarted from its best point while a restart still lowers the cost (by ftol_rel),
 // within what is left of the budget. x ends at the best point.
 void run_simplex(Objective& obj, const CalibrationSpec& spec, std::vector<double>& x, CalibrationResult& out) {
@@ -294,9 +370,8 @@ void run_simplex(Objective& obj, const CalibrationSpec& spec, std::vector<double
     const double before = obj.best;
     const int left = obj.max_evaluations - obj.evaluations;
     if (left <= int(n) + 1) break;
-    std::vector<double> step(n);
-    const double rel = round == 0 ? spec.initial_step : spec.restart_step;
-    for (std::size_t k = 0; k < n; ++k) step[k] = rel * x[k];  // signed, like fminsearch
+    const std::vector<double> step = simplex_step(x, round == 0 ? spec.initial_step : spec.restart_step);
+    obj.prefetch(first_simplex(x, step, spec.lower, spec.upper));
     nlopt::opt opt(nlopt::LN_NELDERMEAD, unsigned(n));
     if (!spec.lower.empty()) opt.set_lower_bounds(spec.lower);
     if (!spec.upper.empty()) opt.set_upper_bounds(spec.upper);
@@ -330,12 +405,13 @@ void run_simplex(Objective& obj, const CalibrationSpec& spec, std::vector<double
 // proportional to E_b for a law of strains) and step 2 runs again from the fitted point, until the two agree.
 // Each round of step 2 has the budget of a start (per_start).
 void make_modulus_consistent(const CalibrationProblem& p, const CalibrationSpec& spec, EvaluationLog& log,
-                             Objective& obj, std::vector<double>& x, int per_start, CalibrationResult& out) {
+                             Objective& obj, std::vector<double>& x, int per_start, const Ranks& ranks,
+                             CalibrationResult& out) {
   const double target = out.measured_modulus;
   for (int round = 1;; ++round) {
     ModelSpec fitted = obj.model;
     for (std::size_t k = 0; k < obj.fit.size(); ++k) set_parameter(fitted.bond_law, obj.fit[k], obj.best_x[k]);
-    const double e_law = simulated_modulus(p, spec, log, fitted, out.modulus_window, "modulus_check", round);
+    const double e_law = simulated_modulus(p, spec, log, fitted, out.modulus_window, "modulus_check", round, ranks);
     out.law_modulus = e_law;
     const double miss = e_law / target - 1.0;
     spdlog::info("step 1 check {}: the fitted law gives E = {:.6g} MPa at E_b = {:.6g} MPa ({:+.2f} % of the measured)",
@@ -359,14 +435,20 @@ void make_modulus_consistent(const CalibrationProblem& p, const CalibrationSpec&
 
 // The global phase: the design's costs (logged as "global"), then the points the simplexes start from: the user's
 // start, then the best design points.
+std::vector<std::vector<double>> global_design_points(const CalibrationSpec& spec, std::size_t n) {
+  std::vector<std::vector<double>> points;
+  for (const auto& u : latin_hypercube(std::size_t(spec.global_points), n, spec.global_seed))
+    points.push_back(map_to_box(u, spec.lower, spec.upper));
+  return points;
+}
+
 std::vector<std::vector<double>> global_starts(Objective& obj, const CalibrationSpec& spec,
                                                const std::vector<double>& x0, CalibrationResult& out) {
   std::vector<std::pair<double, std::vector<double>>> ranked;
-  const auto design = latin_hypercube(std::size_t(spec.global_points), x0.size(), spec.global_seed);
+  const auto design = global_design_points(spec, x0.size());
   for (std::size_t j = 0; j < design.size(); ++j) {
-    std::vector<double> point = map_to_box(design[j], spec.lower, spec.upper);
-    const double cost = obj.extra_cost(point, "global", int(j) + 1, int(design.size()));
-    ranked.emplace_back(cost, std::move(point));
+    const double cost = obj.extra_cost(design[j], "global", int(j) + 1, int(design.size()));
+    ranked.emplace_back(cost, design[j]);
   }
   out.global_evaluations = int(design.size());
   std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -381,6 +463,11 @@ void run_starts(Objective& obj, const CalibrationSpec& spec, const std::vector<s
                 int per_start, CalibrationResult& out) {
   std::optional<Objective::Best> best;
   std::string best_reason;
+  // Every start's first simplex at once: they are independent of each other.
+  std::vector<std::vector<double>> batch;
+  for (const auto& x : starts)
+    for (auto& v : first_simplex(x, simplex_step(x, spec.initial_step), spec.lower, spec.upper)) batch.push_back(v);
+  obj.prefetch(batch);
   for (std::size_t s = 0; s < starts.size(); ++s) {
     if (starts.size() > 1)
       spdlog::info("step 2, start {}/{}:{}", s + 1, starts.size(), obj.params_text(starts[s]));
@@ -441,7 +528,31 @@ std::vector<std::string> fitted_names(const BondLaw& law, const CalibrationSpec&
   return names;
 }
 
-CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& spec, EvaluationLog& log) {
+std::vector<std::vector<double>> first_simplex(const std::vector<double>& x, const std::vector<double>& step,
+                                               const std::vector<double>& lower, const std::vector<double>& upper) {
+  std::vector<std::vector<double>> vertices = {x};
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const double lo = lower.empty() ? -HUGE_VAL : lower[k], hi = upper.empty() ? HUGE_VAL : upper[k];
+    const double a = std::abs(step[k]);
+    std::vector<double> v = x;
+    double& c = v[k];
+    c += step[k];
+    if (c > hi) c = hi - x[k] > a * 0.1 ? hi : x[k] - a;
+    if (c < lo) {
+      if (x[k] - lo > a * 0.1) {
+        c = lo;
+      } else {
+        c = x[k] + a;
+        if (c > hi) c = 0.5 * ((hi - x[k] > x[k] - lo ? hi : lo) + x[k]);
+      }
+    }
+    vertices.push_back(std::move(v));
+  }
+  return vertices;
+}
+
+CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& spec, EvaluationLog& log,
+                            const Ranks& ranks) {
   const auto t0 = Clock::now();
   CalibrationResult out;
   out.model = p.model;
@@ -456,11 +567,11 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
   }
   out.measured_modulus = youngs_modulus(p.measured.curve, out.modulus_window);
   out.measured_area = curve_area(p.measured.curve, spec.cost_grid);
-  if (spec.fit_modulus) fit_modulus(p, spec, log, out.model, out);
+  if (spec.fit_modulus) fit_modulus(p, spec, log, out.model, ranks, out);
   out.elastic_bond_youngs = out.model.bond_youngs;
 
   Objective obj;
-  obj.problem = &p, obj.spec = &spec, obj.log = &log, obj.model = out.model;
+  obj.problem = &p, obj.spec = &spec, obj.log = &log, obj.ranks = &ranks, obj.model = out.model;
   obj.fit = fit_indices(p.model.bond_law, spec);
   obj.names = fitted_names(p.model.bond_law, spec);
   const std::size_t n = obj.fit.size();
@@ -472,6 +583,16 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
   for (std::size_t k = 0; k < n; ++k) x[k] = parameter(out.model.bond_law, obj.fit[k]);
   out.names = obj.names;
   out.start = x;
+  // What is known before any cost: the noise points at the start, the global design and the first simplex from
+  // the start, as one batch.
+  std::vector<std::vector<double>> batch;
+  if (spec.noise_samples > 0) {
+    batch = noise_points(x, std::size_t(spec.noise_samples));
+    batch.insert(batch.begin(), x);
+  }
+  for (auto& v : global_design_points(spec, n)) batch.push_back(std::move(v));
+  for (auto& v : first_simplex(x, simplex_step(x, spec.initial_step), spec.lower, spec.upper)) batch.push_back(v);
+  obj.prefetch(batch);
   if (spec.noise_samples > 0) {
     out.start_noise = measure_noise(obj, x, obj.extra_cost(x, "noise", 0, spec.noise_samples), spec.noise_samples);
     spdlog::info("step 2: cost noise at the start {:.3g} MPa (sd over {} realisations): the simplex stops once its "
@@ -481,7 +602,8 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
   const int per_start = obj.max_evaluations;
   run_starts(obj, spec, global_starts(obj, spec, x, out), per_start, out);
   x = obj.best_x;
-  if (spec.fit_modulus && spec.max_consistency_rounds > 0) make_modulus_consistent(p, spec, log, obj, x, per_start, out);
+  if (spec.fit_modulus && spec.max_consistency_rounds > 0)
+    make_modulus_consistent(p, spec, log, obj, x, per_start, ranks, out);
   if (spec.assess_uncertainty) assess_uncertainty(obj, spec, out);
   judge_starts(obj.best_x, out);
   out.fitted = obj.best_x;
@@ -495,7 +617,7 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
     out.fitted_curve = obj.best_curve;
     out.fitted_runs = std::move(obj.best_runs);
   } else {  // the optimum came from the log: run it once more for the curve and the final states
-    EnsembleRun r = run_compression_ensemble(p.specimens, out.model, p.compression);
+    EnsembleRun r = run_compression_ensemble(p.specimens, out.model, p.compression, Progress::silent(), ranks);
     out.fitted_curve = r.mean;
     out.fitted_runs = std::move(r.runs);
   }

@@ -114,7 +114,19 @@ struct CalibrationResult {
   double wall_seconds = 0.0;
 };
 
-CalibrationResult calibrate(const CalibrationProblem& problem, const CalibrationSpec& spec, EvaluationLog& log);
+// Every simulation spreads its independent runs over the ranks (the specimens of an evaluation; the points of a
+// batch known before their costs: the noise points, the global design, the first simplex of each start and
+// restart, the assessment's design), and every rank follows the same optimisation. The result is bitwise the
+// same for any number of ranks; the log (the root writes it) too, but for its wall times.
+CalibrationResult calibrate(const CalibrationProblem& problem, const CalibrationSpec& spec, EvaluationLog& log,
+                            const Ranks& ranks = Ranks::single());
+
+// The points NLopt's Nelder-Mead evaluates first from x with these initial steps, in its order: x, then x with
+// coordinate k moved by step k. A vertex beyond a bound is put on the bound, or, when x is within a tenth of the
+// step of it, moved the other way by the step (and halfway to the farther bound if that leaves the box too).
+// The calibration evaluates them at once, ahead of the optimiser's requests.
+std::vector<std::vector<double>> first_simplex(const std::vector<double>& x, const std::vector<double>& step,
+                                               const std::vector<double>& lower, const std::vector<double>& upper);
 
 // The names of the fitted parameters of a spec for a law (outputs).
 std::vector<std::string> fitted_names(const BondLaw& law, const CalibrationSpec& spec);

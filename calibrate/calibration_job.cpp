@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
+#include <optional>
 #include <fstream>
 #include <sstream>
 
@@ -74,16 +75,19 @@ std::string calibration_fingerprint(const CalibrationJob& job) {
                      fmt::format("{}", job.calibration.spec.initial_step));
 }
 
-CalibrationJobResult run_calibration_job(const CalibrationJob& job) {
+CalibrationJobResult run_calibration_job(const CalibrationJob& job, const Ranks& ranks) {
   const ExperimentConfig& c = job.config;
-  const FolderLock lock(c.output.directory, "aerobpm calibrate " + c.path);
+  std::optional<FolderLock> lock;
   const WarningRecorder warnings;
   const std::string log_path = job.log_path();
-  if (job.restart) std::filesystem::remove(log_path);
+  ranks.on_root([&] {
+    lock.emplace(c.output.directory, "aerobpm calibrate " + c.path);
+    if (job.restart) std::filesystem::remove(log_path);
+  });
   CalibrationProblem problem{job.measured, {}, c.model, job.compression};
   const CalibrationSpec& spec = job.calibration.spec;
   const std::vector<std::string> columns = log_columns(problem.model.bond_law);
-  EvaluationLog log(log_path, calibration_fingerprint(job), columns);
+  EvaluationLog log(log_path, calibration_fingerprint(job), columns, ranks);
   if (!log.entries().empty())
     spdlog::info("resuming from {} ({} finished evaluations)", log_path, log.entries().size());
 
@@ -94,9 +98,11 @@ CalibrationJobResult run_calibration_job(const CalibrationJob& job) {
                job.calibration.measured_curve, problem.specimens.size(), problem.compression.punch_speed * 1e3,
                spec.fit.size());
   CalibrationJobResult out;
-  out.result = calibrate(problem, spec, log);
-  out.files = write_calibration_outputs(c.output.directory, out.result, problem, log, c.path, c.root.text(),
-                                        c.specimens.seeds, warnings.messages());
+  out.result = calibrate(problem, spec, log, ranks);
+  ranks.on_root([&] {
+    out.files = write_calibration_outputs(c.output.directory, out.result, problem, log, c.path, c.root.text(),
+                                          c.specimens.seeds, warnings.messages());
+  });
   return out;
 }
 

@@ -44,7 +44,8 @@ struct CalibrationJobResult {
   CalibrationOutputs files;
 };
 
-// Opens (or, with restart, replaces) the log, makes the specimens, calibrates and writes the outputs.
-CalibrationJobResult run_calibration_job(const CalibrationJob& job);
+// Opens (or, with restart, replaces) the log, makes the specimens, calibrates and writes the outputs. Over
+// several ranks (calibrate()) the root alone locks the folder, writes the log and the outputs.
+CalibrationJobResult run_calibration_job(const CalibrationJob& job, const Ranks& ranks = Ranks::single());
 
 }  // namespace aerobpm

@@ -106,27 +106,38 @@ std::vector<Evaluation> parse_evaluation_log(const std::string& text, const std:
   return entries;
 }
 
-EvaluationLog::EvaluationLog(std::string path, std::string fp, std::vector<std::string> names)
-    : path_(std::move(path)), fingerprint_(std::move(fp)), names_(std::move(names)) {
+std::string EvaluationLog::open_file() const {
   if (std::filesystem::exists(path_)) {
     std::ifstream in(path_);
     if (!in) throw_system_error(path_, "cannot read the calibration log");
     std::stringstream buf;
     buf << in.rdbuf();
     in.close();
-    const std::string text = buf.str();
+    std::string text = buf.str();
     std::size_t complete = 0;
-    entries_ = parse_evaluation_log(text, path_, fingerprint_, names_, &complete);
-    for (std::size_t k = 0; k < entries_.size(); ++k) index_[{entries_[k].stage, entries_[k].params}] = k;
+    parse_evaluation_log(text, path_, fingerprint_, names_, &complete);
     if (text.size() != complete) std::filesystem::resize_file(path_, complete);
-  } else {
-    std::filesystem::create_directories(std::filesystem::path(path_).parent_path().empty()
-                                            ? std::filesystem::path(".")
-                                            : std::filesystem::path(path_).parent_path());
-    std::ofstream out(path_);
-    out << header_line(fingerprint_) << "\n" << columns_line(names_) << "\n";
-    if (!out) throw std::runtime_error(fmt::format("{}: cannot write the calibration log", path_));
+    return text.substr(0, complete);
   }
+  std::filesystem::create_directories(std::filesystem::path(path_).parent_path().empty()
+                                          ? std::filesystem::path(".")
+                                          : std::filesystem::path(path_).parent_path());
+  const std::string text = header_line(fingerprint_) + "\n" + columns_line(names_) + "\n";
+  std::ofstream out(path_);
+  out << text;
+  if (!out) throw std::runtime_error(fmt::format("{}: cannot write the calibration log", path_));
+  return text;
+}
+
+EvaluationLog::EvaluationLog(std::string path, std::string fp, std::vector<std::string> names, const Ranks& ranks)
+    : ranks_(&ranks), path_(std::move(path)), fingerprint_(std::move(fp)), names_(std::move(names)) {
+  const std::string text = ranks.from_root([&] { return open_file(); });
+  entries_ = parse_evaluation_log(text, path_, fingerprint_, names_);
+  for (std::size_t k = 0; k < entries_.size(); ++k) index_[{entries_[k].stage, entries_[k].params}] = k;
+}
+
+bool EvaluationLog::contains(const std::string& stage, const std::vector<double>& params) const {
+  return index_.count({stage, params}) > 0;
 }
 
 std::optional<Evaluation> EvaluationLog::find(const std::string& stage, const std::vector<double>& params) const {
@@ -141,14 +152,16 @@ void EvaluationLog::append(const Evaluation& e) {
   std::string line = fmt::format("{},{}", e.stage, e.index);
   for (double p : e.params) line += fmt::format(",{:.17g}", p);
   line += fmt::format(",{:.17g},{:.17g},{:.17g},{:.3f}\n", e.cost, e.cost_load, e.cost_unload, e.wall_seconds);
-  const int fd = ::open(path_.c_str(), O_WRONLY | O_APPEND);
-  if (fd < 0) throw_system_error(path_, "cannot append to the calibration log");
-  const bool ok = ::write(fd, line.data(), line.size()) == static_cast<ssize_t>(line.size()) && ::fsync(fd) == 0;
-  const int err = errno;
-  ::close(fd);
-  errno = err ? err : EIO;
-  // The evaluation is lost, the log as it was (a torn last line is dropped when it is read back).
-  if (!ok) throw_system_error(path_, "writing the calibration log failed");
+  ranks_->on_root([&] {
+    const int fd = ::open(path_.c_str(), O_WRONLY | O_APPEND);
+    if (fd < 0) throw_system_error(path_, "cannot append to the calibration log");
+    const bool ok = ::write(fd, line.data(), line.size()) == static_cast<ssize_t>(line.size()) && ::fsync(fd) == 0;
+    const int err = errno;
+    ::close(fd);
+    errno = err ? err : EIO;
+    // The evaluation is lost, the log as it was (a torn last line is dropped when it is read back).
+    if (!ok) throw_system_error(path_, "writing the calibration log failed");
+  });
   index_[{e.stage, e.params}] = entries_.size();
   entries_.push_back(e);
 }

@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include "kernel/ranks.hpp"
+
 namespace aerobpm {
 
 // The stages of a calibration, as logged. Two hold a modulus (Pa) in `cost`: step 1's elastic runs and the check
@@ -33,17 +35,26 @@ class EvaluationLog {
  public:
   // Opens (or creates) the log at path. An existing log must carry the same fingerprint (a hash of everything
   // that determines the costs) and parameter names, else std::runtime_error says why and how to start anew.
-  EvaluationLog(std::string path, std::string fingerprint, std::vector<std::string> parameter_names);
+  // Over several ranks the root alone opens and writes the file; every rank holds the same entries (the root's
+  // reading of the file) and appends to them in memory, so that all replay the same evaluations.
+  EvaluationLog(std::string path, std::string fingerprint, std::vector<std::string> parameter_names,
+                const Ranks& ranks = Ranks::single());
 
-  // A finished evaluation of `stage` at exactly these parameters, if logged.
+  // A finished evaluation of `stage` at exactly these parameters, if logged (counted as replayed).
   std::optional<Evaluation> find(const std::string& stage, const std::vector<double>& params) const;
-  void append(const Evaluation& e);  // writes one line and flushes it to disk
+  bool contains(const std::string& stage, const std::vector<double>& params) const;
+  // Writes one line and flushes it to disk (the root), then holds it (every rank).
+  void append(const Evaluation& e);
 
   const std::vector<Evaluation>& entries() const { return entries_; }
   std::size_t replayed() const { return replayed_; }
   const std::string& path() const { return path_; }
 
  private:
+  // The file's complete lines (the root), after creating it with its header lines if missing and cutting a torn
+  // last line.
+  std::string open_file() const;
+  const Ranks* ranks_;
   std::string path_, fingerprint_;
   std::vector<std::string> names_;
   std::vector<Evaluation> entries_;
