@@ -189,6 +189,20 @@ struct Objective {
                  models.size() * problem->specimens.size(), ranks->size(), per_point * double(models.size()));
   }
 
+  // What to evaluate ahead of a simplex from x: every point it may ask for first (simplex_candidates) when that
+  // batch takes no more rounds of the ranks than its n + 1 requests one after the other would; otherwise the two
+  // it asks for whatever the costs (x and its first vertex).
+  std::vector<std::vector<double>> simplex_guesses(const std::vector<double>& x,
+                                                   const std::vector<double>& step) const {
+    const std::size_t n = x.size(), k = problem->specimens.size(), r = std::size_t(ranks->size());
+    const auto rounds = [&](std::size_t items) { return (items + r - 1) / r; };
+    if (r > 1 && n < 16 && rounds((std::size_t(1) << n) * k) <= (n + 1) * rounds(k))
+      return simplex_candidates(x, step, spec->lower, spec->upper);
+    std::vector<std::vector<double>> certain = first_simplex(x, step, spec->lower, spec->upper);
+    certain.resize(std::min<std::size_t>(2, certain.size()));
+    return certain;
+  }
+
   Cost cost_at(const std::vector<double>& x, const std::string& stage, int index) {
     Cost c;
     const ModelSpec m = model_at(x);
@@ -371,7 +385,7 @@ void run_simplex(Objective& obj, const CalibrationSpec& spec, std::vector<double
     const int left = obj.max_evaluations - obj.evaluations;
     if (left <= int(n) + 1) break;
     const std::vector<double> step = simplex_step(x, round == 0 ? spec.initial_step : spec.restart_step);
-    obj.prefetch(first_simplex(x, step, spec.lower, spec.upper));
+    obj.prefetch(obj.simplex_guesses(x, step));
     nlopt::opt opt(nlopt::LN_NELDERMEAD, unsigned(n));
     if (!spec.lower.empty()) opt.set_lower_bounds(spec.lower);
     if (!spec.upper.empty()) opt.set_upper_bounds(spec.upper);
@@ -466,7 +480,7 @@ void run_starts(Objective& obj, const CalibrationSpec& spec, const std::vector<s
   // Every start's first simplex at once: they are independent of each other.
   std::vector<std::vector<double>> batch;
   for (const auto& x : starts)
-    for (auto& v : first_simplex(x, simplex_step(x, spec.initial_step), spec.lower, spec.upper)) batch.push_back(v);
+    for (auto& v : obj.simplex_guesses(x, simplex_step(x, spec.initial_step))) batch.push_back(v);
   obj.prefetch(batch);
   for (std::size_t s = 0; s < starts.size(); ++s) {
     if (starts.size() > 1)
@@ -551,6 +565,23 @@ std::vector<std::vector<double>> first_simplex(const std::vector<double>& x, con
   return vertices;
 }
 
+std::vector<std::vector<double>> simplex_candidates(const std::vector<double>& x, const std::vector<double>& step,
+                                                    const std::vector<double>& lower,
+                                                    const std::vector<double>& upper) {
+  // Coordinate k's moved value does not depend on the others (its bound rule looks at x[k] only).
+  const std::vector<std::vector<double>> vertices = first_simplex(x, step, lower, upper);
+  std::vector<std::vector<double>> points = {x};
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const std::size_t before = points.size();  // every set of the coordinates below k, with k moved too
+    for (std::size_t j = 0; j < before; ++j) {
+      std::vector<double> v = points[j];
+      v[k] = vertices[k + 1][k];
+      points.push_back(std::move(v));
+    }
+  }
+  return points;
+}
+
 CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& spec, EvaluationLog& log,
                             const Ranks& ranks) {
   const auto t0 = Clock::now();
@@ -591,7 +622,7 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
     batch.insert(batch.begin(), x);
   }
   for (auto& v : global_design_points(spec, n)) batch.push_back(std::move(v));
-  for (auto& v : first_simplex(x, simplex_step(x, spec.initial_step), spec.lower, spec.upper)) batch.push_back(v);
+  for (auto& v : obj.simplex_guesses(x, simplex_step(x, spec.initial_step))) batch.push_back(v);
   obj.prefetch(batch);
   if (spec.noise_samples > 0) {
     out.start_noise = measure_noise(obj, x, obj.extra_cost(x, "noise", 0, spec.noise_samples), spec.noise_samples);

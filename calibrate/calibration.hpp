@@ -121,12 +121,17 @@ struct CalibrationResult {
 CalibrationResult calibrate(const CalibrationProblem& problem, const CalibrationSpec& spec, EvaluationLog& log,
                             const Ranks& ranks = Ranks::single());
 
-// The points NLopt's Nelder-Mead evaluates first from x with these initial steps, in its order: x, then x with
-// coordinate k moved by step k. A vertex beyond a bound is put on the bound, or, when x is within a tenth of the
-// step of it, moved the other way by the step (and halfway to the farther bound if that leaves the box too).
-// The calibration evaluates them at once, ahead of the optimiser's requests.
+// NLopt's Nelder-Mead builds its first simplex from x with these initial steps: it evaluates x, then for each
+// coordinate k the best point so far with coordinate k moved by step k (a vertex beyond a bound is put on the
+// bound, or, when x is within a tenth of the step of it, moved the other way by the step, and halfway to the
+// farther bound if that leaves the box too). first_simplex: those n + 1 points when no vertex improves on x (x,
+// then x with coordinate k moved). simplex_candidates: every point it may ask for, whichever vertices improve: x
+// with any set of coordinates moved, 2^n points. The calibration evaluates them ahead of the optimiser's requests.
 std::vector<std::vector<double>> first_simplex(const std::vector<double>& x, const std::vector<double>& step,
                                                const std::vector<double>& lower, const std::vector<double>& upper);
+std::vector<std::vector<double>> simplex_candidates(const std::vector<double>& x, const std::vector<double>& step,
+                                                    const std::vector<double>& lower,
+                                                    const std::vector<double>& upper);
 
 // The names of the fitted parameters of a spec for a law (outputs).
 std::vector<std::string> fitted_names(const BondLaw& law, const CalibrationSpec& spec);
