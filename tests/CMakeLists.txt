@@ -19,6 +19,7 @@ aerobpm_test_program(kernel_tests
   kernel/test_neighbor_list.cpp
   kernel/test_toml_document.cpp
   kernel/test_params.cpp
+  kernel/test_ranks.cpp
   kernel/test_walls.cpp
 )
 aerobpm_test_program(specimen_tests
@@ -31,6 +32,7 @@ aerobpm_test_program(calibrate_tests
   calibrate/test_config_defaults.cpp
   calibrate/test_cost.cpp
   calibrate/test_evaluation_log.cpp
+  calibrate/test_first_simplex.cpp
   calibrate/test_global_design.cpp
   calibrate/test_inputs.cpp
   calibrate/test_jobs.cpp
@@ -43,6 +45,7 @@ aerobpm_test_program(calibrate_tests
   calibrate/test_recovery_sweep.cpp
 )
 target_compile_definitions(calibrate_tests PRIVATE AEROBPM_EXECUTABLE="$<TARGET_FILE:aerobpm>")
+target_link_libraries(calibrate_tests PRIVATE NLopt::nlopt)  # the first simplex, as NLopt makes it
 add_dependencies(calibrate_tests aerobpm)  # the recovery sweep runs the command line
 
 aerobpm_test_program(experiment_tests
@@ -86,3 +89,25 @@ add_test(NAME "ParaView: its Xdmf3 reader opens a specimen's and a compression's
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paraview/paraview_test.sh $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR})
 set_tests_properties("ParaView: its Xdmf3 reader opens a specimen's and a compression's XDMF files, counts and ranges as in the HDF5"
                      PROPERTIES LABELS slow TIMEOUT 600)
+
+# Over MPI ranks (docs/cluster.md): the same results for any number of ranks, and the faults of a job. The
+# compression and the item faults are short enough for the default suite; the rest is slow (several mpirun
+# launches of a calibration, a study and a profile).
+if(AEROBPM_MPI)
+  set(ranks_test ${CMAKE_CURRENT_SOURCE_DIR}/parallel/ranks_test.sh)
+  set(ranks_faults ${CMAKE_CURRENT_SOURCE_DIR}/parallel/ranks_faults_test.sh)
+  add_test(NAME "ranks: a compression of 3 specimens over 1, 2 and 3 ranks is bitwise the one without mpirun"
+           COMMAND bash ${ranks_test} $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR} compress)
+  add_test(NAME "ranks: profile, study and calibrate over 1, 2 and 3 ranks are bitwise those without mpirun"
+           COMMAND bash ${ranks_test} $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR} "profile study calibrate")
+  add_test(NAME "ranks: a failing item is named with its rank, the finished round kept; spare ranks exit cleanly"
+           COMMAND bash ${ranks_faults} $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR} "item spare")
+  add_test(NAME "ranks: a killed rank ends the job, its log intact, resumed over other ranks like an uninterrupted run"
+           COMMAND bash ${ranks_faults} $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR} kill)
+  set_tests_properties("ranks: a compression of 3 specimens over 1, 2 and 3 ranks is bitwise the one without mpirun"
+                       "ranks: a failing item is named with its rank, the finished round kept; spare ranks exit cleanly"
+                       PROPERTIES TIMEOUT 600)
+  set_tests_properties("ranks: profile, study and calibrate over 1, 2 and 3 ranks are bitwise those without mpirun"
+                       "ranks: a killed rank ends the job, its log intact, resumed over other ranks like an uninterrupted run"
+                       PROPERTIES LABELS slow TIMEOUT 3600)
+endif()
