@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -94,6 +95,13 @@ void write_report(const StudyConfig& c, const FinishedSettings& done) {
                c.settings.size());
 }
 }  // namespace
+
+double StudySetting::expected_cost() const {
+  // docs/fidelity.md: at a fixed speed the wall time grows as N^(4/3); it is inversely proportional to the speed
+  // and the time-step safety, proportional to the specimens, and loading alone is about half the test.
+  return std::pow(double(particles), 4.0 / 3.0) * double(specimens) / (speed_mm_s * time_step_safety) *
+         (loading_only ? 0.5 : 1.0);
+}
 
 std::string StudySetting::name() const {
   return fmt::format("n{}_v{:g}_s{:g}_k{}{}", particles, speed_mm_s, time_step_safety, specimens,
@@ -208,6 +216,12 @@ void run_study(const StudyConfig& c, const std::string& aerobpm, bool report_onl
     else
       missing.push_back(s);
   }
+  // A round lasts as long as its longest setting: over several ranks, the longest run first, so that each round
+  // holds settings of similar length (the table keeps the config's order whatever the order they ran in).
+  if (ranks.size() > 1)
+    std::stable_sort(missing.begin(), missing.end(), [](const StudySetting& a, const StudySetting& b) {
+      return a.expected_cost() > b.expected_cost();
+    });
   const std::size_t round = std::size_t(ranks.size());
   for (std::size_t first = 0; first < missing.size(); first += round) {
     const std::size_t count = std::min(round, missing.size() - first);

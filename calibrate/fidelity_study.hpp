@@ -21,6 +21,7 @@ struct StudySetting {
   long specimens = 1;
   bool loading_only = false;
   std::string name() const;  // e.g. n1000_v2000_s0.8_k1 (unique per setting: the folder and the table key)
+  double expected_cost() const;  // relative wall time, to run the long settings first over several ranks
 };
 
 struct StudyConfig {
@@ -52,8 +53,9 @@ std::string study_table(const StudyConfig& c, const FinishedSettings& done);
 FinishedSettings parse_finished_settings(const std::string& csv_text);
 
 // Runs the missing settings (none with report_only) with the executable `aerobpm`. They are spread over the
-// ranks in rounds of R (the j-th missing setting of a round on rank j, as a child process of that rank); after
-// each round the root rewrites study.csv, study.md and pareto.png, so an interruption loses one round at most.
+// ranks in rounds of R, the longest expected first (the j-th setting of a round on rank j, as a child process of
+// that rank); after each round the root rewrites study.csv, study.md and pareto.png, so an interruption loses one
+// round at most.
 // The settings' folders must be on a file system every rank sees (the root reads their curves).
 void run_study(const StudyConfig& c, const std::string& aerobpm, bool report_only,
                const Ranks& ranks = Ranks::single());
