@@ -8,7 +8,10 @@
 //           specimens = [..]; [study.baseline], [study.reference], [[study.extra]]: settings
 #include <map>
 #include <string>
+#include <tuple>
 #include <vector>
+
+#include "kernel/ranks.hpp"
 
 namespace aerobpm {
 
@@ -18,6 +21,7 @@ struct StudySetting {
   long specimens = 1;
   bool loading_only = false;
   std::string name() const;  // e.g. n1000_v2000_s0.8_k1 (unique per setting: the folder and the table key)
+  double expected_cost() const;  // relative wall time, to run the long settings first over several ranks
 };
 
 struct StudyConfig {
@@ -39,6 +43,7 @@ std::string setting_specimen_config(const StudyConfig& c, const StudySetting& s)
 struct StudyCost {
   double wall_seconds = 0.0, peak_memory_mb = 0.0;
 };
+inline auto wire_fields(StudyCost& c) { return std::tie(c.wall_seconds, c.peak_memory_mb); }
 using FinishedSettings = std::map<std::string, StudyCost>;  // setting name -> its cost
 
 // study.csv: a row per finished setting with its error against the reference (the first setting; both
@@ -47,8 +52,12 @@ using FinishedSettings = std::map<std::string, StudyCost>;  // setting name -> i
 std::string study_table(const StudyConfig& c, const FinishedSettings& done);
 FinishedSettings parse_finished_settings(const std::string& csv_text);
 
-// Runs the missing settings (none with report_only) with the executable `aerobpm`; after each one study.csv,
-// study.md and pareto.png are rewritten, so an interruption loses one setting at most.
-void run_study(const StudyConfig& c, const std::string& aerobpm, bool report_only);
+// Runs the missing settings (none with report_only) with the executable `aerobpm`. They are spread over the
+// ranks in rounds of R, the longest expected first (the j-th setting of a round on rank j, as a child process of
+// that rank); after each round the root rewrites study.csv, study.md and pareto.png, so an interruption loses one
+// round at most.
+// The settings' folders must be on a file system every rank sees (the root reads their curves).
+void run_study(const StudyConfig& c, const std::string& aerobpm, bool report_only,
+               const Ranks& ranks = Ranks::single());
 
 }  // namespace aerobpm
