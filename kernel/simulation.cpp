@@ -165,11 +165,10 @@ BondPassResult Simulation::compute_forces(double dt) {
   BondPassResult res = std::visit(
       [&](auto law) {
         using Law = decltype(law);
-        // Before the first time-step estimate there are no weights; state changes are then only counted.
-        const double* weight = estimate_.axial_weight.empty() ? nullptr : estimate_.axial_weight.data();
+        // State changes are counted here; follow_state_changes() bounds the step they need.
         auto run = [&]<bool Breakage>() {
           return compute_bond_forces<Law, Breakage>(law, scene_.bonds, stiffness_, scene_.particles, dt,
-                                                    scene_.break_strain, weight, bond_slots_);
+                                                    scene_.break_strain, nullptr, bond_slots_);
         };
         return fx.tensile_breakage ? run.template operator()<true>() : run.template operator()<false>();
       },
@@ -262,15 +261,7 @@ void Simulation::step() {
   time_ += dt_;
   ++steps_;
   // New time steps take effect from the next step on (velocity Verlet allows a change between steps).
-  if (res.max_axial_eigenvalue > eig_max_) {
-    eig_max_ = res.max_axial_eigenvalue;
-    TimeStepEstimate e = estimate_;
-    e.bound = 2.0 / std::sqrt(eig_max_);
-    e.limited_by = "a bond that changed state";
-    e.dt = std::min(dt_, scene_.solver.time_step_safety * e.bound);
-    dt_ = e.dt;
-    estimate_.bound = e.bound, estimate_.dt = e.dt, estimate_.limited_by = e.limited_by;
-  }
+  if (res.status_changes > 0) follow_state_changes();
   if (scene_.solver.time_step_interval > 0 && steps_ % scene_.solver.time_step_interval == 0) update_time_step();
 }
 
@@ -288,17 +279,68 @@ std::array<double, 3> Simulation::status_ratios() const {
       scene_.bond_law);
 }
 
-void Simulation::update_time_step() {
+ContactState Simulation::contact_state() const {
   ContactState c;
   if (scene_.effects.particle_contacts) c.pairs = &pairs_, c.pair_slots = &pair_slots_;
   if (scene_.effects.wall_contacts && !scene_.walls.empty()) c.wall_pairs = &wall_pairs_, c.wall_slots = &wall_slots_;
-  apply_time_step(estimate_time_step(scene_, stiffness_, status_ratios(), c));
+  return c;
+}
+
+void Simulation::update_time_step() {
+  apply_time_step(estimate_time_step(scene_, stiffness_, status_ratios(), contact_state()));
 }
 
 void Simulation::apply_time_step(const TimeStepEstimate& e) {
   estimate_ = e;
+  status_seen_ = scene_.bonds.status;
   eig_max_ = std::isfinite(e.bound) ? 4.0 / (e.bound * e.bound) : 0.0;
   dt_ = e.dt;
+}
+
+void Simulation::follow_state_changes() {
+  const Bonds& b = scene_.bonds;
+  const Particles& p = scene_.particles;
+  const ElementBound element(scene_, stiffness_, status_ratios());
+  MassSplit& split = estimate_.split;
+  touched_.clear();
+  // Serial and in bond order, so that the split's sums are the same for any thread count.
+  for (std::size_t q = 0; q < b.size(); ++q) {
+    const BondStatus was = status_seen_[q], now = b.status[q];
+    if (was == now) continue;
+    const double dt = element.bond_translational(q, now) - element.bond_translational(q, was);
+    const double dr = element.bond_rotational(q, now) - element.bond_rotational(q, was);
+    for (const std::uint32_t i : {b.first[q], b.second[q]}) {
+      split.translational[i] += dt / p.mass[i];
+      split.rotational[i] += dr / p.inertia[i];
+      touched_.push_back(i);
+    }
+    status_seen_[q] = now;
+  }
+  // Every interaction of a touched particle: its share of that particle's mass changed.
+  double eig = 0.0;
+  const ContactState c = contact_state();
+  for (const std::uint32_t i : touched_) {
+    for (std::uint32_t e = bond_start_[i]; e < bond_start_[i + 1]; ++e)
+      eig = std::max(eig, element.bond(split, bond_entries_[e] >> 1));
+    if (c.pairs) {
+      for (std::uint32_t k = pairs_.start[i]; k < pairs_.start[i + 1]; ++k)
+        if (pair_slots_.stiffness[k] > 0.0) eig = std::max(eig, element.pair(split, pairs_, pair_slots_.stiffness[k], k));
+      for (std::uint32_t e = pairs_.by_second_start[i]; e < pairs_.by_second_start[i + 1]; ++e) {
+        const std::uint32_t k = pairs_.by_second[e];
+        if (pair_slots_.stiffness[k] > 0.0) eig = std::max(eig, element.pair(split, pairs_, pair_slots_.stiffness[k], k));
+      }
+    }
+    if (c.wall_pairs)
+      for (std::uint32_t k = wall_pairs_.start[i]; k < wall_pairs_.start[i + 1]; ++k)
+        if (wall_slots_.stiffness[k] > 0.0)
+          eig = std::max(eig, element.wall(split, wall_pairs_, wall_slots_.stiffness[k], k));
+  }
+  if (eig > eig_max_) {
+    eig_max_ = eig;
+    estimate_.bound = 2.0 / std::sqrt(eig_max_);
+    estimate_.limited_by = "a bond that changed state";
+    dt_ = estimate_.dt = std::min(dt_, scene_.solver.time_step_safety * estimate_.bound);
+  }
 }
 
 std::size_t Simulation::count_bonds(BondStatus s) const {

@@ -43,6 +43,10 @@ class Simulation {
   const TimeStepEstimate& time_step_estimate() const { return estimate_; }
   std::uint64_t neighbor_builds() const { return neighbor_builds_; }
   const PairList& pairs() const { return pairs_; }
+  const WallPairList& wall_pairs() const { return wall_pairs_; }
+  // The contact slots of the last step (force, moments, current normal stiffness; 0 when not touching).
+  const ContactSlots& pair_slots() const { return pair_slots_; }
+  const ContactSlots& wall_slots() const { return wall_slots_; }
   const BondSlots& bond_slots() const { return bond_slots_; }  // per-bond force and moments of the last step
   std::size_t count_bonds(BondStatus s) const;
   std::size_t active_contacts() const;
@@ -62,6 +66,10 @@ class Simulation {
   [[noreturn]] void report_instability(std::uint32_t particle) const;
   std::array<double, 3> status_ratios() const;
   void apply_time_step(const TimeStepEstimate& e);
+  ContactState contact_state() const;
+  // After bonds changed state: moves their weights in the mass split and bounds every interaction of their
+  // particles again (the others' bounds are unchanged); lowers the step from the next one on if needed.
+  void follow_state_changes();
 
   Scene scene_;
   BondStiffness stiffness_;
@@ -81,6 +89,8 @@ class Simulation {
   double max_drift2_ = 0.0;  // largest squared displacement since the last neighbour build (particles, walls)
 
   TimeStepEstimate estimate_;
+  std::vector<BondStatus> status_seen_;  // bond status the mass split of estimate_ knows
+  std::vector<std::uint32_t> touched_;   // particles whose split a state change moved (scratch)
   double eig_max_ = 0.0;
   double dt_ = 0.0;
   double time_ = 0.0;

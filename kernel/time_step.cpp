@@ -17,20 +17,9 @@ double rayleigh_time(double r, double m, double e, double nu) {
 }
 
 namespace {
-// Number of active interactions per particle (at least 1), the divisor of its mass in the element bound.
-std::vector<double> interaction_counts(const Scene& s, const ContactState& c) {
-  std::vector<double> deg(s.particles.size(), 0.0);
-  const Bonds& b = s.bonds;
-  for (std::size_t k = 0; k < b.size(); ++k)
-    if (b.status[k] != BondStatus::broken) deg[b.first[k]] += 1.0, deg[b.second[k]] += 1.0;
-  if (c.pairs)
-    for (std::size_t k = 0; k < c.pairs->size(); ++k)
-      if (c.pair_slots->stiffness[k] > 0.0) deg[c.pairs->first[k]] += 1.0, deg[c.pairs->second[k]] += 1.0;
-  if (c.wall_pairs)
-    for (std::size_t k = 0; k < c.wall_pairs->size(); ++k)
-      if (c.wall_slots->stiffness[k] > 0.0) deg[c.wall_pairs->particle[k]] += 1.0;
-  for (auto& d : deg) d = std::max(d, 1.0);
-  return deg;
+// k_t / k_n of a Mindlin contact: 8 G* a / (2 E* a).
+double tangential_ratio(double e1, double n1, double e2, double n2) {
+  return 4.0 * effective_shear(e1, n1, e2, n2) / effective_youngs(e1, n1, e2, n2);
 }
 
 bool any_contact(const ContactState& c) {
@@ -43,66 +32,132 @@ bool any_contact(const ContactState& c) {
   return false;
 }
 
-struct Worst {
-  double eig = 0.0;
-  std::string what;
-  void offer(double e, const char* kind, std::size_t index, const char* mode) {
-    if (e > eig) eig = e, what = fmt::format("{} {} ({})", kind, index, mode);
-  }
-};
+// The larger of two modes, and its name.
+double larger(double a, const char* name_a, double b, const char* name_b, const char** mode) {
+  if (mode) *mode = a >= b ? name_a : name_b;
+  return std::max(a, b);
+}
 }  // namespace
+
+double ElementBound::bond_translational(std::size_t q, BondStatus s) const {
+  if (s == BondStatus::broken) return 0.0;
+  return std::max(ratio_[static_cast<int>(s)] * k_.normal[q], k_.shear[q]);
+}
+
+double ElementBound::bond_rotational(std::size_t q, BondStatus s) const {
+  if (s == BondStatus::broken) return 0.0;
+  const double half = 0.5 * s_.bonds.length0[q];
+  return std::max(k_.shear[q] * half * half + k_.bending[q], k_.torsion[q]);
+}
+
+MassSplit ElementBound::split(const ContactState& c) const {
+  const Particles& p = s_.particles;
+  const Bonds& b = s_.bonds;
+  MassSplit m;
+  std::vector<double>& t = m.translational;
+  std::vector<double>& r = m.rotational;
+  t.assign(p.size(), 0.0), r.assign(p.size(), 0.0);
+  for (std::size_t q = 0; q < b.size(); ++q) {
+    if (b.status[q] == BondStatus::broken) continue;
+    const double wt = bond_translational(q, b.status[q]), wr = bond_rotational(q, b.status[q]);
+    t[b.first[q]] += wt, t[b.second[q]] += wt;
+    r[b.first[q]] += wr, r[b.second[q]] += wr;
+  }
+  if (c.pairs)
+    for (std::size_t k = 0; k < c.pairs->size(); ++k) {
+      const double kn = c.pair_slots->stiffness[k];
+      if (kn <= 0.0) continue;
+      const std::uint32_t i = c.pairs->first[k], j = c.pairs->second[k];
+      const double kt = kn * tangential_ratio(p.youngs_modulus[i], p.poisson[i], p.youngs_modulus[j], p.poisson[j]);
+      t[i] += std::max(kn, kt), t[j] += std::max(kn, kt);
+      r[i] += kt * p.radius[i] * p.radius[i], r[j] += kt * p.radius[j] * p.radius[j];
+    }
+  if (c.wall_pairs)
+    for (std::size_t k = 0; k < c.wall_pairs->size(); ++k) {
+      const double kn = c.wall_slots->stiffness[k];
+      if (kn <= 0.0) continue;
+      const std::uint32_t i = c.wall_pairs->particle[k];
+      const Wall& w = s_.walls[c.wall_pairs->wall[k]];
+      const double kt = kn * tangential_ratio(p.youngs_modulus[i], p.poisson[i], w.youngs_modulus, w.poisson);
+      t[i] += std::max(kn, kt);
+      r[i] += kt * p.radius[i] * p.radius[i];
+    }
+  for (std::size_t i = 0; i < p.size(); ++i) t[i] /= p.mass[i], r[i] /= p.inertia[i];
+  return m;
+}
+
+double ElementBound::bond(const MassSplit& m, std::size_t q, const char** mode) const {
+  const Bonds& b = s_.bonds;
+  const BondStatus s = b.status[q];
+  if (s == BondStatus::broken) return 0.0;
+  const std::uint32_t i = b.first[q], j = b.second[q];
+  const double a = m.translational[i] + m.translational[j], c = m.rotational[i] + m.rotational[j];
+  const double wt = bond_translational(q, s), wr = bond_rotational(q, s);
+  const double half = 0.5 * b.length0[q];
+  const double axial = ratio_[static_cast<int>(s)] * k_.normal[q] / wt * a;
+  const double shear = k_.shear[q] / wt * a + (k_.shear[q] * half * half + k_.bending[q]) / wr * c;
+  const double torsion = k_.torsion[q] / wr * c;
+  const double e = std::max({axial, shear, torsion});
+  if (mode) *mode = e == axial ? "axial" : e == shear ? "shear/bending" : "torsion";
+  return e;
+}
+
+double ElementBound::pair(const MassSplit& m, const PairList& pairs, double kn, std::size_t k, const char** mode) const {
+  const Particles& p = s_.particles;
+  const std::uint32_t i = pairs.first[k], j = pairs.second[k];
+  const double kt = kn * tangential_ratio(p.youngs_modulus[i], p.poisson[i], p.youngs_modulus[j], p.poisson[j]);
+  const double wt = std::max(kn, kt);
+  const double a = m.translational[i] + m.translational[j], c = m.rotational[i] + m.rotational[j];
+  return larger(kn / wt * a, "normal", kt / wt * a + c, "tangential", mode);
+}
+
+double ElementBound::wall(const MassSplit& m, const WallPairList& walls, double kn, std::size_t k,
+                          const char** mode) const {
+  const Particles& p = s_.particles;
+  const std::uint32_t i = walls.particle[k];
+  const Wall& w = s_.walls[walls.wall[k]];
+  const double kt = kn * tangential_ratio(p.youngs_modulus[i], p.poisson[i], w.youngs_modulus, w.poisson);
+  const double wt = std::max(kn, kt);
+  return larger(kn / wt * m.translational[i], "normal", kt / wt * m.translational[i] + m.rotational[i], "tangential",
+                mode);
+}
 
 TimeStepEstimate estimate_time_step(const Scene& s, const BondStiffness& k, const std::array<double, 3>& ratio,
                                     const ContactState& c) {
   const Particles& p = s.particles;
   const Bonds& b = s.bonds;
-  const std::vector<double> deg = interaction_counts(s, c);
-  auto inv_m = [&](std::uint32_t i) { return deg[i] / p.mass[i]; };
-  auto inv_i = [&](std::uint32_t i) { return deg[i] / p.inertia[i]; };
-
+  const ElementBound element(s, k, ratio);
   TimeStepEstimate est;
-  est.axial_weight.resize(b.size());
-  Worst worst;
-  for (std::size_t q = 0; q < b.size(); ++q) {
-    const std::uint32_t i = b.first[q], j = b.second[q];
-    const double wm = inv_m(i) + inv_m(j), wi = inv_i(i) + inv_i(j);
-    est.axial_weight[q] = wm;
-    if (b.status[q] == BondStatus::broken) continue;
-    const double half = 0.5 * b.length0[q];
-    worst.offer(ratio[static_cast<int>(b.status[q])] * k.normal[q] * wm, "bond", q, "axial");
-    worst.offer(k.shear[q] * (wm + half * half * wi) + k.bending[q] * wi, "bond", q, "shear/bending");
-    worst.offer(k.torsion[q] * wi, "bond", q, "torsion");
-  }
-  auto tangential_ratio = [](double e1, double n1, double e2, double n2) {
-    return 4.0 * effective_shear(e1, n1, e2, n2) / effective_youngs(e1, n1, e2, n2);
+  est.split = element.split(c);
+  // The largest eigenvalue and where it is; the name is formatted once at the end.
+  double worst = 0.0;
+  const char* kind = "";
+  std::size_t index = 0;
+  auto offer = [&](double e, const char* what, std::size_t at) {
+    if (e > worst) worst = e, kind = what, index = at;
   };
-  if (c.pairs) {
+  for (std::size_t q = 0; q < b.size(); ++q) offer(element.bond(est.split, q), "bond", q);
+  if (c.pairs)
     for (std::size_t q = 0; q < c.pairs->size(); ++q) {
       const double kn = c.pair_slots->stiffness[q];
-      if (kn <= 0.0) continue;
-      const std::uint32_t i = c.pairs->first[q], j = c.pairs->second[q];
-      const double kt = kn * tangential_ratio(p.youngs_modulus[i], p.poisson[i], p.youngs_modulus[j], p.poisson[j]);
-      const double wm = inv_m(i) + inv_m(j);
-      worst.offer(kn * wm, "contact", q, "normal");
-      worst.offer(kt * (wm + p.radius[i] * p.radius[i] * inv_i(i) + p.radius[j] * p.radius[j] * inv_i(j)),
-                  "contact", q, "tangential");
+      if (kn > 0.0) offer(element.pair(est.split, *c.pairs, kn, q), "contact", q);
     }
-  }
-  if (c.wall_pairs) {
+  if (c.wall_pairs)
     for (std::size_t q = 0; q < c.wall_pairs->size(); ++q) {
       const double kn = c.wall_slots->stiffness[q];
-      if (kn <= 0.0) continue;
-      const std::uint32_t i = c.wall_pairs->particle[q];
-      const Wall& w = s.walls[c.wall_pairs->wall[q]];
-      const double kt = kn * tangential_ratio(p.youngs_modulus[i], p.poisson[i], w.youngs_modulus, w.poisson);
-      worst.offer(kn * inv_m(i), "wall contact", q, "normal");
-      worst.offer(kt * (inv_m(i) + p.radius[i] * p.radius[i] * inv_i(i)), "wall contact", q, "tangential");
+      if (kn > 0.0) offer(element.wall(est.split, *c.wall_pairs, kn, q), "wall contact", q);
     }
+  if (worst > 0.0) {
+    const char* mode = "";
+    const std::string_view what = kind;
+    if (what == "bond") element.bond(est.split, index, &mode);
+    else if (what == "contact") element.pair(est.split, *c.pairs, c.pair_slots->stiffness[index], index, &mode);
+    else element.wall(est.split, *c.wall_pairs, c.wall_slots->stiffness[index], index, &mode);
+    est.limited_by = fmt::format("{} {} ({})", kind, index, mode);
   }
 
-  est.bound = worst.eig > 0.0 ? 2.0 / std::sqrt(worst.eig) : std::numeric_limits<double>::infinity();
+  est.bound = worst > 0.0 ? 2.0 / std::sqrt(worst) : std::numeric_limits<double>::infinity();
   est.dt = s.solver.time_step_safety * est.bound;
-  est.limited_by = worst.what;
   // The Rayleigh bound applies while contacts exist: a scene whose particles do not touch runs with the same step
   // whether contacts are switched on or off.
   const bool contacts_on = s.effects.particle_contacts || (s.effects.wall_contacts && !s.walls.empty());

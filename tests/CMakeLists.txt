@@ -15,6 +15,7 @@ aerobpm_test_program(kernel_tests
   kernel/test_determinism.cpp
   kernel/test_energy.cpp
   kernel/test_hard_cases.cpp
+  kernel/test_time_step.cpp
   kernel/test_hertz_mindlin.cpp
   kernel/test_neighbor_list.cpp
   kernel/test_toml_document.cpp
