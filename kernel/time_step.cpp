@@ -40,14 +40,13 @@ double larger(double a, const char* name_a, double b, const char* name_b, const 
 }  // namespace
 
 double ElementBound::bond_translational(std::size_t q, BondStatus s) const {
-  if (s == BondStatus::broken) return 0.0;
-  return std::max(ratio_[static_cast<int>(s)] * k_.normal[q], k_.shear[q]);
+  (void)q;
+  return s == BondStatus::broken ? 0.0 : ratio_[static_cast<int>(s)];
 }
 
 double ElementBound::bond_rotational(std::size_t q, BondStatus s) const {
-  if (s == BondStatus::broken) return 0.0;
-  const double half = 0.5 * s_.bonds.length0[q];
-  return std::max(k_.shear[q] * half * half + k_.bending[q], k_.torsion[q]);
+  (void)q;
+  return s == BondStatus::broken ? 0.0 : 1.0;
 }
 
 MassSplit ElementBound::split(const ContactState& c) const {
@@ -59,30 +58,24 @@ MassSplit ElementBound::split(const ContactState& c) const {
   t.assign(p.size(), 0.0), r.assign(p.size(), 0.0);
   for (std::size_t q = 0; q < b.size(); ++q) {
     if (b.status[q] == BondStatus::broken) continue;
-    const double wt = bond_translational(q, b.status[q]), wr = bond_rotational(q, b.status[q]);
+    const double wt = bond_translational(q, b.status[q]);
     t[b.first[q]] += wt, t[b.second[q]] += wt;
-    r[b.first[q]] += wr, r[b.second[q]] += wr;
+    r[b.first[q]] += 1.0, r[b.second[q]] += 1.0;
   }
   if (c.pairs)
-    for (std::size_t k = 0; k < c.pairs->size(); ++k) {
-      const double kn = c.pair_slots->stiffness[k];
-      if (kn <= 0.0) continue;
-      const std::uint32_t i = c.pairs->first[k], j = c.pairs->second[k];
-      const double kt = kn * tangential_ratio(p.youngs_modulus[i], p.poisson[i], p.youngs_modulus[j], p.poisson[j]);
-      t[i] += std::max(kn, kt), t[j] += std::max(kn, kt);
-      r[i] += kt * p.radius[i] * p.radius[i], r[j] += kt * p.radius[j] * p.radius[j];
-    }
+    for (std::size_t k = 0; k < c.pairs->size(); ++k)
+      if (c.pair_slots->stiffness[k] > 0.0) {
+        const std::uint32_t i = c.pairs->first[k], j = c.pairs->second[k];
+        t[i] += 1.0, t[j] += 1.0, r[i] += 1.0, r[j] += 1.0;
+      }
   if (c.wall_pairs)
-    for (std::size_t k = 0; k < c.wall_pairs->size(); ++k) {
-      const double kn = c.wall_slots->stiffness[k];
-      if (kn <= 0.0) continue;
-      const std::uint32_t i = c.wall_pairs->particle[k];
-      const Wall& w = s_.walls[c.wall_pairs->wall[k]];
-      const double kt = kn * tangential_ratio(p.youngs_modulus[i], p.poisson[i], w.youngs_modulus, w.poisson);
-      t[i] += std::max(kn, kt);
-      r[i] += kt * p.radius[i] * p.radius[i];
-    }
-  for (std::size_t i = 0; i < p.size(); ++i) t[i] /= p.mass[i], r[i] /= p.inertia[i];
+    for (std::size_t k = 0; k < c.wall_pairs->size(); ++k)
+      if (c.wall_slots->stiffness[k] > 0.0) t[c.wall_pairs->particle[k]] += 1.0, r[c.wall_pairs->particle[k]] += 1.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    // A particle without interactions is in no element; 1 keeps its entries finite.
+    t[i] = std::max(t[i], 1.0) / p.mass[i];
+    r[i] = std::max(r[i], 1.0) / p.inertia[i];
+  }
   return m;
 }
 
@@ -91,12 +84,14 @@ double ElementBound::bond(const MassSplit& m, std::size_t q, const char** mode) 
   const BondStatus s = b.status[q];
   if (s == BondStatus::broken) return 0.0;
   const std::uint32_t i = b.first[q], j = b.second[q];
-  const double a = m.translational[i] + m.translational[j], c = m.rotational[i] + m.rotational[j];
-  const double wt = bond_translational(q, s), wr = bond_rotational(q, s);
+  const double ratio = ratio_[static_cast<int>(s)];
+  // 1 / m_i' + 1 / m_j' and 1 / I_i' + 1 / I_j' of this bond's shares (weight ratio of m, weight 1 of I).
+  const double wm = m.translational[i] / ratio + m.translational[j] / ratio;
+  const double wi = m.rotational[i] + m.rotational[j];
   const double half = 0.5 * b.length0[q];
-  const double axial = ratio_[static_cast<int>(s)] * k_.normal[q] / wt * a;
-  const double shear = k_.shear[q] / wt * a + (k_.shear[q] * half * half + k_.bending[q]) / wr * c;
-  const double torsion = k_.torsion[q] / wr * c;
+  const double axial = ratio * k_.normal[q] * wm;
+  const double shear = k_.shear[q] * (wm + half * half * wi) + k_.bending[q] * wi;
+  const double torsion = k_.torsion[q] * wi;
   const double e = std::max({axial, shear, torsion});
   if (mode) *mode = e == axial ? "axial" : e == shear ? "shear/bending" : "torsion";
   return e;
@@ -106,9 +101,10 @@ double ElementBound::pair(const MassSplit& m, const PairList& pairs, double kn, 
   const Particles& p = s_.particles;
   const std::uint32_t i = pairs.first[k], j = pairs.second[k];
   const double kt = kn * tangential_ratio(p.youngs_modulus[i], p.poisson[i], p.youngs_modulus[j], p.poisson[j]);
-  const double wt = std::max(kn, kt);
-  const double a = m.translational[i] + m.translational[j], c = m.rotational[i] + m.rotational[j];
-  return larger(kn / wt * a, "normal", kt / wt * a + c, "tangential", mode);
+  const double wm = m.translational[i] + m.translational[j];
+  return larger(kn * wm, "normal",
+                kt * (wm + p.radius[i] * p.radius[i] * m.rotational[i] + p.radius[j] * p.radius[j] * m.rotational[j]),
+                "tangential", mode);
 }
 
 double ElementBound::wall(const MassSplit& m, const WallPairList& walls, double kn, std::size_t k,
@@ -117,9 +113,8 @@ double ElementBound::wall(const MassSplit& m, const WallPairList& walls, double 
   const std::uint32_t i = walls.particle[k];
   const Wall& w = s_.walls[walls.wall[k]];
   const double kt = kn * tangential_ratio(p.youngs_modulus[i], p.poisson[i], w.youngs_modulus, w.poisson);
-  const double wt = std::max(kn, kt);
-  return larger(kn / wt * m.translational[i], "normal", kt / wt * m.translational[i] + m.rotational[i], "tangential",
-                mode);
+  return larger(kn * m.translational[i], "normal",
+                kt * (m.translational[i] + p.radius[i] * p.radius[i] * m.rotational[i]), "tangential", mode);
 }
 
 TimeStepEstimate estimate_time_step(const Scene& s, const BondStiffness& k, const std::array<double, 3>& ratio,

@@ -3,19 +3,16 @@
 //
 // Leapfrog is stable for dt < 2 / omega_max. omega_max^2 is bounded by the largest element eigenvalue when each
 // particle's mass and inertia are split among its active interactions, the shares summing to the whole (Irons'
-// element bound). Each particle's mass is shared in proportion to the interactions' translational weights, its
-// inertia in proportion to their rotational weights, so a stiff interaction among soft ones gets most of the
-// mass it moves (an even split would give it 1/degree whatever the others' stiffness):
-//   bond      t = max(ratio k_n, k_t), r = max(k_t (L/2)^2 + k_b, k_tw)
-//             ratio = 1 intact, max(1,|beta|) softening, alpha collapsed
-//   contact   t = max(k_n, k_t), r = k_t R^2 at each end (R = the sphere's radius, the lever)
-// With a_i = T_i / m_i and b_i = R_i / I_i (T_i, R_i the sums of t and r over i's interactions), the element
-// eigenvalue of a bond is the largest of its decoupled modes:
-//   axial      ratio k_n / t (a_i + a_j)
-//   shear+bend k_t / t (a_i + a_j) + (k_t (L/2)^2 + k_b) / r (b_i + b_j)
-//   torsion    k_tw / r (b_i + b_j)
-// and of a contact (current Hertz k_n = 2 E* a, Mindlin k_t = 8 G* a): normal k_n / t (a_i + a_j), tangential
-// k_t / t (a_i + a_j) + b_i + b_j. With equal interactions this is the even split (docs/kernel.md).
+// element bound, valid for any such split). The inertia is split evenly; the mass in proportion to each
+// interaction's axial stiffness ratio: 1 for an intact bond and a contact, max(1, |beta|) in softening reach,
+// alpha for a collapsed bond. So a collapsed bond, alpha times stiffer in tension than its intact neighbours,
+// gets most of the mass it moves instead of 1/degree of it, and with no collapsed bond the split is the even one
+// (mass / number of interactions) of earlier versions, bit for bit. With weights w (T_i = sum of w over i's
+// interactions, D_i = their number), a bond of ratio w has 1/m' = T / (w m), 1/I' = D / I at each end and modes
+//   axial      w k_n (1/m_i' + 1/m_j')
+//   shear+bend k_t (1/m_i' + 1/m_j' + (L/2)^2 (1/I_i' + 1/I_j')) + k_b (1/I_i' + 1/I_j')
+//   torsion    k_tw (1/I_i' + 1/I_j')
+// and a contact its current Hertz stiffness k_n = 2 E* a and Mindlin k_t = 8 G* a (levers = radii).
 // dt = safety * 2 / sqrt(max eigenvalue), and while contacts are active also <= rayleigh_fraction * Rayleigh time.
 #include <array>
 #include <cstdint>
@@ -35,7 +32,7 @@ struct ContactState {
   const ContactSlots* wall_slots = nullptr;
 };
 
-// The mass split of the element bound: per particle a_i = T_i / m_i and b_i = R_i / I_i.
+// The split of the element bound: per particle T_i / m_i and D_i / I_i.
 struct MassSplit {
   std::vector<double> translational, rotational;
 };
@@ -48,7 +45,7 @@ class ElementBound {
 
   // The split of the current state: every unbroken bond, every touching pair and wall contact.
   MassSplit split(const ContactState& c) const;
-  // Weights of bond q in status s (0 when broken).
+  // Weights of bond q in status s in the split of the mass and of the inertia (0 when broken).
   double bond_translational(std::size_t q, BondStatus s) const;
   double bond_rotational(std::size_t q, BondStatus s) const;
 

@@ -102,8 +102,8 @@ TEST_CASE("time step: with stiff collapsed bonds among intact ones the bound sta
   const double split = sim.time_step_estimate().bound, even = even_split_bound(s, ratio);
   INFO("exact 2/omega_max " << exact << " s, stiffness-shared bound " << split << " s, even split " << even << " s");
   CHECK(split <= exact);        // still a bound: leapfrog at dt < split is stable
-  CHECK(split >= 1.5 * even);   // and far less pessimistic than the even split (measured: 2.0x)
-  CHECK(split >= 0.4 * exact);  // within 2.5x of the exact limit (measured: 0.49)
+  CHECK(split >= 1.5 * even);   // and far less pessimistic than the even split (measured: 2.04x)
+  CHECK(split >= 0.5 * exact);  // within 2x of the exact limit (measured: 0.65)
 }
 
 TEST_CASE("time step: a bond that collapses moves its particles' shares at once", "[time_step]") {
@@ -136,26 +136,56 @@ TEST_CASE("time step: a bond that collapses moves its particles' shares at once"
   CHECK(checks >= 10);
 }
 
-TEST_CASE("time step: undamped bonds of 1 and 66 times the modulus conserve energy at the shared-mass step",
-          "[time_step][energy]") {
-  // Linear elastic bonds (a conservative system) with every fifth bond 66 times stiffer, shaken: the stiff bonds
-  // are what collapsed bonds are to the time step. The mean energy must not drift over 2e4 steps.
+namespace {
+struct Trace {
+  double drift, fluctuation;  // |mean of last tenth - mean of first tenth| / mean; std deviation / mean
+};
+// The paper's law with alpha = 66 and every fifth bond collapsed, shaken well below the yield strain, run for
+// `duration` at time_step_safety = safety. A collapsed bond is a spring of alpha k_n below its largest
+// compression and exerts nothing beyond it, where that largest compression moves: the stored energy is zero
+// where the law's state changes, so the motion conserves the total energy.
+Scene collapsed_block(double alpha) {
   Scene s = bonds_only(test::bonded_block(4, 4, 4, 7));
-  s.bond_law = LinearElasticLaw{};
-  for (std::size_t q = 0; q < s.bonds.size(); q += 5) s.bonds.youngs_modulus[q] *= 66.0;
+  s.bond_law = AerogelLaw{0.0352, -0.3, alpha};
+  for (std::size_t q = 0; q < s.bonds.size(); q += 5) s.bonds.status[q] = BondStatus::collapsed;
+  return s;
+}
+
+Trace stiff_and_soft(double safety, double duration, double* bound = nullptr) {
+  Scene s = collapsed_block(66.0);
+  s.solver.time_step_safety = safety;
   test::shake(s, 1e-3, 5.0, 11);
   Simulation sim(s);
-  REQUIRE(sim.time_step_estimate().bound >= 1.3 * even_split_bound(s, {1.0, 1.0, 0.0}));
+  if (bound) *bound = sim.time_step_estimate().bound / even_split_bound(s, {1.0, 66.0, 0.0});
+  const auto steps = static_cast<std::uint64_t>(duration / sim.time_step());
   std::vector<double> e;
-  for (int k = 0; k < 400; ++k) {
-    sim.advance(50);
+  for (std::uint64_t k = 0; k < steps; k += steps / 2000) {
+    sim.advance(steps / 2000);
     e.push_back(sim.energy().total());
   }
-  double a = 0.0, z = 0.0;
-  for (int k = 0; k < 40; ++k) a += e[k] / 40.0, z += e[e.size() - 1 - k] / 40.0;
-  double worst = 0.0;
-  for (double v : e) worst = std::max(worst, std::abs(v - a) / a);
-  INFO("mean energy first / last tenth " << a << " / " << z << ", largest excursion " << worst);
-  CHECK(std::abs(z - a) <= 1e-4 * a);
-  CHECK(worst <= 0.02);
+  const std::size_t tenth = e.size() / 10;
+  double a = 0.0, z = 0.0, mean = 0.0, var = 0.0;
+  for (std::size_t k = 0; k < tenth; ++k) a += e[k] / tenth, z += e[e.size() - 1 - k] / tenth;
+  for (double v : e) mean += v / e.size();
+  for (double v : e) var += (v - mean) * (v - mean) / e.size();
+  return {std::abs(z - a) / a, std::sqrt(var) / mean};
+}
+}  // namespace
+
+TEST_CASE("time step: undamped collapsed and intact bonds conserve energy at the shared-mass step",
+          "[time_step][energy]") {
+  // At the default safety the energy must not drift, and its fluctuation must be the integrator's O(dt^2) one
+  // (about 4x smaller at half the step), not the growth of an unstable mode.
+  const Scene probe = collapsed_block(66.0);
+  const double duration = 4e4 * Simulation(probe).time_step();
+  double gain = 0.0;
+  const Trace full = stiff_and_soft(probe.solver.time_step_safety, duration, &gain);
+  const Trace half = stiff_and_soft(0.5 * probe.solver.time_step_safety, duration);
+  INFO("bound / even split " << gain << "; drift " << full.drift << " (half step " << half.drift
+                             << "), fluctuation " << full.fluctuation << " (half step " << half.fluctuation << ")");
+  CHECK(gain >= 1.3);
+  CHECK(full.drift <= 1e-3);
+  CHECK(full.fluctuation <= 0.01);
+  CHECK(full.fluctuation / half.fluctuation > 3.0);
+  CHECK(full.fluctuation / half.fluctuation < 5.0);
 }
