@@ -1,7 +1,7 @@
 // Diagnostic, not a benchmark: the time-step bounds along the loading of a compression config's first specimen,
 // all evaluated on the same states (docs/performance.md, "The time step"). Prints every `strain_every`:
 //   dt_used        the step the kernel uses (safety applied)
-//   bound_split    its bound, 2 / sqrt(largest element eigenvalue), mass shared in proportion to stiffness
+//   bound_split    its bound, 2 / sqrt(largest element eigenvalue), mass shared by stiffness ratio (time_step.hpp)
 //   bound_even     the bound of the previous kernel: each particle's mass split evenly among its interactions
 //   bound_slack    bound_split with every collapsed bond that is not in tension (c >= c_max) counted as intact
 //   steps_split, steps_even   the steps the loading would have taken so far at safety * each bound
