@@ -91,6 +91,7 @@ void fit_modulus(const CalibrationProblem& p, const CalibrationSpec& spec, Evalu
 
 struct Objective {
   const CalibrationProblem* problem = nullptr;
+  CompressionSpec compression;  // the problem's, with the spec's unstable_retries
   const CalibrationSpec* spec = nullptr;
   EvaluationLog* log = nullptr;
   const Ranks* ranks = &Ranks::single();
@@ -179,7 +180,16 @@ struct Objective {
     if (models.size() < 2 && ranks->size() == 1) return;  // nothing to gain from a batch
     if (models.empty()) return;
     const auto t0 = Clock::now();
-    std::vector<EnsembleRun> runs = run_compression_ensembles(problem->specimens, models, problem->compression, *ranks);
+    std::vector<EnsembleRun> runs;
+    try {
+      runs = run_compression_ensembles(problem->specimens, models, compression, *ranks);
+    } catch (const std::exception& e) {
+      // A batch is only a guess at what comes next: when one of its runs fails, the points are evaluated one by
+      // one on request instead, so that every point before the failing one is logged and the error names it.
+      spdlog::warn("a batch of {} evaluation(s) computed ahead failed ({}); evaluating them one by one",
+                   models.size(), e.what());
+      return;
+    }
     const double per_point = seconds_since(t0) / double(models.size());
     for (std::size_t j = 0; j < models.size(); ++j) {
       const CostTerms terms = curve_distance(problem->measured.curve, runs[j].mean, spec->cost_grid);
@@ -219,7 +229,13 @@ struct Objective {
       ahead.erase(a);
     } else {
       const auto t0 = Clock::now();
-      c.run = run_compression_ensemble(problem->specimens, m, problem->compression, Progress::silent(), *ranks);
+      try {
+        c.run = run_compression_ensemble(problem->specimens, m, compression, Progress::silent(), *ranks);
+      } catch (const std::exception& e) {
+        throw std::runtime_error(fmt::format("calibrate: the run of {} evaluation {} at{} (E_b = {:.6g} MPa) "
+                                             "failed: {}", stage, index, params_text(x), m.bond_youngs * 1e-6,
+                                             e.what()));
+      }
       c.terms = curve_distance(problem->measured.curve, c.run.mean, spec->cost_grid);
       secs = seconds_since(t0);
     }
@@ -603,6 +619,8 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
 
   Objective obj;
   obj.problem = &p, obj.spec = &spec, obj.log = &log, obj.ranks = &ranks, obj.model = out.model;
+  obj.compression = p.compression;
+  obj.compression.unstable_retries = spec.unstable_retries;
   obj.fit = fit_indices(p.model.bond_law, spec);
   obj.names = fitted_names(p.model.bond_law, spec);
   const std::size_t n = obj.fit.size();
@@ -648,7 +666,7 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
     out.fitted_curve = obj.best_curve;
     out.fitted_runs = std::move(obj.best_runs);
   } else {  // the optimum came from the log: run it once more for the curve and the final states
-    EnsembleRun r = run_compression_ensemble(p.specimens, out.model, p.compression, Progress::silent(), ranks);
+    EnsembleRun r = run_compression_ensemble(p.specimens, out.model, obj.compression, Progress::silent(), ranks);
     out.fitted_curve = r.mean;
     out.fitted_runs = std::move(r.runs);
   }

@@ -64,6 +64,10 @@ struct CalibrationSpec {
   // the noise threshold (NLopt's ftol_abs, which Nelder-Mead tests on its best and worst vertex). 0: no noise
   // measurement, the simplex stops by ftol_rel, xtol_rel or the budget only. Not counted in max_evaluations.
   int noise_samples = 3;
+  // A compression that goes unstable is run again at half the time step safety, up to this many times
+  // (CompressionSpec::unstable_retries): the global phase explores corners of the box (a huge alpha, a tiny
+  // beta) where the default safety is not always enough (docs/kernel.md, "The time step").
+  int unstable_retries = 2;
   // After the simplex: the cost's noise at the optimum, a local quadratic model and an interval and verdict per
   // parameter (uncertainty.hpp): 1 + 2n + n(n-1)/2 design points and max(noise_samples, 3) noise points.
   bool assess_uncertainty = true;

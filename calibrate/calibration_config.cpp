@@ -11,7 +11,7 @@
 namespace aerobpm {
 
 namespace {
-constexpr std::array<Field<CalibrationSpec>, 17> kCalibration{{
+constexpr std::array<Field<CalibrationSpec>, 18> kCalibration{{
     {{"global_points", 1.0, 0, 10000, "the global phase: this many costs on a Latin hypercube over the bounds"},
      &CalibrationSpec::global_points},
     {{"starts", 1.0, 1, 100, "a simplex from the start and from the best (starts - 1) points of the global phase"},
@@ -28,6 +28,9 @@ constexpr std::array<Field<CalibrationSpec>, 17> kCalibration{{
      &CalibrationSpec::restarts},
     {{"restart_step", 1.0, 1e-6, 10.0, "a restart's (larger) simplex: each coordinate x (1 + restart_step)"},
      &CalibrationSpec::restart_step},
+    {{"unstable_retries", 1.0, 0, 10,
+      "a run that goes unstable is run again at half the time step safety, up to this many times"},
+     &CalibrationSpec::unstable_retries},
     {{"noise_samples", 1.0, 0, 20,
       "the cost's noise from this many 1e-9 perturbations; the simplex stops when its costs differ by less (0: off)"},
      &CalibrationSpec::noise_samples},

@@ -8,6 +8,10 @@
 #include <limits>
 #include <numbers>
 
+#include <spdlog/spdlog.h>
+
+#include "kernel/simulation.hpp"
+
 namespace aerobpm {
 
 namespace {
@@ -182,8 +186,17 @@ CompressionRun run_compression(const Specimen& specimen, const ModelSpec& model,
                                Progress& progress, std::size_t task) {
   if (!(spec.max_strain > 0.0 && spec.max_strain < 1.0)) throw std::invalid_argument("max_strain must be in (0, 1)");
   if (!(spec.punch_speed > 0.0)) throw std::invalid_argument("punch speed must be > 0");
-  CompressionProtocol protocol(specimen, model, spec);
-  return protocol.run(progress, task);
+  ModelSpec m = model;
+  for (int attempt = 0;; ++attempt) {
+    try {
+      return CompressionProtocol(specimen, m, spec).run(progress, task);
+    } catch (const SimulationError& e) {
+      if (attempt >= spec.unstable_retries) throw;
+      m.solver.time_step_safety *= 0.5;
+      spdlog::warn("{} Running it again at time_step_safety = {:.4g} (retry {} of {}).", e.what(),
+                   m.solver.time_step_safety, attempt + 1, spec.unstable_retries);
+    }
+  }
 }
 
 double steps_per_grid_interval(const Specimen& specimen, const ModelSpec& model, const CompressionSpec& spec) {

@@ -44,6 +44,10 @@ struct CompressionSpec {
   // particle_cross_section the packing's own, the largest distance of a sphere's surface from its axis (the centre
   // of the spheres' extent in x and y); an imported packing need not fill its config's cylinder.
   bool particle_cross_section = false;
+  // A run that goes unstable (a SimulationError) is run again at half the time step safety, up to this many
+  // times, with a warning. 0 for a user's own run (the error tells what to change); a calibration sets its
+  // [calibration] unstable_retries, so that one pathological point of the box does not end the fit.
+  int unstable_retries = 0;
 };
 
 struct CompressionRun {

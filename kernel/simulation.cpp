@@ -379,6 +379,20 @@ void Simulation::report_instability(std::uint32_t i) const {
                             b.first[q], b.second[q], status_name(b.status[q]), len / b.length0[q] - 1.0, f);
     }
   }
+  // A squeezed contact can be the cause as well as a bond.
+  const auto offer_contact = [&](std::uint32_t k, std::uint32_t other) {
+    const double f = pair_slots_.force[k].norm();
+    if (std::isfinite(f) && f <= worst) return;
+    worst = std::isfinite(f) ? f : std::numeric_limits<double>::infinity();
+    const double gap = (p.position[other] - p.position[i]).norm() - p.radius[i] - p.radius[other];
+    culprit = fmt::format("; largest force on it from its contact with particle {} (overlap {:.4g} m, |F| = {:.4g} N)",
+                          other, -gap, f);
+  };
+  if (scene_.effects.particle_contacts) {
+    for (std::uint32_t k = pairs_.start[i]; k < pairs_.start[i + 1]; ++k) offer_contact(k, pairs_.second[k]);
+    for (std::uint32_t e = pairs_.by_second_start[i]; e < pairs_.by_second_start[i + 1]; ++e)
+      offer_contact(pairs_.by_second[e], pairs_.first[pairs_.by_second[e]]);
+  }
   throw SimulationError(fmt::format(
       "unstable run at step {} (t = {:.6g} s, dt = {:.4g} s): particle {} at ({:.4g}, {:.4g}, {:.4g}) m moves "
       "{:.4g} m in one step with radius {:.4g} m, |v| = {:.4g} m/s{}. Lower solver.time_step_safety or check the "

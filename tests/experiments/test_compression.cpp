@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "calibrate/cost.hpp"
 #include "calibrate/modulus.hpp"
 #include "experiments/compression.hpp"
+#include "kernel/simulation.hpp"
 #include "kernel/specimen/generator.hpp"
 #include "kernel/specimen/specimen_config.hpp"
 
@@ -140,4 +142,36 @@ TEST_CASE("a punch too fast for the strain grid: steps per interval as 1 / speed
   INFO(coarse);
   CHECK(coarse.find("far from quasi-static") != std::string::npos);
   CHECK(coarse.find("at most 1000 mm/s") != std::string::npos);
+}
+
+// A run that goes unstable is run again at half the safety (what the calibration asks for, so that one corner of
+// its box does not end a fit); the retried run is exactly the run configured at the safety it ended with.
+TEST_CASE("an unstable run is retried at half the time step safety, and is then the run at that safety",
+          "[compression]") {
+  CompressionSpec spec;
+  spec.punch_speed = 2.0;
+  spec.max_strain = 0.05;
+  ModelSpec m = paper_model();
+  m.solver.time_step_safety = 3.2;  // four times the default: unstable within a few steps
+  CHECK_THROWS_AS(run_compression(small_specimen(), m, spec), SimulationError);
+  spec.unstable_retries = 1;  // 3.2, then 1.6 (the issue's 1,000-particle run blew up at 1.6)
+  const auto at = [&](double safety) {
+    ModelSpec direct = m;
+    direct.solver.time_step_safety = safety;
+    CompressionSpec once = spec;
+    once.unstable_retries = 0;
+    return run_compression(small_specimen(), direct, once);
+  };
+  std::optional<CompressionRun> at_1p6;
+  try {
+    at_1p6 = at(1.6);
+  } catch (const SimulationError&) {
+  }
+  if (!at_1p6) CHECK_THROWS_AS(run_compression(small_specimen(), m, spec), SimulationError);
+  spec.unstable_retries = 2;
+  const CompressionRun retried = run_compression(small_specimen(), m, spec);
+  const CompressionRun expected = at_1p6 ? *at_1p6 : at(0.8);
+  CHECK(retried.summary.steps == expected.summary.steps);
+  CHECK(retried.curve.load.stress == expected.curve.load.stress);
+  CHECK(retried.curve.unload.stress == expected.curve.unload.stress);
 }
