@@ -339,12 +339,17 @@ void assess_uncertainty(Objective& obj, const CalibrationSpec& spec, Calibration
     }
     if (near && point != x) add(point, e.cost);
   }
-  out.intervals = parameter_intervals(obj.names, x, u, costs, out.optimum_noise->threshold(), spec.uncertainty);
+  out.interval_threshold = std::max(out.optimum_noise->threshold(), spec.ftol_rel * obj.best);
+  spdlog::info("the intervals bound a cost rise of {:.3g} MPa ({}: the noise threshold is {:.3g} MPa, ftol_rel x the "
+               "cost {:.3g} MPa)", out.interval_threshold * 1e-6,
+               out.interval_threshold > out.optimum_noise->threshold() ? "the simplex's tolerance" : "the noise",
+               out.optimum_noise->threshold() * 1e-6, spec.ftol_rel * obj.best * 1e-6);
+  out.intervals = parameter_intervals(obj.names, x, u, costs, out.interval_threshold, spec.uncertainty);
   out.design_step = h;
-  // A design point clearly below the optimum: the simplex stopped before the minimum, and the intervals describe
-  // a slope, not a minimum.
+  // A design point clearly below the optimum (by more than the simplex was asked to resolve): it stopped before
+  // the minimum, and the intervals describe a slope, not a minimum.
   const auto lowest = std::min_element(costs.begin(), costs.end());
-  if (*lowest < obj.best - out.optimum_noise->threshold()) {
+  if (*lowest < obj.best - out.interval_threshold) {
     std::string where;
     for (std::size_t k = 0; k < n; ++k) where += fmt::format(" {} {:+.3g} %", obj.names[k], 100.0 * u[lowest - costs.begin()][k]);
     spdlog::warn("the fitted point is not a minimum: {:.3g} % lower cost at{} from it; the simplex stopped before the "
@@ -524,8 +529,13 @@ void run_starts(Objective& obj, const CalibrationSpec& spec, const std::vector<s
 
 // Whether each start's optimum lies within the intervals of the best (within 5 % of it, parameter by parameter,
 // where no interval was assessed).
+// A parameter on which the starts end outside each other's intervals is not determined whatever its own interval
+// says: the calibration found more than one answer for it, and the best of them may itself lie in a false valley
+// (the recovery sweep's point 3: three intervals of +-1.4 to 11.5 %, none holding the truth, the other start
+// elsewhere).
 void judge_starts(const std::vector<double>& best, CalibrationResult& out) {
   out.starts_agree = true;
+  std::vector<std::string> elsewhere(best.size());  // per parameter: the other starts' values outside its interval
   for (StartResult& s : out.starts) {
     s.agrees = true;
     for (std::size_t k = 0; k < best.size(); ++k) {
@@ -537,8 +547,18 @@ void judge_starts(const std::vector<double>& best, CalibrationResult& out) {
       else
         inside = std::abs(v / best[k] - 1.0) <= 0.05;
       s.agrees = s.agrees && inside;
+      if (!inside) elsewhere[k] += fmt::format("{}{:.4g}", elsewhere[k].empty() ? "" : ", ", v);
     }
     out.starts_agree = out.starts_agree && s.agrees;
+  }
+  for (std::size_t k = 0; k < out.intervals.size() && k < best.size(); ++k) {
+    if (elsewhere[k].empty()) continue;
+    ParameterInterval& iv = out.intervals[k];
+    iv.reason = fmt::format("another start ended at {} (this one at {:.4g}): the cost has more than one valley along "
+                            "it; by its interval alone {} ({})",
+                            elsewhere[k], iv.value, to_string(iv.verdict), iv.reason);
+    iv.verdict = Determination::not_determined;
+    spdlog::info("{} = {:.6g}: {} ({})", iv.name, iv.value, to_string(iv.verdict), iv.reason);
   }
   if (out.starts.size() > 1 && !out.starts_agree)
     spdlog::warn("the {} starts of step 2 do not agree: some ended outside the best optimum's intervals (report.md, "

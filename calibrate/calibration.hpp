@@ -113,6 +113,11 @@ struct CalibrationResult {
   std::optional<CostNoise> start_noise, optimum_noise;
   std::vector<ParameterInterval> intervals;  // with assess_uncertainty ...
   double design_step = 0.0;                  // ... from a design of +-this (relative) around the optimum
+  // The cost rise that bounds the intervals: the larger of the noise threshold at the optimum and ftol_rel x its
+  // cost. The simplex stops once its vertices' costs agree within ftol_rel, so where along a flat valley it stops
+  // is known no better than that: intervals drawn from the 1e-9 noise alone are narrower than the scatter of the
+  // answer between two realisations of the same calibration.
+  double interval_threshold = 0.0;
   Curve fitted_curve;               // mean simulated curve at the optimum
   std::vector<CompressionRun> fitted_runs;
   double wall_seconds = 0.0;

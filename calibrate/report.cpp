@@ -33,6 +33,7 @@ std::string uncertainty_toml(const CalibrationResult& r) {
   };
   noise("noise_at_start", r.start_noise);
   noise("noise_at_optimum", r.optimum_noise);
+  if (!r.intervals.empty()) s += fmt::format("\n[fit.interval]\nthreshold_MPa = {:.6g}\n", r.interval_threshold * 1e-6);
   for (const ParameterInterval& iv : r.intervals) {
     s += fmt::format("\n[fit.interval.{}]\nverdict = \"{}\"\n", iv.name, to_string(iv.verdict));
     if (iv.lower) s += fmt::format("lower = {:.6g}\n", *iv.lower);
@@ -169,9 +170,9 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
   if (r.optimum_noise)
     md += fmt::format("## What the curve determines\n\nA quadratic model of the cost fitted to a design of +-{:.3g} % "
                       "around the optimum and the logged evaluations near it; each interval is where the cost, "
-                      "minimised over the other parameters, stays within the noise threshold.\n\n",
+                      "minimised over the other parameters, stays within the threshold below.\n\n",
                       100 * r.design_step) +
-          intervals_markdown(r.intervals, *r.optimum_noise);
+          intervals_markdown(r.intervals, *r.optimum_noise, r.interval_threshold);
   md += warnings_markdown(warnings);
   md += "Files: `fitted.toml` (the model), `history.csv` (every evaluation), `fit.csv` / `fit.h5` / `fit.xdmf` (the "
         "fitted curve and final states), `log.csv` (the resumable evaluation log).\n";

@@ -194,13 +194,21 @@ std::vector<ParameterInterval> parameter_intervals(const std::vector<std::string
   return out;
 }
 
-std::string intervals_markdown(const std::vector<ParameterInterval>& intervals, const CostNoise& noise) {
+std::string intervals_markdown(const std::vector<ParameterInterval>& intervals, const CostNoise& noise,
+                               double threshold) {
+  threshold = std::max(threshold, noise.threshold());
   std::string md = fmt::format(
       "Cost noise (the spread of the cost under relative perturbations of 1e-9, {} realisations): sd {:.3g} MPa "
-      "({:.2g} % of the cost); differences below {:.3g} MPa mean nothing.\n\n"
-      "| parameter | fitted | interval (cost within the noise) | half-width: profile / others fixed | verdict | why |\n"
+      "({:.2g} % of the cost); differences below {:.3g} MPa mean nothing.{}\n\n"
+      "| parameter | fitted | interval (cost within {:.3g} MPa) | half-width: profile / others fixed | verdict | why |\n"
       "|---|---|---|---|---|---|\n",
-      noise.samples.size(), noise.sd * 1e-6, 100.0 * noise.sd / noise.cost, noise.threshold() * 1e-6);
+      noise.samples.size(), noise.sd * 1e-6, 100.0 * noise.sd / noise.cost, noise.threshold() * 1e-6,
+      threshold > noise.threshold()
+          ? fmt::format(" The simplex stops once its vertices agree within ftol_rel of the cost, {:.3g} MPa: where "
+                        "it stops along a flat direction is known no better, so the intervals bound that rise.",
+                        threshold * 1e-6)
+          : std::string(),
+      threshold * 1e-6);
   for (const ParameterInterval& iv : intervals) {
     const std::string interval =
         iv.lower ? fmt::format("[{:.4g}, {:.4g}]", *iv.lower, *iv.upper) : std::string("not bounded by the curve");

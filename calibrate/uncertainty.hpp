@@ -63,7 +63,9 @@ std::vector<ParameterInterval> parameter_intervals(const std::vector<std::string
                                                    const std::vector<double>& costs, double noise_threshold,
                                                    const UncertaintySpec& spec = {});
 
-// A Markdown table: parameter, value, interval, verdict, reason.
-std::string intervals_markdown(const std::vector<ParameterInterval>& intervals, const CostNoise& noise);
+// A Markdown table: parameter, value, interval, verdict, reason; threshold is the cost rise the intervals bound
+// (the noise threshold, or the simplex's tolerance where that is larger).
+std::string intervals_markdown(const std::vector<ParameterInterval>& intervals, const CostNoise& noise,
+                               double threshold);
 
 }  // namespace aerobpm

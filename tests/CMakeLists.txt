@@ -92,20 +92,20 @@ set_tests_properties("ParaView: its Xdmf3 reader opens a specimen's and a compre
                      PROPERTIES LABELS slow TIMEOUT 600)
 
 # Over MPI ranks (docs/cluster.md): the same results for any number of ranks, and the faults of a job. The
-# compression and the item faults are short enough for the default suite; the rest is slow (several mpirun
+# compression, bending and the item faults are short enough for the default suite; the rest is slow (several mpirun
 # launches of a calibration, a study and a profile).
 if(AEROBPM_MPI)
   set(ranks_test ${CMAKE_CURRENT_SOURCE_DIR}/parallel/ranks_test.sh)
   set(ranks_faults ${CMAKE_CURRENT_SOURCE_DIR}/parallel/ranks_faults_test.sh)
-  add_test(NAME "ranks: a compression of 3 specimens over 1, 2 and 3 ranks is bitwise the one without mpirun"
-           COMMAND bash ${ranks_test} $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR} compress)
+  add_test(NAME "ranks: a compression of 3 specimens and a bending of 3 beams over 1, 2 and 3 ranks are bitwise those without mpirun"
+           COMMAND bash ${ranks_test} $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR} "compress bend")
   add_test(NAME "ranks: profile, study and calibrate over 1, 2 and 3 ranks are bitwise those without mpirun"
            COMMAND bash ${ranks_test} $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR} "profile study calibrate")
   add_test(NAME "ranks: a failing item is named with its rank, the finished round kept; spare ranks exit cleanly"
            COMMAND bash ${ranks_faults} $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR} "item spare")
   add_test(NAME "ranks: a killed rank ends the job, its log intact, resumed over other ranks like an uninterrupted run"
            COMMAND bash ${ranks_faults} $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR} kill)
-  set_tests_properties("ranks: a compression of 3 specimens over 1, 2 and 3 ranks is bitwise the one without mpirun"
+  set_tests_properties("ranks: a compression of 3 specimens and a bending of 3 beams over 1, 2 and 3 ranks are bitwise those without mpirun"
                        "ranks: a failing item is named with its rank, the finished round kept; spare ranks exit cleanly"
                        PROPERTIES TIMEOUT 600)
   set_tests_properties("ranks: profile, study and calibrate over 1, 2 and 3 ranks are bitwise those without mpirun"

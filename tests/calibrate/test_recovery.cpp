@@ -73,6 +73,10 @@ void check(const Recovery& r) {
   // Stopped by a tolerance or the noise criterion, not the budget. (The cost ratio is no criterion: a true
   // recovery stopped by the noise has ended 76x below its start, false valleys 18x and 57x, docs/calibration.md.)
   CHECK(r.result.stop_reason.find("maximum number of evaluations") == std::string::npos);
+  // The intervals bound the larger of the noise threshold and the simplex's own tolerance (ftol_rel 1e-3 here).
+  REQUIRE(r.result.optimum_noise);
+  CHECK(r.result.interval_threshold ==
+        std::max(r.result.optimum_noise->threshold(), 1e-3 * r.result.best_cost.total()));
 }
 }  // namespace
 

@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
 # The commands that spread their work over MPI ranks give bitwise the same results for R = 1, 2 and 3 ranks as
 # the same executable without mpirun (and, given a third argument, as the executable of a build without MPI):
-# a compression of three specimens, a profile, a fidelity study and a calibration with a global phase, all on
+# a compression of three specimens, a bending of three beams, a profile, a fidelity study and a calibration with a global phase, all on
 # tiny specimens. Wall times and peak memory are measured, not computed, and are left out of the comparison;
 # everything else is compared byte for byte (CSV and TOML files) or value for value at 17 digits (HDF5).
 #   ranks_test.sh AEROBPM SOURCE_DIR [COMMANDS] [SERIAL_AEROBPM]
-# COMMANDS: some of "compress profile study calibrate" (default: all).
+# COMMANDS: some of "compress bend profile study calibrate" (default: all).
 set -euo pipefail
 aerobpm=$1
 data=$2/tests/data
-commands=${3:-compress profile study calibrate}
+commands=${3:-compress bend profile study calibrate}
 serial=${4:-}
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/ranks_common.sh"
@@ -41,6 +41,15 @@ wanted compress && for r in "${references[@]:1}" "${ranks[@]}"; do
   same_h5 "$work/compress_0/compression.h5" "$work/compress_$r/compression.h5" || fail "compress R=$r: compression.h5"
 done
 wanted compress && echo "compress: R = ${ranks[*]} ${references[*]:1} identical to the run without mpirun"
+
+# bend: the K = 3 beams spread over the ranks.
+wanted bend && for r in "${references[@]}" "${ranks[@]}"; do run "$r" bend bend "$data/ranks_bend.toml"; done
+wanted bend && for r in "${references[@]:1}" "${ranks[@]}"; do
+  cmp "$work/bend_0/bending.csv" "$work/bend_$r/bending.csv" || fail "bend R=$r: bending.csv"
+  cmp "$work/bend_0/supports.csv" "$work/bend_$r/supports.csv" || fail "bend R=$r: supports.csv"
+  same_h5 "$work/bend_0/bending.h5" "$work/bend_$r/bending.h5" || fail "bend R=$r: bending.h5"
+done
+wanted bend && echo "bend: R = ${ranks[*]} ${references[*]:1} identical to the run without mpirun"
 
 # profile: its 7 points x 2 specimens.
 wanted profile && for r in "${references[@]}" "${ranks[@]}"; do
