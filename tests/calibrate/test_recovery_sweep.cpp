@@ -63,7 +63,7 @@ void run_point(std::size_t k) {
                       (dir / "truth.log").string()).ok());
   // The defaults of [calibration] (global phase, two starts, step 1 and its check, the assessment) but the box,
   // the tolerances and the budget: the main job's bounds, the recovery tests' tolerances, 100 evaluations per
-  // start (the tool's 200 per parameter would take hours here).
+  // start (the tool's 200 per parameter, 600 per start, would take ~40 min a point here).
   write(dir / "fit.toml",
         kScene + model_toml(30.0, start) +
             fmt::format("[calibration]\nmeasured_curve = \"{}\"\nlower = [0.005, -3.0, 1.0]\nupper = [0.2, -0.01, 300.0]\n"
