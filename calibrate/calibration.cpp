@@ -528,12 +528,12 @@ void run_starts(Objective& obj, const CalibrationSpec& spec, const std::vector<s
 }
 
 // Whether each start's optimum lies within the intervals of the best (within 5 % of it, parameter by parameter,
-// where no interval was assessed).
-// A parameter on which any start ends outside the best's interval is not determined whatever that interval says:
-// the calibration found more than one answer for it, and the best may itself lie in a false valley, its interval
-// then describing that valley only (the recovery sweep's point 3: intervals of +-1.4 to 11.5 %, none holding the
-// truth). The other start's cost is no guide: the sweep's point 5 had the other start at 5.5 times the best cost,
-// and the best's "determined" eps_y and beta were 5.4 % and 14.3 % off (docs/calibration.md).
+// where no interval was assessed). A parameter on which any start ends outside the best's interval is not
+// determined whatever that interval says: the calibration found more than one answer for it, and the best may
+// itself lie in a false valley, its interval then describing that valley only (the recovery sweep's point 3:
+// intervals of +-1.4 to 11.5 %, none holding the truth). The other start's cost is no guide: the sweep's point 5
+// had the other start at 5.5 times the best cost, and the best's "determined" eps_y and beta were 5.4 % and
+// 14.3 % off (docs/calibration.md).
 void judge_starts(const std::vector<double>& best, CalibrationResult& out) {
   out.starts_agree = true;
   std::vector<std::string> elsewhere(best.size());  // per parameter: the other starts' values outside its interval
