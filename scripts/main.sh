@@ -3,7 +3,7 @@
 #   1. calibrates the model on 5 g/L (step 1: bond modulus; step 2: Nelder-Mead over eps_y, beta, alpha),
 #   2. fits Eq. 1 (ln E = a + b ln rho) to the (density, modulus) data and predicts 0.5 and 1 g/L,
 #   3. writes results/main/report.md with the parameters, costs and figures.
-# About 12 minutes on two cores once built (measured 2026-12-17), plus ~9 min of setup on a fresh machine.
+# About 17 minutes on two cores from a fresh clone, build included (12 once built; measured 2026-12-17).
 # Results go to results/main/ (override: AEROBPM_RESULTS).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
