@@ -12,6 +12,7 @@
 #include "kernel/parallel.hpp"
 #include "kernel/particles.hpp"
 #include "kernel/simd.hpp"
+#include "kernel/v3.hpp"
 
 namespace aerobpm {
 
@@ -37,35 +38,6 @@ struct BondPassResult {
 };
 
 namespace detail {
-// Plain 3-vectors of T = double or T = simd::Pack (one bond, or one bond per lane). Eigen's cross() returns an
-// evaluated Vector3d that GCC keeps in stack memory, stores lane by lane and reads back with one wide load,
-// which cannot be forwarded from the narrow stores (a stall of ~20 cycles, several per bond); the members of
-// this struct stay in registers.
-template <class T>
-struct V3 {
-  T x, y, z;
-};
-template <class T>
-[[gnu::always_inline]] inline V3<T> operator+(const V3<T>& a, const V3<T>& b) {
-  return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-template <class T>
-[[gnu::always_inline]] inline V3<T> operator-(const V3<T>& a, const V3<T>& b) {
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-template <class S, class T>
-[[gnu::always_inline]] inline V3<T> operator*(const S& s, const V3<T>& a) {
-  return {s * a.x, s * a.y, s * a.z};
-}
-template <class T>
-[[gnu::always_inline]] inline T dot(const V3<T>& a, const V3<T>& b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-template <class T>
-[[gnu::always_inline]] inline V3<T> cross(const V3<T>& a, const V3<T>& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-
 // The smallest rotation taking unit a onto unit b, applied to vectors perpendicular to a. Both stored beam
 // vectors of a bond turn with the same axis, so k = a x b, c = a . b and 1/(1+c) are computed once per bond.
 // For the nearly parallel axes of consecutive steps 1/(1+c) is a series in (1-c) ~ angle^2/2 (exact to ~1e-18
@@ -153,8 +125,6 @@ struct BeamUpdate {
   }
 };
 
-[[gnu::always_inline]] inline V3<double> load(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-[[gnu::always_inline]] inline void store(const V3<double>& a, Vec3& v) { v.x() = a.x, v.y() = a.y, v.z() = a.z; }
 
 // The law step of one bond, shared by both loops: updates status and c_max, counts a change of state and the
 // stiffest axial eigenvalue it brings (for the time step). Returns the normal stress; false in `live` when the

@@ -7,6 +7,8 @@
 #include <cmath>
 
 #include "kernel/params.hpp"
+#include "kernel/simd.hpp"
+#include "kernel/v3.hpp"
 #include "kernel/vec3.hpp"
 
 namespace aerobpm {
@@ -42,59 +44,69 @@ inline double effective_shear(double e1, double nu1, double e2, double nu2) {
   return 1.0 / (2.0 * (2.0 - nu1) * (1.0 + nu1) / e1 + 2.0 * (2.0 - nu2) * (1.0 + nu2) / e2);
 }
 
+// One contact, or one per lane (T = double or simd::Pack; the law is written once for both, bit for bit).
+template <class T>
 struct ContactPair {
-  Vec3 normal;      // unit, from body i to body j
-  double overlap;   // > 0
-  double radius;    // equivalent Hertz radius R*
-  double mass;      // reduced mass m*
-  double e_star, g_star;
+  detail::V3<T> normal;  // unit, from body i to body j
+  T overlap;             // > 0
+  T radius;              // equivalent Hertz radius R*
+  T mass;                // reduced mass m*
+  T e_star, g_star;
 };
 
+template <class T>
 struct ContactResult {
-  Vec3 force;        // on body j (body i receives -force)
-  double normal;     // normal force magnitude F_n >= 0
-  double stiffness;  // current normal stiffness k_n = 2 E* a (for the time step)
+  detail::V3<T> force;  // on body j (body i receives -force)
+  T normal;             // normal force magnitude F_n >= 0
+  T stiffness;          // current normal stiffness k_n = 2 E* a (for the time step)
 };
 
 // Force on body j for relative contact-point velocity v_rel (j relative to i). `spring` is the tangential spring
 // history of the pair; it is turned into the current tangent plane, advanced by v_t dt and capped at sliding.
-[[gnu::always_inline]] inline ContactResult hertz_mindlin_force(const ContactLaw& law, const ContactPair& c, const Vec3& v_rel,
-                                         Vec3& spring, double dt) {
-  const Vec3& n = c.normal;
-  const double a = std::sqrt(c.radius * c.overlap);
-  const double kn = 2.0 * c.e_star * a;
-  const double vn = v_rel.dot(n);
-  double fn = (4.0 / 3.0) * c.e_star * a * c.overlap - law.damping * std::sqrt(kn * c.mass) * vn;
-  if (fn < 0.0) fn = 0.0;  // no attraction at the end of a damped contact
+// The branches are selections, so that a pack computes every lane as the scalar code does.
+template <class T>
+[[gnu::always_inline]] inline ContactResult<T> hertz_mindlin_force(const ContactLaw& law, const ContactPair<T>& c,
+                                                                   const detail::V3<T>& v_rel, detail::V3<T>& spring,
+                                                                   double dt) {
+  using detail::V3, simd::select, simd::sqrt;
+  const T zero{};
+  const V3<T>& n = c.normal;
+  const T a = sqrt(c.radius * c.overlap);
+  const T kn = 2.0 * c.e_star * a;
+  const T vn = dot(v_rel, n);
+  T fn = (4.0 / 3.0) * c.e_star * a * c.overlap - law.damping * sqrt(kn * c.mass) * vn;
+  fn = select(fn < 0.0, zero, fn);  // no attraction at the end of a damped contact
 
   // Rigid rotation of the spring into the current tangent plane (keep its length).
-  const double s2 = spring.squaredNorm();
-  if (s2 > 0.0) {
-    spring -= spring.dot(n) * n;
-    const double p2 = spring.squaredNorm();
-    if (p2 > 0.0) spring *= std::sqrt(s2 / p2);
-  }
-  const Vec3 vt = v_rel - vn * n;
-  spring += vt * dt;
-  const double kt = 8.0 * c.g_star * a;
-  const double ct = law.damping * std::sqrt(kt * c.mass);
-  Vec3 ft = -kt * spring - ct * vt;
-  const double cap = law.sliding_friction * fn;
-  const double ft2 = ft.squaredNorm();
-  if (ft2 > cap * cap) {
-    ft *= cap / std::sqrt(ft2);
-    spring = -(ft + ct * vt) / kt;  // the spring sits at the sliding limit
-  }
+  const T s2 = dot(spring, spring);
+  const V3<T> in_plane = spring - dot(spring, n) * n;
+  const T p2 = dot(in_plane, in_plane);
+  spring = select(s2 > 0.0, select(p2 > 0.0, sqrt(s2 / p2) * in_plane, in_plane), spring);
+  const V3<T> vt = v_rel - vn * n;
+  spring = spring + dt * vt;
+  const T kt = 8.0 * c.g_star * a;
+  const T ct = law.damping * sqrt(kt * c.mass);
+  V3<T> ft = (-kt) * spring - ct * vt;
+  const T cap = law.sliding_friction * fn;
+  const T ft2 = dot(ft, ft);
+  const auto sliding = ft2 > cap * cap;
+  ft = select(sliding, (cap / sqrt(ft2)) * ft, ft);
+  spring = select(sliding, -(ft + ct * vt) / kt, spring);  // the spring sits at the sliding limit
   return {fn * n + ft, fn, kn};
 }
 
 // Constant-torque rolling resistance on body i for relative rolling w_roll = (w_i - w_j) with the normal part
 // removed. The magnitude is capped so that one step cannot reverse the relative rolling (avoids chatter).
-inline Vec3 rolling_moment(double mu_r, double fn, double r_i, const Vec3& w_roll, double inertia_rel, double dt) {
-  const double w = w_roll.norm();
-  if (w == 0.0) return Vec3::Zero();
-  const double m = std::min(mu_r * fn * r_i, inertia_rel * w / dt);
-  return (-m / w) * w_roll;
+template <class T>
+[[gnu::always_inline]] inline detail::V3<T> rolling_moment(double mu_r, const T& fn, const T& r_i,
+                                                           const detail::V3<T>& w_roll, const T& inertia_rel,
+                                                           double dt) {
+  using simd::select;
+  const T zero{};
+  const T w = simd::sqrt(dot(w_roll, w_roll));
+  const T torque = mu_r * fn * r_i, stop = inertia_rel * w / dt;
+  const T m = select(stop < torque, stop, torque);  // std::min(torque, stop)
+  return select(w == 0.0, detail::V3<T>{zero, zero, zero}, (-m / w) * w_roll);
 }
 
 }  // namespace aerobpm

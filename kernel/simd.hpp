@@ -1,5 +1,5 @@
 #pragma once
-// Packs of kLanes doubles for the bond loop (the GCC/Clang vector extension: the compiler maps a pack to the
+// Packs of kLanes doubles for the bond and contact loops (the GCC/Clang vector extension: the compiler maps a pack to the
 // widest registers the target has, AVX-512, AVX2 or SSE2). Pack arithmetic is lane-wise IEEE arithmetic, and
 // the project compiles in ISO mode (no contraction into FMA), so code written once for T = double and for
 // T = Pack gives bitwise the same number in every lane as the scalar code gives for that lane's input.
@@ -78,6 +78,24 @@ struct Packs3 {
   store(__builtin_shufflevector(__builtin_shufflevector(x, y, 13, 0, 6, 14, 0, 7, 15, 0), z, 0, 13, 2, 3, 14, 5, 6,
                                 15),
         a + 16);
+}
+
+// Whether any lane of a comparison holds.
+[[gnu::always_inline]] inline bool any(bool m) { return m; }
+[[gnu::always_inline]] inline bool any(Mask m) {
+  bool r = false;
+  for (int l = 0; l < kLanes; ++l) r = r || m[l] != 0;
+  return r;
+}
+
+// a[idx[l]] for kLanes indices: a hardware gather where the target has one.
+[[gnu::always_inline]] inline Pack gather1(const double* a, const std::uint32_t* idx) {
+#if defined(__AVX512F__)
+  const __m256i i = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx));
+  return reinterpret_cast<Pack>(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xFF, i, a, 8));
+#else
+  return gather([&](std::size_t l) { return a[idx[l]]; });
+#endif
 }
 
 // Component c of the 3-vectors a[3 idx[l] ...] for kLanes indices: a hardware gather where the target has one.

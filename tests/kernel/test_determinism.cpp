@@ -3,7 +3,9 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <random>
 
 #include "kernel/parallel.hpp"
 #include "kernel/simulation.hpp"
@@ -134,4 +136,93 @@ TEST_CASE("the bond loop over packs of bonds equals the one-bond-at-a-time loop 
     check_packs_equal_one_by_one<true>(s, dt, break_strain);
     CHECK(bond_pass<true, true>(s, dt, break_strain).result.status_changes > s.bonds.size() / 20);
   }
+}
+
+namespace {
+struct PairPass {
+  std::vector<Vec3> spring;
+  ContactSlots slots;
+};
+template <bool Packs, bool Rolling>
+PairPass pair_pass(const Simulation& sim, const std::vector<Vec3>& spring, double dt) {
+  const Scene& s = sim.scene();
+  PairConstants pc;
+  pc.compute(sim.pairs(), s.particles);
+  PairPass r{spring, {}};
+  r.slots.resize(sim.pairs().size(), true);
+  if constexpr (Packs)
+    compute_pair_forces<Rolling>(s.contact_law, sim.pairs(), pc, s.particles, dt, r.spring, r.slots);
+  else
+    compute_pair_forces_one_by_one<Rolling>(s.contact_law, sim.pairs(), pc, s.particles, dt, r.spring, r.slots);
+  return r;
+}
+template <bool Rolling>
+void check_pair_packs_equal_one_by_one(const Simulation& sim, const std::vector<Vec3>& spring, double dt) {
+  const PairPass a = pair_pass<true, Rolling>(sim, spring, dt);
+  const PairPass b = pair_pass<false, Rolling>(sim, spring, dt);
+  CHECK(same_bits(a.spring, b.spring));
+  CHECK(same_bits(a.slots.force, b.slots.force));
+  CHECK(same_bits(a.slots.moment_first, b.slots.moment_first));
+  CHECK(same_bits(a.slots.moment_second, b.slots.moment_second));
+  CHECK(same_bits(a.slots.stiffness, b.slots.stiffness));
+}
+}  // namespace
+
+namespace {
+// Unbonded spheres on a grid 318 um apart (contact at 305 um, Verlet cutoff 328 um): the upper layers are
+// candidates that do not touch, the lower three jittered so that about half of their pairs touch.
+Simulation touching_block() {
+  Scene s = test::bonded_block(8, 8, 6, 5, 0.0);
+  s.bonds = Bonds{};
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-25e-6, 25e-6);
+  for (Vec3& x : s.particles.position) {
+    const bool lower = x.z() < 2.5 * 370e-6;
+    x *= 318.0 / 370.0;
+    if (lower) x += Vec3(u(rng), u(rng), u(rng));
+  }
+  s.effects.wall_contacts = false;
+  test::shake(s, 0.5, 2000.0, 9);
+  return Simulation(std::move(s));
+}
+}  // namespace
+
+TEST_CASE("the contact loop over packs of pairs equals the one-pair-at-a-time loop bit for bit", "[determinism]") {
+  // Touching and free candidates, spinning particles, a pair count that leaves a partly filled last pack. The
+  // springs are set so that every branch of the law runs: sticking (small), sliding (large), zero history, and
+  // one at an angle to the tangent plane.
+  const Simulation sim = touching_block();
+  const std::size_t n = sim.pairs().size();
+  REQUIRE(n % simd::kLanes != 0);
+  std::size_t touching = 0, free_blocks = 0, mixed_blocks = 0;
+  for (std::size_t k0 = 0; k0 < n; k0 += simd::kLanes) {
+    std::size_t t = 0, m = std::min<std::size_t>(simd::kLanes, n - k0);
+    for (std::size_t k = k0; k < k0 + m; ++k) t += sim.pair_slots().stiffness[k] > 0.0;
+    touching += t, free_blocks += t == 0, mixed_blocks += t > 0 && t < m;
+  }
+  REQUIRE(touching > 10 * simd::kLanes);
+  REQUIRE(free_blocks > 0);  // blocks without any touching pair, and mixed blocks, both occur
+  REQUIRE(mixed_blocks > 0);
+  std::vector<Vec3> spring(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double scale = k % 4 == 0 ? 0.0 : k % 4 == 1 ? 1e-9 : k % 4 == 2 ? 1e-5 : 1e-7;
+    spring[k] = scale * Vec3(std::sin(0.7 * double(k)), std::cos(1.3 * double(k)), 0.5);
+  }
+  const double dt = sim.time_step();
+  SECTION("one step, with rolling resistance") { check_pair_packs_equal_one_by_one<true>(sim, spring, dt); }
+  SECTION("one step, without") { check_pair_packs_equal_one_by_one<false>(sim, spring, dt); }
+  SECTION("dt = 0 (state evaluation)") { check_pair_packs_equal_one_by_one<true>(sim, spring, 0.0); }
+  // The case has sliding and sticking contacts (else the selections of the law were not all exercised).
+  const PairPass a = pair_pass<false, true>(sim, spring, dt);
+  std::size_t sliding = 0, sticking = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (a.slots.stiffness[k] <= 0.0) continue;
+    const auto& x = sim.particles().position;
+    const Vec3 normal = (x[sim.pairs().second[k]] - x[sim.pairs().first[k]]).normalized();
+    const Vec3 f = a.slots.force[k];
+    const double fn = f.dot(normal), ft = (f - fn * normal).norm();
+    (ft >= 0.999999 * sim.scene().contact_law.sliding_friction * fn ? sliding : sticking) += 1;
+  }
+  CHECK(sliding > 0);
+  CHECK(sticking > 0);
 }
