@@ -2,56 +2,65 @@
 //   bench_kernel --benchmark_filter=Step/particles:20000 --benchmark_min_time=3
 // bench/compare_kernels.sh runs this file (and bench_scene.hpp) against an older kernel too, so both use only the
 // Simulation API.
-// Counters: bond_steps_per_s (bonds x steps / wall time), particles, bonds, contacts (active at the end).
+// Counters: bond_steps_per_s (bonds x steps / wall time), interaction_steps_per_s (bonds and touching contacts,
+// counted at the start, x steps / wall time), particles, bonds, contacts (touching at the start).
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
 #include <map>
 #include <memory>
+#include <utility>
 
 #include "bench_scene.hpp"
 
 using namespace aerobpm;
 
 namespace {
-void report(benchmark::State& state, const Simulation& sim, std::uint64_t steps) {
-  state.counters["bond_steps_per_s"] =
-      benchmark::Counter(double(sim.bonds().size()) * double(steps), benchmark::Counter::kIsRate);
+void report(benchmark::State& state, const Simulation& sim, std::size_t contacts, std::uint64_t steps) {
+  const double bonds = double(sim.bonds().size());
+  state.counters["bond_steps_per_s"] = benchmark::Counter(bonds * double(steps), benchmark::Counter::kIsRate);
+  state.counters["interaction_steps_per_s"] =
+      benchmark::Counter((bonds + double(contacts)) * double(steps), benchmark::Counter::kIsRate);
   state.counters["particles"] = double(sim.particles().size());
-  state.counters["bonds"] = double(sim.bonds().size());
-  state.counters["contacts"] = double(sim.active_contacts());
+  state.counters["bonds"] = bonds;
+  state.counters["contacts"] = double(contacts);
 }
 
 void BM_Step(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
-  omp_set_num_threads(threads);
+  const double squeeze = 0.01 * double(state.range(2));
   // Squeezing takes far longer than the timed steps and Google Benchmark calls this function several times
   // (to pick the iteration count), so every call starts from a copy of one squeezed state. Results do not
   // depend on the thread count, so one state serves every count.
-  static std::map<std::size_t, std::unique_ptr<Simulation>> cache;
-  auto& start = cache[n];
+  static std::map<std::pair<std::size_t, double>, std::unique_ptr<Simulation>> cache;
+  auto& start = cache[{n, squeeze}];
   if (!start) {
     ModelSpec m;
     m.effects = ModelSpec::quasi_static_effects();
-    start = bench::squeezed(n, m);
+    omp_set_num_threads(omp_get_num_procs());  // the squeeze on every core: its result does not depend on them
+    start = bench::squeezed(n, m, squeeze);
   }
+  omp_set_num_threads(threads);
   auto sim = std::make_unique<Simulation>(*start);
+  const std::size_t contacts = sim->active_contacts();
   std::uint64_t steps = 0;
   for (auto _ : state) {
     sim->step();
     ++steps;
   }
-  report(state, *sim, steps);
+  report(state, *sim, contacts, steps);
 }
 }  // namespace
 
 // No MinTime here, so that --benchmark_min_time decides (the library's default is 0.5 s).
+// A fresh state (squeezed by 2 %, few contacts) and a contact-rich one (20 %, about one contact per particle).
 BENCHMARK(BM_Step)
-    ->Args({1000, 1})
-    ->Args({20000, 1})
-    ->Args({20000, 2})
-    ->ArgNames({"particles", "threads"})
+    ->Args({1000, 1, 2})
+    ->Args({20000, 1, 2})
+    ->Args({20000, 2, 2})
+    ->Args({20000, 2, 20})
+    ->ArgNames({"particles", "threads", "squeeze_percent"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -46,10 +46,10 @@ inline void squeeze(Simulation& sim, double lo, double hi, double strain = 0.02)
   sim.wall(1).velocity = Vec3(0, 0, -0.5);
 }
 
-inline std::unique_ptr<Simulation> squeezed(std::size_t n, const ModelSpec& m) {
+inline std::unique_ptr<Simulation> squeezed(std::size_t n, const ModelSpec& m, double strain = 0.02) {
   double lo, hi;
   auto sim = std::make_unique<Simulation>(compression_scene(m, n, lo, hi));
-  squeeze(*sim, lo, hi);
+  squeeze(*sim, lo, hi, strain);
   return sim;
 }
 

@@ -7,19 +7,21 @@
 #   -b  base revision (default: git merge-base HEAD main)
 #   -r  rounds; each round runs both binaries once, in alternating order (default 3)
 #   -t  --benchmark_min_time per case, seconds (default 2)
-#   -f  --benchmark_filter (default: 1k particles on 1 thread, 20k particles on 1 and 2 threads)
+#   -f  --benchmark_filter (default: every case of bench_kernel: 1k particles on 1 thread, 20k on 1 and 2 threads
+#       squeezed by 2 %, 20k on 2 threads squeezed by 20 %)
 #
 # The base is built from a temporary git worktree with the CURRENT bench/bench_kernel.cpp and bench_scene.hpp copied in, so both
 # binaries run the same cases with the same harness and differ only in the kernel. The current tree (with
 # uncommitted changes) is built in build/ (configured Release if it is not yet). Builds use -j1.
-# Prints the median bond-steps/s of the rounds per case and the after/before ratio.
+# Prints the median bond-steps/s and interaction-steps/s (bonds and touching contacts) of the rounds per case and
+# the after/before ratios.
 set -euo pipefail
 
 root=$(git -C "$(dirname "$0")" rev-parse --show-toplevel)
 base=""
 rounds=3
 min_time=2
-filter='Step/particles:(1000/threads:1|20000/threads:[12])/'
+filter='Step/'
 while getopts "b:r:t:f:h" opt; do
   case $opt in
     b) base=$OPTARG ;;
@@ -66,7 +68,7 @@ for ((r = 1; r <= rounds; ++r)); do
     python3 - "$work/$which.$r.json" "round $r/$rounds $which:" <<'EOF'
 import json, sys
 runs = json.load(open(sys.argv[1]))["benchmarks"]
-print(sys.argv[2], " ".join(f"{b['name'][8:-10]}={b['bond_steps_per_s'] / 1e6:.2f}M" for b in runs))
+print(sys.argv[2], " ".join(f"{b['name'][8:-10]}={b['interaction_steps_per_s'] / 1e6:.2f}M" for b in runs))
 EOF
   done
 done
@@ -74,16 +76,21 @@ done
 python3 - "$work" "$rounds" <<'EOF'
 import json, statistics, sys
 work, rounds = sys.argv[1], int(sys.argv[2])
-rates = {}  # case -> which -> [bond-steps/s per round]
+rates = {}  # (counter, case) -> which -> [rate per round]
+counters = ("bond_steps_per_s", "interaction_steps_per_s")
 for which in ("before", "after"):
     for r in range(1, rounds + 1):
         for b in json.load(open(f"{work}/{which}.{r}.json"))["benchmarks"]:
             case = b["name"].removeprefix("BM_Step/").removesuffix("/real_time")
-            rates.setdefault(case, {}).setdefault(which, []).append(b["bond_steps_per_s"])
-print(f"\nmedian of {rounds} rounds, bond-steps/s (min..max in brackets)")
-print(f"{'case':<28} {'before':>24} {'after':>24} {'after/before':>13}")
-for case, by in rates.items():
-    cell = lambda v: f"{statistics.median(v)/1e6:6.2f}M [{min(v)/1e6:.2f}..{max(v)/1e6:.2f}]"
-    ratio = statistics.median(by["after"]) / statistics.median(by["before"])
-    print(f"{case:<28} {cell(by['before']):>24} {cell(by['after']):>24} {ratio:>12.3f}x")
+            for c in counters:
+                rates.setdefault((c, case), {}).setdefault(which, []).append(b[c])
+for c in counters:
+    print(f"\nmedian of {rounds} rounds, {c.removesuffix('_per_s').replace('_', '-')}/s (min..max in brackets)")
+    print(f"{'case':<46} {'before':>24} {'after':>24} {'after/before':>13}")
+    for (counter, case), by in rates.items():
+        if counter != c:
+            continue
+        cell = lambda v: f"{statistics.median(v)/1e6:6.2f}M [{min(v)/1e6:.2f}..{max(v)/1e6:.2f}]"
+        ratio = statistics.median(by["after"]) / statistics.median(by["before"])
+        print(f"{case:<46} {cell(by['before']):>24} {cell(by['after']):>24} {ratio:>12.3f}x")
 EOF

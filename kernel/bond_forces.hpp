@@ -185,25 +185,25 @@ BondPassResult compute_bond_forces(const Law& law, Bonds& bonds, const BondStiff
     // Full blocks load their bonds' own data with wide loads and their ends' with hardware gathers; the last,
     // partly filled block assembles packs from scalars (same values, lanes past the end repeat its last bond).
     const bool full = lanes == kLanes;
-    auto bond = [&](std::size_t l) { return b0 + std::min(l, lanes - 1); };
-    auto own1 = [&](const std::vector<double>& a) {
+    auto bond = [&](std::size_t l) AEROBPM_INLINE { return b0 + std::min(l, lanes - 1); };
+    auto own1 = [&](const std::vector<double>& a) AEROBPM_INLINE {
       return full ? simd::load(a.data() + b0) : gather([&](std::size_t l) { return a[bond(l)]; });
     };
-    auto own3 = [&](const std::vector<Vec3>& a) {
+    auto own3 = [&](const std::vector<Vec3>& a) AEROBPM_INLINE {
       if (full) {
         const simd::Packs3 r = simd::load3(a[b0].data());
         return V3<Pack>{r.x, r.y, r.z};
       }
-      auto c = [&](int k) { return gather([&](std::size_t l) { return a[bond(l)][k]; }); };
+      auto c = [&](int k) AEROBPM_INLINE { return gather([&](std::size_t l) { return a[bond(l)][k]; }); };
       return V3<Pack>{c(0), c(1), c(2)};
     };
-    auto ends3 = [&](const Vec3* a, const std::uint32_t* end) {
+    auto ends3 = [&](const Vec3* a, const std::uint32_t* end) AEROBPM_INLINE {
       if (full) {
         const double* base = a->data();
         return V3<Pack>{simd::gather3(base, end + b0, 0), simd::gather3(base, end + b0, 1),
                         simd::gather3(base, end + b0, 2)};
       }
-      auto c = [&](int k) { return gather([&](std::size_t l) { return a[end[bond(l)]][k]; }); };
+      auto c = [&](int k) AEROBPM_INLINE { return gather([&](std::size_t l) { return a[end[bond(l)]][k]; }); };
       return V3<Pack>{c(0), c(1), c(2)};
     };
 
@@ -236,12 +236,12 @@ BondPassResult compute_bond_forces(const Law& law, Bonds& bonds, const BondStiff
       bonds.max_compression[b] = c_max;
     }
 
-    const detail::BeamUpdate<Pack> u(m, simd::load(sigma), own1(k.area), own1(k.shear), own1(k.bending), own1(k.torsion),
-                                     own1(bonds.torsion_moment), dt);
+    const detail::BeamUpdate<Pack> u(m, simd::load(sigma), own1(k.area), own1(k.shear), own1(k.bending),
+                                     own1(k.torsion), own1(bonds.torsion_moment), dt);
     bool all_live = full;
     for (std::size_t l = 0; l < kLanes; ++l) all_live = all_live && live[l];
     if (all_live) {
-      auto put3 = [](const V3<Pack>& a, std::vector<Vec3>& to, std::size_t at) {
+      auto put3 = [](const V3<Pack>& a, std::vector<Vec3>& to, std::size_t at) AEROBPM_INLINE {
         simd::store3(a.x, a.y, a.z, to[at].data());
       };
       put3(u.ft, bonds.tangential_force, b0);
@@ -255,7 +255,7 @@ BondPassResult compute_bond_forces(const Law& law, Bonds& bonds, const BondStiff
     for (std::size_t l = 0; l < lanes; ++l) {
       const std::size_t b = b0 + l;
       if (!live[l]) continue;
-      auto put = [l](const V3<Pack>& a, Vec3& to) { to = Vec3(a.x[l], a.y[l], a.z[l]); };
+      auto put = [l](const V3<Pack>& a, Vec3& to) AEROBPM_INLINE { to = Vec3(a.x[l], a.y[l], a.z[l]); };
       put(u.ft, bonds.tangential_force[b]);
       put(u.mb, bonds.bending_moment[b]);
       bonds.torsion_moment[b] = u.mt[l];

@@ -116,22 +116,27 @@ void compute_pair_forces(const ContactLaw& law, const PairList& pairs, const Pai
     const std::uint32_t* first = pairs.first.data() + k0;
     const std::uint32_t* second = pairs.second.data() + k0;
     if (!full) {
-      for (std::size_t l = 0; l < kLanes; ++l) fi[l] = first[std::min(l, lanes - 1)], si[l] = second[std::min(l, lanes - 1)];
+      for (std::size_t l = 0; l < kLanes; ++l) {
+        const std::size_t last = std::min(l, lanes - 1);
+        fi[l] = first[last], si[l] = second[last];
+      }
       first = fi, second = si;
     }
-    auto ends3 = [&](const double* a, const std::uint32_t* end) {
+    auto ends3 = [&](const double* a, const std::uint32_t* end) AEROBPM_INLINE {
       return V3<Pack>{simd::gather3(a, end, 0), simd::gather3(a, end, 1), simd::gather3(a, end, 2)};
     };
-    auto own1 = [&](const std::vector<double>& a) {
+    auto own1 = [&](const std::vector<double>& a) AEROBPM_INLINE {
       return full ? simd::load(a.data() + k0)
                   : simd::gather([&](std::size_t l) { return a[k0 + std::min(l, lanes - 1)]; });
     };
-    auto own3 = [&](const std::vector<Vec3>& a) {
+    auto own3 = [&](const std::vector<Vec3>& a) AEROBPM_INLINE {
       if (full) {
         const simd::Packs3 q = simd::load3(a[k0].data());
         return V3<Pack>{q.x, q.y, q.z};
       }
-      auto c = [&](int k) { return simd::gather([&](std::size_t l) { return a[k0 + std::min(l, lanes - 1)][k]; }); };
+      auto c = [&](int k) AEROBPM_INLINE {
+        return simd::gather([&](std::size_t l) { return a[k0 + std::min(l, lanes - 1)][k]; });
+      };
       return V3<Pack>{c(0), c(1), c(2)};
     };
     const V3<Pack> xi = ends3(x, first), xj = ends3(x, second);
@@ -155,13 +160,15 @@ void compute_pair_forces(const ContactLaw& law, const PairList& pairs, const Pai
                    mj = detail::select(u.touch, u.moment_second, none), sp = detail::select(u.touch, u.spring, none);
     const Pack kn = simd::select(u.touch, u.stiffness, zero);
     if (full) {
-      auto put3 = [&](const V3<Pack>& a, std::vector<Vec3>& to) { simd::store3(a.x, a.y, a.z, to[k0].data()); };
+      auto put3 = [&](const V3<Pack>& a, std::vector<Vec3>& to) AEROBPM_INLINE {
+        simd::store3(a.x, a.y, a.z, to[k0].data());
+      };
       put3(f, out.force), put3(mi, out.moment_first), put3(mj, out.moment_second), put3(sp, spring);
       simd::store(kn, out.stiffness.data() + k0);
       continue;
     }
     for (std::size_t l = 0; l < lanes; ++l) {
-      auto put = [l](const V3<Pack>& a, Vec3& to) { to = Vec3(a.x[l], a.y[l], a.z[l]); };
+      auto put = [l](const V3<Pack>& a, Vec3& to) AEROBPM_INLINE { to = Vec3(a.x[l], a.y[l], a.z[l]); };
       put(f, out.force[k0 + l]), put(mi, out.moment_first[k0 + l]), put(mj, out.moment_second[k0 + l]);
       put(sp, spring[k0 + l]);
       out.stiffness[k0 + l] = kn[l];

@@ -1,6 +1,6 @@
 #pragma once
-// Packs of kLanes doubles for the bond and contact loops (the GCC/Clang vector extension: the compiler maps a pack to the
-// widest registers the target has, AVX-512, AVX2 or SSE2). Pack arithmetic is lane-wise IEEE arithmetic, and
+// Packs of kLanes doubles for the bond and contact loops (the GCC/Clang vector extension: the compiler maps a pack
+// to the widest registers the target has, AVX-512, AVX2 or SSE2). Pack arithmetic is lane-wise IEEE arithmetic, and
 // the project compiles in ISO mode (no contraction into FMA), so code written once for T = double and for
 // T = Pack gives bitwise the same number in every lane as the scalar code gives for that lane's input.
 #include <cmath>
@@ -9,6 +9,10 @@
 #if defined(__AVX__)
 #include <immintrin.h>
 #endif
+
+// For the lambdas of the pack loops: GCC leaves some out of line in a function this large, and a call per pack
+// operand cost 2.5-7 % of a step (perf of 10k and 100k-particle runs).
+#define AEROBPM_INLINE __attribute__((always_inline))
 
 namespace aerobpm::simd {
 
