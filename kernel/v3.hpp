@@ -52,6 +52,5 @@ template <class M, class T>
 
 [[gnu::always_inline]] inline V3<double> load(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 [[gnu::always_inline]] inline void store(const V3<double>& a, Vec3& v) { v.x() = a.x, v.y() = a.y, v.z() = a.z; }
-[[gnu::always_inline]] inline Vec3 to_vec3(const V3<double>& a) { return {a.x, a.y, a.z}; }
 
 }  // namespace aerobpm::detail
