@@ -5,8 +5,12 @@
 //   bound_even     the bound of the previous kernel: each particle's mass split evenly among its interactions
 //   bound_slack    bound_split with every collapsed bond that is not in tension (c >= c_max) counted as intact
 //   steps_split, steps_even   the steps the loading would have taken so far at safety * each bound
+// and below each line, on the same state: the element bound alone, the row-sum bound after 0-16 power steps
+// (undamped, kernel/row_sum_bound.hpp) and a lower bound on the exact limit (300 power iterations on K itself).
 // The punch moves at the config's speed with the ramp (no slow start), so the states are close to the experiment's.
+// With PROBE_TIME set it prints instead the cost of one estimate of the first state for each power-step setting.
 //   probe_time_step CONFIG [strain_every]
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -71,6 +75,36 @@ double even_split_bound(const Simulation& sim, const std::array<double, 3>& rati
   return 2.0 / std::sqrt(worst);
 }
 
+// A lower bound on the largest eigenvalue of M^-1 K: the Rayleigh quotient after `iterations` power steps on
+// M^-1/2 K M^-1/2 (positive semi-definite, so its dominant eigenvalue is the largest), from a fixed start.
+double power_estimate(const Scene& s, const BondStiffness& k, const std::array<double, 3>& ratio,
+                      const ContactState& c, int iterations) {
+  const AssembledStiffness K(s, k, ratio, c);
+  const std::size_t n = K.dofs();
+  std::vector<double> scale(n), x(n), z(n), y(n);
+  for (std::size_t i = 0; i < s.particles.size(); ++i)
+    for (std::size_t d = 0; d < 3; ++d)
+      scale[kDofs * i + d] = 1.0 / std::sqrt(s.particles.mass[i]),
+      scale[kDofs * i + 3 + d] = 1.0 / std::sqrt(s.particles.inertia[i]);
+  std::uint64_t state = 12345;
+  for (auto& v : x) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    v = double(state >> 11) * 0x1p-53 - 0.5;
+  }
+  double rq = 0.0;
+  for (int it = 0; it < iterations; ++it) {
+    double norm = 0.0;
+    for (double v : x) norm += v * v;
+    norm = std::sqrt(norm);
+    for (std::size_t r = 0; r < n; ++r) x[r] /= norm, z[r] = scale[r] * x[r];
+    K.multiply(z, y, false);
+    rq = 0.0;
+    for (std::size_t r = 0; r < n; ++r) y[r] *= scale[r], rq += x[r] * y[r];
+    x = y;
+  }
+  return rq;
+}
+
 ContactState contacts_of(const Simulation& sim) {
   ContactState c;
   c.pairs = &sim.pairs(), c.pair_slots = &sim.pair_slots();
@@ -104,6 +138,20 @@ int main(int argc, char** argv) {
       sim.scene().bond_law);
   BondStiffness k;
   k.compute(sim.scene().bonds);
+  if (std::getenv("PROBE_TIME")) {  // the cost of one estimate of the first state, per power-step setting
+    for (int ps : {2, -1, 0, 1, 2, 4}) {
+      Scene s = sim.scene();
+      s.solver.time_step_power_steps = ps;
+      TimeStepEstimate est;
+      AssembledStiffness work;
+      estimate_time_step(s, k, ratio, contacts_of(sim), est, work);  // as a run does: memory kept between estimates
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int r = 0; r < 50; ++r) estimate_time_step(s, k, ratio, contacts_of(sim), est, work);
+      std::printf("estimate with power steps %d: %.2f ms\n", ps,
+                  std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / 50);
+    }
+    return 0;
+  }
   const double safety = sim.scene().solver.time_step_safety;
   std::size_t last_collapsed = 0;
   double next = 0.0, steps_split = 0.0, steps_even = 0.0, bound_even = even_split_bound(sim, ratio, k);
@@ -139,10 +187,16 @@ int main(int argc, char** argv) {
       if ((b.length0[q] - len) / b.length0[q] < b.max_compression[q]) ++tension;
       else slack.bonds.status[q] = BondStatus::intact;
     }
+    const ContactState cs = contacts_of(sim);
+    const double element = estimate_time_step(s, k, ratio, cs).element;
     std::printf("%.3f %.4g %.4g %.4g %.4g %zu %zu %zu %.0f %.0f %s\n", strain, sim.time_step(),
                 sim.time_step_estimate().bound, even_split_bound(sim, ratio, k),
-                estimate_time_step(slack, k, ratio, contacts_of(sim)).bound, collapsed, tension,
+                estimate_time_step(slack, k, ratio, cs).bound, collapsed, tension,
                 sim.active_contacts(), steps_split, steps_even, sim.time_step_estimate().limited_by.c_str());
+    std::printf("  element %.4g rows:", 2 / std::sqrt(element));
+    for (int ps : {0, 1, 2, 4, 8, 16})
+      std::printf(" %d:%.4g", ps, 2 / std::sqrt(row_sum_bound(s, k, ratio, cs, ps).eigenvalue));
+    std::printf(" power(300, lower bound on the exact) %.4g\n", 2 / std::sqrt(power_estimate(s, k, ratio, cs, 300)));
     std::fflush(stdout);
     if (strain >= spec.max_strain) break;
   }

@@ -11,6 +11,7 @@ add_library(aerobpm_kernel
   params.cpp
   particles.cpp
   ranks.cpp
+  row_sum_bound.cpp
   simulation.cpp
   time_step.cpp
   walls.cpp

@@ -29,6 +29,14 @@ struct ContactSlots {
   }
 };
 
+// The contacts a time-step bound looks at: the lists and their slots (null when the effect is off).
+struct ContactState {
+  const PairList* pairs = nullptr;
+  const ContactSlots* pair_slots = nullptr;
+  const WallPairList* wall_pairs = nullptr;
+  const ContactSlots* wall_slots = nullptr;
+};
+
 // Per pair constants of the contact law, computed when the Verlet list is built (not every step).
 struct PairConstants {
   std::vector<double> radius, mass, e_star, g_star, inertia;  // R*, m*, E*, G*, I_i I_j / (I_i + I_j)

@@ -43,6 +43,10 @@ inline double effective_youngs(double e1, double nu1, double e2, double nu2) {
 inline double effective_shear(double e1, double nu1, double e2, double nu2) {
   return 1.0 / (2.0 * (2.0 - nu1) * (1.0 + nu1) / e1 + 2.0 * (2.0 - nu2) * (1.0 + nu2) / e2);
 }
+// k_t / k_n of a contact: Mindlin's 8 G* a over Hertz's 2 E* a (for the time-step bounds).
+inline double tangential_stiffness_ratio(double e1, double nu1, double e2, double nu2) {
+  return 4.0 * effective_shear(e1, nu1, e2, nu2) / effective_youngs(e1, nu1, e2, nu2);
+}
 
 // One contact, or one per lane (T = double or simd::Pack; the law is written once for both, bit for bit).
 template <class T>

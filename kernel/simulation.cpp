@@ -287,13 +287,10 @@ ContactState Simulation::contact_state() const {
 }
 
 void Simulation::update_time_step() {
-  apply_time_step(estimate_time_step(scene_, stiffness_, status_ratios(), contact_state()));
-}
-
-void Simulation::apply_time_step(const TimeStepEstimate& e) {
-  estimate_ = e;
+  estimate_time_step(scene_, stiffness_, status_ratios(), contact_state(), estimate_, time_step_work_);
+  const TimeStepEstimate& e = estimate_;
   status_seen_ = scene_.bonds.status;
-  eig_max_ = std::isfinite(e.bound) ? 4.0 / (e.bound * e.bound) : 0.0;
+  eig_element_ = e.element;
   dt_ = e.dt;
 }
 
@@ -307,13 +304,14 @@ void Simulation::follow_state_changes() {
   for (std::size_t q = 0; q < b.size(); ++q) {
     const BondStatus was = status_seen_[q], now = b.status[q];
     if (was == now) continue;
-    const double dt = element.bond_translational(q, now) - element.bond_translational(q, was);
+    const double dw = element.bond_translational(q, now) - element.bond_translational(q, was);
     const double dr = element.bond_rotational(q, now) - element.bond_rotational(q, was);
     for (const std::uint32_t i : {b.first[q], b.second[q]}) {
-      split.translational[i] += dt / p.mass[i];
+      split.translational[i] += dw / p.mass[i];
       split.rotational[i] += dr / p.inertia[i];
       touched_.push_back(i);
     }
+    if (!estimate_.rows.empty()) raise_for_bond(estimate_.rows, scene_, stiffness_, q, dw);
     status_seen_[q] = now;
   }
   // Every interaction of a touched particle: its share of that particle's mass changed.
@@ -335,9 +333,13 @@ void Simulation::follow_state_changes() {
         if (wall_slots_.stiffness[k] > 0.0)
           eig = std::max(eig, element.wall(split, wall_pairs_, wall_slots_.stiffness[k], k));
   }
-  if (eig > eig_max_) {
-    eig_max_ = eig;
-    estimate_.bound = 2.0 / std::sqrt(eig_max_);
+  // Both bounds hold for the new state; the step follows the larger (each is safe).
+  eig_element_ = std::max(eig_element_, eig);
+  estimate_.eigenvalue = std::min(eig_element_, estimate_.rows.eigenvalue);
+  const double bound = std::max(damped_step_bound(eig_element_, estimate_.damping),
+                                estimate_.rows.empty() ? 0.0 : estimate_.rows.step);
+  if (bound < estimate_.bound) {
+    estimate_.bound = bound;
     estimate_.limited_by = "a bond that changed state";
     dt_ = estimate_.dt = std::min(dt_, scene_.solver.time_step_safety * estimate_.bound);
   }

@@ -65,7 +65,6 @@ class Simulation {
   void kick();
   [[noreturn]] void report_instability(std::uint32_t particle) const;
   std::array<double, 3> status_ratios() const;
-  void apply_time_step(const TimeStepEstimate& e);
   ContactState contact_state() const;
   // After bonds changed state: moves their weights in the mass split and bounds every interaction of their
   // particles again (the others' bounds are unchanged); lowers the step from the next one on if needed.
@@ -89,9 +88,10 @@ class Simulation {
   double max_drift2_ = 0.0;  // largest squared displacement since the last neighbour build (particles, walls)
 
   TimeStepEstimate estimate_;
+  AssembledStiffness time_step_work_;    // the row-sum bound's assembly, kept between estimates
   std::vector<BondStatus> status_seen_;  // bond status the mass split of estimate_ knows
   std::vector<std::uint32_t> touched_;   // particles whose split a state change moved (scratch)
-  double eig_max_ = 0.0;
+  double eig_element_ = 0.0;  // the element bound's eigenvalue, raised by state changes since the last estimate
   double dt_ = 0.0;
   double time_ = 0.0;
   std::uint64_t steps_ = 0;

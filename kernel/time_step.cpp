@@ -17,11 +17,6 @@ double rayleigh_time(double r, double m, double e, double nu) {
 }
 
 namespace {
-// k_t / k_n of a Mindlin contact: 8 G* a / (2 E* a).
-double tangential_ratio(double e1, double n1, double e2, double n2) {
-  return 4.0 * effective_shear(e1, n1, e2, n2) / effective_youngs(e1, n1, e2, n2);
-}
-
 bool any_contact(const ContactState& c) {
   if (c.pairs)
     for (double k : c.pair_slots->stiffness)
@@ -100,7 +95,8 @@ double ElementBound::bond(const MassSplit& m, std::size_t q, const char** mode) 
 double ElementBound::pair(const MassSplit& m, const PairList& pairs, double kn, std::size_t k, const char** mode) const {
   const Particles& p = s_.particles;
   const std::uint32_t i = pairs.first[k], j = pairs.second[k];
-  const double kt = kn * tangential_ratio(p.youngs_modulus[i], p.poisson[i], p.youngs_modulus[j], p.poisson[j]);
+  const double kt =
+      kn * tangential_stiffness_ratio(p.youngs_modulus[i], p.poisson[i], p.youngs_modulus[j], p.poisson[j]);
   const double wm = m.translational[i] + m.translational[j];
   return larger(kn * wm, "normal",
                 kt * (wm + p.radius[i] * p.radius[i] * m.rotational[i] + p.radius[j] * p.radius[j] * m.rotational[j]),
@@ -112,18 +108,27 @@ double ElementBound::wall(const MassSplit& m, const WallPairList& walls, double 
   const Particles& p = s_.particles;
   const std::uint32_t i = walls.particle[k];
   const Wall& w = s_.walls[walls.wall[k]];
-  const double kt = kn * tangential_ratio(p.youngs_modulus[i], p.poisson[i], w.youngs_modulus, w.poisson);
+  const double kt = kn * tangential_stiffness_ratio(p.youngs_modulus[i], p.poisson[i], w.youngs_modulus, w.poisson);
   return larger(kn * m.translational[i], "normal",
                 kt * (m.translational[i] + p.radius[i] * p.radius[i] * m.rotational[i]), "tangential", mode);
 }
 
 TimeStepEstimate estimate_time_step(const Scene& s, const BondStiffness& k, const std::array<double, 3>& ratio,
                                     const ContactState& c) {
+  TimeStepEstimate est;
+  AssembledStiffness work;
+  estimate_time_step(s, k, ratio, c, est, work);
+  return est;
+}
+
+void estimate_time_step(const Scene& s, const BondStiffness& k, const std::array<double, 3>& ratio,
+                        const ContactState& c, TimeStepEstimate& est, AssembledStiffness& work) {
   const Particles& p = s.particles;
   const Bonds& b = s.bonds;
   const ElementBound element(s, k, ratio);
-  TimeStepEstimate est;
   est.split = element.split(c);
+  est.limited_by.clear();
+  est.rayleigh = 0.0;
   // The largest eigenvalue and where it is; the name is formatted once at the end.
   double worst = 0.0;
   const char* kind = "";
@@ -150,8 +155,24 @@ TimeStepEstimate estimate_time_step(const Scene& s, const BondStiffness& k, cons
     else element.wall(est.split, *c.wall_pairs, c.wall_slots->stiffness[index], index, &mode);
     est.limited_by = fmt::format("{} {} ({})", kind, index, mode);
   }
-
-  est.bound = worst > 0.0 ? 2.0 / std::sqrt(worst) : std::numeric_limits<double>::infinity();
+  est.element = worst;
+  // The element bound's slack has covered the contacts' damping so far (its step is kept as it was); the row
+  // sums come close to the exact limit, so with them the damping enters both steps (docs/kernel.md).
+  est.damping = 0.0;
+  double rows_step = 0.0;  // none: the element bound alone
+  if (s.solver.time_step_power_steps >= 0 && worst > 0.0) {
+    row_sum_bound(s, k, ratio, c, s.solver.time_step_power_steps, work, est.rows);
+    est.damping = est.rows.damping_rate;
+    rows_step = est.rows.step;
+  } else {
+    est.rows = RowSumBound{};
+  }
+  // Both bound the same stable step from below: the larger is safe.
+  est.eigenvalue = std::min(worst, est.rows.eigenvalue);
+  est.bound = std::max(damped_step_bound(worst, est.damping), rows_step);
+  if (rows_step > damped_step_bound(worst, est.damping))
+    est.limited_by = fmt::format("row sums at particle {} ({})", est.rows.worst / kDofs,
+                                 est.rows.worst % kDofs < 3 ? "translation" : "rotation");
   est.dt = s.solver.time_step_safety * est.bound;
   // The Rayleigh bound applies while contacts exist: a scene whose particles do not touch runs with the same step
   // whether contacts are switched on or off.
@@ -172,7 +193,6 @@ TimeStepEstimate estimate_time_step(const Scene& s, const BondStiffness& k, cons
   }
   if (!std::isfinite(est.dt) || est.dt <= 0.0)
     throw std::runtime_error("time step: the scene has no interaction that sets a time step (no bonds or contacts)");
-  return est;
 }
 
 }  // namespace aerobpm

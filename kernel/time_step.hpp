@@ -13,7 +13,11 @@
 //   shear+bend k_t (1/m_i' + 1/m_j' + (L/2)^2 (1/I_i' + 1/I_j')) + k_b (1/I_i' + 1/I_j')
 //   torsion    k_tw (1/I_i' + 1/I_j')
 // and a contact its current Hertz stiffness k_n = 2 E* a and Mindlin k_t = 8 G* a (levers = radii).
-// dt = safety * 2 / sqrt(max eigenvalue), and while contacts are active also <= rayleigh_fraction * Rayleigh time.
+// The row-sum bound (row_sum_bound.hpp) is a second rigorous bound of the same eigenvalue; the step is the
+// larger of the two (either is safe).
+// With the row sums on, the step is that of the damped system (damped_step_bound, row_sum_bound.hpp): the
+// element bound's with the largest damping rate of the contacts' dampers, the row sums' row by row.
+// dt = safety * that bound, and while contacts are active also <= rayleigh_fraction * Rayleigh time.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -21,16 +25,10 @@
 
 #include "kernel/bond_forces.hpp"
 #include "kernel/contact_forces.hpp"
+#include "kernel/row_sum_bound.hpp"
 #include "kernel/scene.hpp"
 
 namespace aerobpm {
-
-struct ContactState {
-  const PairList* pairs = nullptr;
-  const ContactSlots* pair_slots = nullptr;
-  const WallPairList* wall_pairs = nullptr;
-  const ContactSlots* wall_slots = nullptr;
-};
 
 // The split of the element bound: per particle T_i / m_i and D_i / I_i.
 struct MassSplit {
@@ -63,7 +61,11 @@ class ElementBound {
 
 struct TimeStepEstimate {
   double dt = 0.0;              // the step to use (safety applied)
-  double bound = 0.0;           // 2 / sqrt(max eigenvalue), before the safety factor
+  double bound = 0.0;           // the stable step before the safety factor: the larger of the two bounds' steps
+  double eigenvalue = 0.0;      // the bound on the largest eigenvalue of M^-1 K: the smaller of the two below
+  double element = 0.0;         // the element bound's largest eigenvalue
+  double damping = 0.0;         // bound on the largest eigenvalue of M^-1 C, the contacts' viscous dampers
+  RowSumBound rows;             // the row-sum bound (eigenvalue infinite when solver.time_step_power_steps < 0)
   double rayleigh = 0.0;        // smallest Rayleigh time (0 when contacts are off)
   std::string limited_by;       // which interaction sets it, for logs
   MassSplit split;              // of the estimate, for updates when a bond changes state
@@ -71,6 +73,9 @@ struct TimeStepEstimate {
 
 TimeStepEstimate estimate_time_step(const Scene& scene, const BondStiffness& k, const std::array<double, 3>& status_ratio,
                                     const ContactState& contacts);
+// The same into `into`, reusing its memory and that of `work` (a run estimates every few hundred steps).
+void estimate_time_step(const Scene& scene, const BondStiffness& k, const std::array<double, 3>& status_ratio,
+                        const ContactState& contacts, TimeStepEstimate& into, AssembledStiffness& work);
 
 // The Rayleigh time of one sphere: pi r sqrt(rho / G) / (0.1631 nu + 0.8766).
 double rayleigh_time(double radius, double mass, double youngs_modulus, double poisson);
