@@ -106,7 +106,7 @@ TEST_CASE("without the wall keys the walls are steel, bit for bit the force of a
 }
 
 TEST_CASE("the time-step bound of a wall contact follows the wall material", "[walls][compression]") {
-  // One free sphere on the platform: the largest eigenvalue is that of the tangential mode
+  // One free sphere on the platform: the bound is 2 / sqrt(largest eigenvalue), the tangential mode
   // k_t (1/m + r^2/I) = k_t 3.5 / m with k_t = 8 G* a (the normal mode k_n / m is smaller).
   ModelSpec model = soft_model();
   model.solver.rayleigh_fraction = 10.0;  // the contact bound, not the Rayleigh time, sets the step
@@ -123,10 +123,10 @@ TEST_CASE("the time-step bound of a wall contact follows the wall material", "[w
     const double g_star = 1.0 / (2.0 * (2.0 - nu) * (1.0 + nu) / e +
                                  2.0 * (2.0 - spec.platform_poisson) * (1.0 + spec.platform_poisson) /
                                      spec.platform_youngs);
-    const double eigenvalue = 8.0 * g_star * a * 3.5 / m;
+    const double bound = 2.0 / std::sqrt(8.0 * g_star * a * 3.5 / m);
     INFO(keys);
     CHECK(sim.time_step_estimate().limited_by.find("wall contact") != std::string::npos);
-    CHECK(std::abs(sim.time_step_estimate().eigenvalue / eigenvalue - 1.0) < 1e-12);
+    CHECK(std::abs(sim.time_step_estimate().bound / bound - 1.0) < 1e-12);
   }
 }
 

@@ -23,9 +23,6 @@ Scene prescribed_pair() {
   Scene s = test::bonded_pair();
   s.bond_law = LinearElasticLaw{};
   s.particles.prescribed = {1, 1};
-  // The rigid rotations below set chord velocities for one step size throughout: no re-estimate of the step
-  // (the row-sum bound of the time step, taken along the global axes, follows the pair's orientation).
-  s.solver.time_step_interval = 1000000000;
   return s;
 }
 

@@ -193,3 +193,35 @@ TEST_CASE("row-sum bound: a bond that collapses raises the rows of its ends at o
   }
 }
 
+
+TEST_CASE("row-sum bound: in a squeeze, the step after each collapse stays within the exact limit", "[time_step]") {
+  // The block squeezed between its prescribed top and bottom layers with the row sums on and no full estimate after
+  // the first, so that only the updates on state changes move the step.
+  Scene s = bonds_only(test::bonded_block(4, 4, 4, 9));
+  s.bond_law = AerogelLaw{0.0352, -0.3, 60.0};
+  s.solver.time_step_interval = 1000000;
+  s.solver.time_step_power_steps = 1;
+  s.effects.damping = true;
+  const double a = 370e-6;
+  for (std::size_t i = 0; i < s.particles.size(); ++i) {
+    const double z = s.particles.position[i].z();
+    if (z > 2.5 * a) s.particles.prescribed[i] = 1, s.particles.velocity[i] = Vec3(0, 0, -1.0);
+    if (z < 0.5 * a) s.particles.prescribed[i] = 1;
+  }
+  Simulation sim(s);
+  const BondStiffness bk = stiffness_of(sim.scene().bonds);
+  std::size_t checks = 0, collapsed = 0;
+  while (sim.count_bonds(BondStatus::collapsed) < 40 && sim.step_count() < 200000) {
+    sim.step();
+    const std::size_t now = sim.count_bonds(BondStatus::collapsed);
+    if (now == collapsed) continue;
+    collapsed = now;
+    const Scene& state = sim.scene();
+    const double exact =
+        largest_eigenvalue(assembled_matrix(AssembledStiffness(state, bk, ratios(state), {}), false), state);
+    CHECK(sim.time_step() / state.solver.time_step_safety <= 2.0 / std::sqrt(exact) * (1.0 + 1e-12));
+    ++checks;
+  }
+  CHECK(collapsed >= 40);
+  CHECK(checks >= 10);
+}

@@ -83,7 +83,7 @@ TEST_CASE("time step: equal bonds share each particle's mass evenly, as before",
   s.bond_law = LinearElasticLaw{};
   const Simulation sim(s);
   const double even = even_split_bound(s, {1.0, 1.0, 0.0});
-  CHECK(std::abs(2.0 / std::sqrt(sim.time_step_estimate().element) / even - 1.0) < 1e-12);
+  CHECK(std::abs(sim.time_step_estimate().bound / even - 1.0) < 1e-12);
   CHECK(sim.time_step_estimate().bound <= 2.0 / std::sqrt(exact_largest_eigenvalue(s, {1.0, 1.0, 0.0})));
 }
 
@@ -108,7 +108,8 @@ TEST_CASE("time step: with stiff collapsed bonds among intact ones the bound sta
 
 TEST_CASE("time step: a bond that collapses moves its particles' shares at once", "[time_step]") {
   // The block squeezed between its prescribed top and bottom layers (no contacts, so between full estimates only
-  // the bonds' states change): after each change the step must stay within the exact limit of the new state.
+  // the bonds' states change): after each change the step must not exceed the one a full estimate of that state
+  // gives (it may be smaller: it keeps the earlier, larger maxima).
   Scene s = bonds_only(test::bonded_block(4, 4, 4, 9));
   s.bond_law = AerogelLaw{0.0352, -0.3, 60.0};
   s.solver.time_step_interval = 1000000;  // no full estimate after the first: only the updates on state changes
@@ -126,10 +127,9 @@ TEST_CASE("time step: a bond that collapses moves its particles' shares at once"
     const std::size_t now = sim.count_bonds(BondStatus::collapsed);
     if (now == collapsed) continue;
     collapsed = now;
-    // Whichever bound sets the step (the element bound with its shares moved, or the raised row sums), the step
-    // before its safety factor stays within the exact limit of the new state.
-    const double limit = 2.0 / std::sqrt(exact_largest_eigenvalue(sim.scene(), {1.0, 60.0, 0.0}));
-    CHECK(sim.time_step() / sim.scene().solver.time_step_safety <= limit * (1.0 + 1e-12));
+    Simulation fresh(sim);
+    fresh.update_time_step();
+    CHECK(sim.time_step() <= fresh.time_step() * (1.0 + 1e-12));
     ++checks;
   }
   CHECK(collapsed >= 40);
