@@ -106,8 +106,11 @@ void for_each_contact(const Scene& s, const ContactState& contacts, F&& f) {
       const std::uint32_t i = pl.first[q], j = pl.second[q];
       const double kt =
           kn * tangential_stiffness_ratio(p.youngs_modulus[i], p.poisson[i], p.youngs_modulus[j], p.poisson[j]);
-      f(AssembledStiffness::Coupling{i, j, (p.position[j] - p.position[i]).normalized(), kn, kt, 0.0, 0.0,
-                                     p.radius[i], p.radius[j]},
+      const Vec3 d = p.position[j] - p.position[i];
+      const double dist = d.norm(), half_overlap = 0.5 * (p.radius[i] + p.radius[j] - dist);
+      // Levers from each centre to the contact point, as the kernel's.
+      f(AssembledStiffness::Coupling{i, j, d / dist, kn, kt, 0.0, 0.0, p.radius[i] - half_overlap,
+                                     p.radius[j] - half_overlap},
         p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]));
     }
   }
@@ -119,9 +122,9 @@ void for_each_contact(const Scene& s, const ContactState& contacts, F&& f) {
       const std::uint32_t i = wl.particle[q];
       const Wall& w = s.walls[wl.wall[q]];
       const double kt = kn * tangential_stiffness_ratio(p.youngs_modulus[i], p.poisson[i], w.youngs_modulus, w.poisson);
-      f(AssembledStiffness::Coupling{i, i, -wall_geometry(w, p.position[i]).normal, kn, kt, 0.0, 0.0, p.radius[i],
-                                     0.0},
-        p.mass[i]);
+      const WallGeometry g = wall_geometry(w, p.position[i]);
+      const double lever = 0.5 * (p.radius[i] + g.distance);  // r - overlap / 2, as the kernel's
+      f(AssembledStiffness::Coupling{i, i, -g.normal, kn, kt, 0.0, 0.0, lever, 0.0}, p.mass[i]);
     }
   }
 }
@@ -136,9 +139,11 @@ void AssembledStiffness::assemble(const Scene& s, const BondStiffness& k, const 
     const BondStatus st = b.status[q];
     if (st == BondStatus::broken) continue;
     const std::uint32_t i = b.first[q], j = b.second[q];
-    const double h = 0.5 * b.length0[q];
-    couple({i, j, (p.position[j] - p.position[i]).normalized(), ratio[static_cast<int>(st)] * k.normal[q],
-            k.shear[q], k.bending[q], k.torsion[q], h, h});
+    const Vec3 d = p.position[j] - p.position[i];
+    const double len = d.norm();
+    // The kernel's shear acts at the current centre (lever |d| / 2); L0 / 2 as the element bound, if longer.
+    const double h = 0.5 * std::max(len, b.length0[q]);
+    couple({i, j, d / len, ratio[static_cast<int>(st)] * k.normal[q], k.shear[q], k.bending[q], k.torsion[q], h, h});
   }
   for_each_contact(s, contacts, [&](const Coupling& c, double) { couple(c); });
 }
@@ -191,24 +196,29 @@ void AssembledStiffness::multiply(std::span<const double> z, std::span<double> y
 }
 
 double damped_step_bound(double eigenvalue, double damping) {
-  if (!(eigenvalue > 0.0)) return std::numeric_limits<double>::infinity();
+  if (!(eigenvalue > 0.0)) return damping > 0.0 ? 2.0 / damping : std::numeric_limits<double>::infinity();
   if (damping == 0.0) return 2.0 / std::sqrt(eigenvalue);
   return 4.0 / (damping + std::sqrt(damping * damping + 4.0 * eigenvalue));
 }
 
+double local_damping_amplification(const Scene& s) {
+  return s.effects.damping ? 1.0 + s.solver.local_damping : 1.0;
+}
+
 namespace {
 // Row r's share of the bounds: its eigenvalue bound k_r and its damped step.
-void offer_row(RowWeights& w, const std::vector<double>& mass, std::size_t r) {
+void offer_row(RowWeights& w, const std::vector<double>& mass, double amplification, std::size_t r) {
   const double scale = 1.0 / (mass[r] * w.weight[r]);
   const double k = w.row[r] * scale;
   w.eigenvalue = std::max(w.eigenvalue, k);
-  const double step = damped_step_bound(k, w.damping.empty() ? 0.0 : w.damping[r] * scale);
+  double step = damped_step_bound(amplification * k, w.damping.empty() ? 0.0 : w.damping[r] * scale);
+  if (!std::isfinite(k) || std::isnan(step)) step = 0.0;  // a broken row must not let the step grow
   if (step < w.step) w.step = step, w.worst = r;
 }
 
-void find_largest(RowWeights& w, const std::vector<double>& mass) {
+void find_largest(RowWeights& w, const std::vector<double>& mass, double amplification) {
   w.eigenvalue = 0.0, w.step = std::numeric_limits<double>::infinity(), w.worst = 0;
-  for (std::size_t r = 0; r < w.row.size(); ++r) offer_row(w, mass, r);
+  for (std::size_t r = 0; r < w.row.size(); ++r) offer_row(w, mass, amplification, r);
 }
 
 void take_smaller(RowSumBound& b) {
@@ -220,8 +230,8 @@ void take_smaller(RowSumBound& b) {
                                        : std::min(b.gershgorin.eigenvalue, b.refined.eigenvalue);
 }
 
-void raise_rows(RowWeights& w, const std::vector<double>& mass, std::uint32_t i, std::uint32_t j, const Vec3& n,
-                double stiffness) {
+void raise_rows(RowWeights& w, const std::vector<double>& mass, double amplification, std::uint32_t i,
+                std::uint32_t j, const Vec3& n, double stiffness) {
   const double* zi = w.weight.data() + kDofs * i;
   const double* zj = w.weight.data() + kDofs * j;
   double reach = 0.0;  // |b|^T z over both ends' translations
@@ -230,7 +240,7 @@ void raise_rows(RowWeights& w, const std::vector<double>& mass, std::uint32_t i,
     for (int c = 0; c < 3; ++c) {
       const std::size_t r = kDofs * e + c;
       w.row[r] += stiffness * reach * std::abs(n[c]);
-      offer_row(w, mass, r);
+      offer_row(w, mass, amplification, r);
     }
 }
 }  // namespace
@@ -285,8 +295,9 @@ void row_sum_bound(const Scene& s, const BondStiffness& k, const std::array<doub
     }
     for (std::size_t r = 0; r < n; ++r) b.damping_rate = std::max(b.damping_rate, g.damping[r] / (b.mass[r] * g.weight[r]));
   }
-  find_largest(g, b.mass);
-  if (!f.row.empty()) find_largest(f, b.mass);
+  b.amplification = local_damping_amplification(s);
+  find_largest(g, b.mass, b.amplification);
+  if (!f.row.empty()) find_largest(f, b.mass, b.amplification);
   take_smaller(b);
 }
 
@@ -295,8 +306,8 @@ double raise_for_bond(RowSumBound& b, const Scene& s, const BondStiffness& k, st
   const std::uint32_t i = s.bonds.first[q], j = s.bonds.second[q];
   const Vec3 n = (p.position[j] - p.position[i]).normalized();
   const double stiffness = std::abs(change) * k.normal[q];
-  raise_rows(b.gershgorin, b.mass, i, j, n, stiffness);
-  if (!b.refined.row.empty()) raise_rows(b.refined, b.mass, i, j, n, stiffness);
+  raise_rows(b.gershgorin, b.mass, b.amplification, i, j, n, stiffness);
+  if (!b.refined.row.empty()) raise_rows(b.refined, b.mass, b.amplification, i, j, n, stiffness);
   take_smaller(b);
   return b.step;
 }

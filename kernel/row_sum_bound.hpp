@@ -85,6 +85,10 @@ class AssembledStiffness {
 // (sqrt(1 + zeta^2) - zeta); 2 / sqrt(eigenvalue) without damping. Infinite when eigenvalue is 0.
 double damped_step_bound(double eigenvalue, double damping);
 
+// Cundall's local damping scales a force by (1 + lambda) whenever it opposes the velocity, which it always does in
+// the fastest mode (its sign alternates every step): that mode's stiffness is (1 + lambda) K. 1 without it.
+double local_damping_amplification(const Scene& scene);
+
 // The bound for one choice of weights: z, (|K| z)_r (raised by later state changes), (|C| z)_r for the contacts'
 // viscous dampers C (empty without damping), and what they give. Row by row, with k_r = (|K| z)_r / (m_r z_r)
 // and c_r = (|C| z)_r / (m_r z_r): max_r k_r bounds the largest eigenvalue of M^-1 K, and since
@@ -109,6 +113,7 @@ struct RowSumBound {
   double step = std::numeric_limits<double>::infinity();        // the larger of the two
   std::size_t worst = 0;
   double damping_rate = 0.0;  // max_r c_r of Gershgorin's weights: bounds the largest eigenvalue of M^-1 C
+  double amplification = 1.0;  // local_damping_amplification of the scene, applied to k_r in the steps
   bool empty() const { return mass.empty(); }
 };
 

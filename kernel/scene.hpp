@@ -40,8 +40,8 @@ struct SolverSettings {
   double time_step_safety = 0.8;
   // Steps between full time-step estimates (bond state changes update it at once; contacts at these checks).
   int time_step_interval = 100;
-  // Power steps of the row-sum bound of the time step (row_sum_bound.hpp); -1, the default, leaves the element
-  // bound alone (docs/performance.md, "The row-sum bound": why it is not on by default yet).
+  // Power steps of the row-sum bound of the time step (row_sum_bound.hpp), which puts all of the damping in the
+  // step; -1, the default, leaves the element bound alone (docs/performance.md, "The row-sum bound").
   int time_step_power_steps = -1;
   // While contacts are active, also dt <= rayleigh_fraction * Rayleigh time (common DEM practice).
   double rayleigh_fraction = 0.3;

@@ -169,8 +169,8 @@ void estimate_time_step(const Scene& s, const BondStiffness& k, const std::array
   }
   // Both bound the same stable step from below: the larger is safe.
   est.eigenvalue = std::min(worst, est.rows.eigenvalue);
-  est.bound = std::max(damped_step_bound(worst, est.damping), rows_step);
-  if (rows_step > damped_step_bound(worst, est.damping))
+  est.bound = std::max(damped_step_bound(est.rows.amplification * worst, est.damping), rows_step);
+  if (rows_step > damped_step_bound(est.rows.amplification * worst, est.damping))
     est.limited_by = fmt::format("row sums at particle {} ({})", est.rows.worst / kDofs,
                                  est.rows.worst % kDofs < 3 ? "translation" : "rotation");
   est.dt = s.solver.time_step_safety * est.bound;

@@ -150,7 +150,7 @@ TEST_CASE("row-sum bound: its absolute stiffness dominates |K| entry by entry", 
   CHECK((abs_k - abs_k.transpose()).cwiseAbs().maxCoeff() <= tol);
 }
 
-TEST_CASE("row-sum bound: above the exact eigenvalue, falling with each power step, below the element bound",
+TEST_CASE("row-sum bound: above the exact eigenvalue, falling with each power step, closer than the element bound",
           "[time_step]") {
   // 27 particles bonded within 1.5 spacings, a share of the bonds collapsed with alpha = 100.
   for (const std::size_t every : {5, 2, 1}) {
@@ -163,7 +163,9 @@ TEST_CASE("row-sum bound: above the exact eigenvalue, falling with each power st
     const double element = estimate_time_step(s, bk, ratios(s), {}).element;
     double previous = std::numeric_limits<double>::infinity();
     for (const int steps : {0, 1, 2, 4, 8}) {
-      const double rows = row_sum_bound(s, bk, ratios(s), {}, steps).eigenvalue;
+      // Each weighting on its own: Gershgorin's with no power step, the refined one after them.
+      const RowSumBound b = row_sum_bound(s, bk, ratios(s), {}, steps);
+      const double rows = steps == 0 ? b.gershgorin.eigenvalue : b.refined.eigenvalue;
       INFO("every " << every << "th bond collapsed, " << steps << " power steps: exact / rows " << exact / rows
                     << ", exact / element " << exact / element);
       CHECK(rows >= exact * (1.0 - 1e-12));
