@@ -138,6 +138,28 @@ TEST_CASE("row-sum bound: the assembled stiffness is the kernel's linearised one
   }
 }
 
+TEST_CASE("row-sum bound: a wall contact's stiffness is the kernel's (tilted plane)", "[time_step]") {
+  // One sphere pressed 2 um into a tilted plane: normal Hertz and tangential Mindlin with the lever r - overlap/2.
+  Scene s = test::bonded_pair();
+  s.bonds = Bonds{};
+  s.particles = Particles{};
+  const double r = 152.5e-6, overlap = 2e-6;
+  const Vec3 normal = Vec3(0.3, -0.4, 0.866).normalized();
+  s.particles.add(normal * (r - overlap), r, 147.0, 100e6, 0.2);
+  s.particles.prescribed[0] = 1;  // held where it is: alone, the contact force would throw it off in one step
+  s.walls.push_back(Wall::plane("plane", Vec3::Zero(), normal));
+  s.effects = Effects{};
+  s.effects.particle_contacts = false;
+  s.effects.rolling_resistance = false;
+  s.contact_law.damping = 0.0;
+  const Simulation sim(s);
+  REQUIRE(sim.active_contacts() == 1);
+  const Matrix fd = finite_difference_stiffness(s, 1e-12);
+  const Matrix k = assembled_matrix(AssembledStiffness(s, BondStiffness{}, {1, 1, 0}, contacts_of(sim)), false);
+  INFO("relative difference " << (fd - k).norm() / k.norm());
+  CHECK((fd - k).norm() <= 1e-5 * k.norm());  // measured 1e-7: a plane has no stress term
+}
+
 TEST_CASE("row-sum bound: its absolute stiffness dominates |K| entry by entry", "[time_step]") {
   Scene s = touching_block(2e-6);
   s.bond_law = AerogelLaw{0.0352, -0.3, 60.0};
