@@ -6,11 +6,13 @@
 // nonnegative M^-1 |K|). With z_r = 1 / sqrt(m_r) this is Gershgorin's row-sum bound of M^-1/2 K M^-1/2; each
 // power step z <- M^-1 |K| z can only lower it, towards rho(M^-1 |K|).
 //
-// Why it is needed: the element bound lets every interaction move only its share of each end's mass, as if all of
-// a particle's stiff bonds pulled along one line. A particle held by n collapsed bonds in spread directions has a
-// largest eigenvalue near (n/3 + 1) alpha k / m, which the element bound puts at ~2n alpha k / m late in a
-// compression; the rows see the directions (a 3x3 block sum n n^T has eigenvalues n/3, not n), and the power
-// steps spread a stiff spot over its softer neighbours.
+// What it sees that the element bound does not: the element bound lets every interaction move only its share of
+// each end's mass, as if all of a particle's stiff bonds pulled along one line. A particle held by n collapsed bonds
+// in spread directions has a largest eigenvalue near (n/3 + 1) alpha k / m, which the element bound puts at
+// ~2n alpha k / m late in a compression; the rows see the directions (a 3x3 block sum n n^T has eigenvalues n/3,
+// not n), and the power steps spread a stiff spot over its softer neighbours. So close to the limit, the step has
+// to carry the damping too (the element bound's slack did): see time_step.hpp. An option, not the default: with all
+// of the damping in its step it needs more steps than the element bound (docs/performance.md).
 //
 // |K| is bounded by the per-particle 6x6 diagonal blocks summed with their signs (where the couplings of one
 // particle cancel) plus the absolute 6x6 coupling of every interaction (a bond and a contact on the same pair count
