@@ -44,6 +44,17 @@ inline Scene bonded_block(int nx, int ny, int nz, std::uint64_t seed, double jit
   return s;
 }
 
+// A bonded_block (spacing 370 um) squeezed between its layers: the top one (z above 2.5 spacings) prescribed
+// moving down at `speed`, the bottom one (z below half a spacing) held.
+inline void squeeze_between_layers(Scene& s, double speed) {
+  const double a = 370e-6;
+  for (std::size_t i = 0; i < s.particles.size(); ++i) {
+    const double z = s.particles.position[i].z();
+    if (z > 2.5 * a) s.particles.prescribed[i] = 1, s.particles.velocity[i] = Vec3(0, 0, -speed);
+    if (z < 0.5 * a) s.particles.prescribed[i] = 1;
+  }
+}
+
 // Gives every particle a random velocity and spin of the given magnitude scale.
 inline void shake(Scene& s, double speed, double spin, std::uint64_t seed) {
   std::mt19937_64 rng(seed);

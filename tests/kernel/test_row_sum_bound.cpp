@@ -226,12 +226,7 @@ TEST_CASE("row-sum bound: in a squeeze, the step after each collapse stays withi
   s.solver.time_step_interval = 1000000;
   s.solver.time_step_power_steps = 1;
   s.effects.damping = true;
-  const double a = 370e-6;
-  for (std::size_t i = 0; i < s.particles.size(); ++i) {
-    const double z = s.particles.position[i].z();
-    if (z > 2.5 * a) s.particles.prescribed[i] = 1, s.particles.velocity[i] = Vec3(0, 0, -1.0);
-    if (z < 0.5 * a) s.particles.prescribed[i] = 1;
-  }
+  test::squeeze_between_layers(s, 1.0);
   Simulation sim(s);
   const BondStiffness bk = stiffness_of(sim.scene().bonds);
   std::size_t checks = 0, collapsed = 0;

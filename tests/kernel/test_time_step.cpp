@@ -114,12 +114,7 @@ TEST_CASE("time step: a bond that collapses moves its particles' shares at once"
   s.bond_law = AerogelLaw{0.0352, -0.3, 60.0};
   s.solver.time_step_interval = 1000000;  // no full estimate after the first: only the updates on state changes
   s.effects.damping = true;
-  const double a = 370e-6;
-  for (std::size_t i = 0; i < s.particles.size(); ++i) {
-    const double z = s.particles.position[i].z();
-    if (z > 2.5 * a) s.particles.prescribed[i] = 1, s.particles.velocity[i] = Vec3(0, 0, -1.0);
-    if (z < 0.5 * a) s.particles.prescribed[i] = 1;
-  }
+  test::squeeze_between_layers(s, 1.0);
   Simulation sim(s);
   std::size_t checks = 0, collapsed = 0;
   while (sim.count_bonds(BondStatus::collapsed) < 40 && sim.step_count() < 200000) {
