@@ -169,8 +169,9 @@ void estimate_time_step(const Scene& s, const BondStiffness& k, const std::array
   }
   // Both bound the same stable step from below: the larger is safe.
   est.eigenvalue = std::min(worst, est.rows.eigenvalue);
-  est.bound = std::max(damped_step_bound(est.rows.amplification * worst, est.damping), rows_step);
-  if (rows_step > damped_step_bound(est.rows.amplification * worst, est.damping))
+  const double element_step = damped_step_bound(est.rows.amplification * worst, est.damping);
+  est.bound = std::max(element_step, rows_step);
+  if (rows_step > element_step)
     est.limited_by = fmt::format("row sums at particle {} ({})", est.rows.worst / kDofs,
                                  est.rows.worst % kDofs < 3 ? "translation" : "rotation");
   est.dt = s.solver.time_step_safety * est.bound;
