@@ -438,7 +438,11 @@ void run_simplex(Objective& obj, const CalibrationSpec& spec, std::vector<double
 // The check of step 1: the fitted law's own modulus in the window (its bonds may yield there; step 1's are
 // elastic). When it misses the measured one by more than modulus_tolerance, E_b is rescaled (the modulus is
 // proportional to E_b for a law of strains) and step 2 runs again from the fitted point, until the two agree.
-// Each round of step 2 has the budget of a start (per_start).
+// Each round of step 2 has the budget of a start (per_start). A round is kept only if it fits the whole curve
+// better than the round before: the rescaling is right when the fitted law is, but a law in a false valley
+// (yielding too early, say) has too soft a window, and rescaling E_b to it pulls the fit along the valley in
+// which E_b and eps_y trade off, away from the curve (the recovery sweep's point 8: the cost rose from 0.0049
+// to 0.0072 and 0.0150 MPa over two rounds, E_b from -4 % to +13 %, docs/calibration.md).
 void make_modulus_consistent(const CalibrationProblem& p, const CalibrationSpec& spec, EvaluationLog& log,
                              Objective& obj, std::vector<double>& x, int per_start, const Ranks& ranks,
                              CalibrationResult& out) {
@@ -458,12 +462,27 @@ void make_modulus_consistent(const CalibrationProblem& p, const CalibrationSpec&
                    100.0 * miss, out.consistency_rounds);
       return;
     }
+    const double youngs_before = obj.model.bond_youngs;
+    const std::string reason_before = out.stop_reason;
+    Objective::Best before = obj.take_best();
     obj.max_evaluations = obj.evaluations + per_start;
     obj.model.bond_youngs *= target / e_law;
-    obj.forget_best();
     ++out.consistency_rounds;
     spdlog::info("step 1: E_b rescaled to {:.6g} MPa; step 2 again from the fitted point", obj.model.bond_youngs * 1e-6);
     run_simplex(obj, spec, x, out);
+    if (obj.best < before.cost) continue;
+    spdlog::warn("step 1: with E_b rescaled to {:.6g} MPa step 2 fits the curve worse ({:.5g} MPa against {:.5g} MPa "
+                 "at E_b = {:.6g} MPa): that round is undone, and the fitted law's modulus misses the measured one "
+                 "by {:+.2f} %; the law may lie in a false valley, or bonds yield inside the modulus window "
+                 "(docs/calibration.md, \"Step 1\")",
+                 obj.model.bond_youngs * 1e-6, obj.best * 1e-6, before.cost * 1e-6, youngs_before * 1e-6,
+                 100.0 * miss);
+    obj.model.bond_youngs = youngs_before;
+    obj.restore_best(std::move(before));
+    x = obj.best_x;
+    out.stop_reason = reason_before;
+    out.consistency_undone = true;
+    return;
   }
 }
 

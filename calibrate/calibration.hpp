@@ -101,6 +101,7 @@ struct CalibrationResult {
   double law_modulus = 0.0;        // the fitted law's (0: not checked)
   double elastic_bond_youngs = 0.0;  // E_b as step 1's elastic runs left it, before the check rescaled it
   int modulus_runs = 0, consistency_rounds = 0;
+  bool consistency_undone = false;  // the last round fitted the curve worse and was undone
   std::vector<std::string> names;   // fitted parameter keys
   std::vector<double> start, fitted;
   CostTerms start_cost, best_cost;

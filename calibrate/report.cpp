@@ -67,9 +67,9 @@ std::string history_csv(const EvaluationLog& log, const std::vector<std::string>
 // Step 1's window and its check, and the global phase, as tables of fitted.toml.
 std::string step1_and_starts_toml(const CalibrationResult& r) {
   std::string s = fmt::format("\n[fit.modulus]\nwindow = [{:.6g}, {:.6g}]\nwindow_linear = {}\nlaw_modulus_MPa = {:.10g}\n"
-                              "consistency_rounds = {}\n",
+                              "consistency_rounds = {}\nlast_round_undone = {}\n",
                               r.modulus_window.from, r.modulus_window.to, r.window_linear, r.law_modulus * 1e-6,
-                              r.consistency_rounds);
+                              r.consistency_rounds, r.consistency_undone);
   s += fmt::format("\n[fit.starts]\nglobal_points = {}\ncount = {}\nagree = {}\n", r.global_evaluations,
                    r.starts.size(), r.starts_agree);
   return s;
@@ -91,8 +91,12 @@ std::string step1_markdown(const CalibrationResult& r) {
   if (r.law_modulus > 0.0)
     md += fmt::format(" The fitted law's own modulus in that window: {:.4g} MPa ({:+.2f} % of the measured){}.",
                       r.law_modulus * 1e-6, 100.0 * (r.law_modulus / r.measured_modulus - 1.0),
-                      r.consistency_rounds ? fmt::format(", after {} round(s) of E_b rescaled and step 2 repeated",
-                                                         r.consistency_rounds)
+                      r.consistency_rounds ? fmt::format(", after {} round(s) of E_b rescaled and step 2 repeated{}",
+                                                         r.consistency_rounds,
+                                                         r.consistency_undone
+                                                             ? " (the last one fitted the whole curve worse and was "
+                                                               "undone: E_b and the law are those of the round before)"
+                                                             : "")
                                            : "");
   return md + "\n\n";
 }

@@ -61,13 +61,13 @@ void run_point(std::size_t k) {
   write(dir / "truth.toml", kScene + model_toml(20.0, x) + "[output]\ndirectory = \"truth\"\n");
   REQUIRE(run_process({aerobpm, "compress", (dir / "truth.toml").string(), "-o", (dir / "truth").string()},
                       (dir / "truth.log").string()).ok());
-  // The defaults of [calibration] (global phase, two starts, step 1 and its check, the assessment) but the box,
-  // the tolerances and the budget: the main job's bounds, the recovery tests' tolerances, 100 evaluations per
-  // start (the tool's 200 per parameter, 600 per start, would take ~40 min a point here).
+  // The defaults of [calibration] (global phase, two starts, step 1 and its check, the assessment, the budget of
+  // 200 evaluations per parameter and start) but the box and the tolerances: the main job's bounds, the recovery
+  // tests' tolerances.
   write(dir / "fit.toml",
         kScene + model_toml(30.0, start) +
             fmt::format("[calibration]\nmeasured_curve = \"{}\"\nlower = [0.005, -3.0, 1.0]\nupper = [0.2, -0.01, 300.0]\n"
-                        "xtol_rel = 1e-3\nftol_rel = 1e-3\nmax_evaluations = 100\n\n[output]\ndirectory = \"fit\"\n",
+                        "xtol_rel = 1e-3\nftol_rel = 1e-3\n\n[output]\ndirectory = \"fit\"\n",
                         (dir / "truth/compression.csv").string()));
   const ProcessResult fit = run_process({aerobpm, "calibrate", (dir / "fit.toml").string(), "-o", (dir / "fit").string()},
                                         (dir / "fit.log").string());
@@ -97,6 +97,35 @@ void run_point(std::size_t k) {
   std::ofstream("recovery_sweep.md", std::ios::app) << row;
 }
 }  // namespace
+
+// Step 1's check, on point 8 from where its first simplex ended (sweep of 2026-12-18: (2.137 %, -0.400, 20.8),
+// cost 0.004927 MPa at step 1's E_b = 19.2044 MPa, 4 % below the truth: bonds yield inside the window). That law
+// yields too early, its window is 9.4 % too soft, and E_b rescaled to it (21.19 MPa) fits the curve worse
+// (0.0074 MPa after 20 evaluations): the round is undone, E_b stays step 1's and the fit the round before's.
+// Without the undo the calibration ends at E_b +6 % with a cost half as large again.
+TEST_CASE("recovery sweep point 8: a check round of step 1 that fits the curve worse is undone", "[sweep]") {
+  const std::filesystem::path dir = std::filesystem::absolute("recovery_sweep/undo");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string aerobpm = AEROBPM_EXECUTABLE;
+  write(dir / "truth.toml", kScene + model_toml(20.0, truth(7)) + "[output]\ndirectory = \"truth\"\n");
+  REQUIRE(run_process({aerobpm, "compress", (dir / "truth.toml").string(), "-o", (dir / "truth").string()},
+                      (dir / "truth.log").string()).ok());
+  write(dir / "fit.toml",
+        kScene + model_toml(30.0, {0.021372524132090898, -0.40029459099731113, 20.80837945522461}) +
+            fmt::format("[calibration]\nmeasured_curve = \"{}\"\nlower = [0.005, -3.0, 1.0]\nupper = [0.2, -0.01, 300.0]\n"
+                        "xtol_rel = 1e-3\nftol_rel = 1e-3\nglobal_points = 0\nstarts = 1\nmax_evaluations = 20\n"
+                        "restarts = 0\nnoise_samples = 0\nassess_uncertainty = false\n\n[output]\ndirectory = \"fit\"\n",
+                        (dir / "truth/compression.csv").string()));
+  REQUIRE(run_process({aerobpm, "calibrate", (dir / "fit.toml").string(), "-o", (dir / "fit").string()},
+                      (dir / "fit.log").string()).ok());
+  const ConfigTable fitted = ConfigTable::load((dir / "fit/fitted.toml").string());
+  const ConfigTable f = fitted.table("fit");
+  CHECK(f.table("modulus").number("consistency_rounds") == 1);
+  CHECK(f.table("modulus").boolean("last_round_undone", false));
+  CHECK(fitted.table("model").number("bond_youngs_modulus_MPa") == Approx(19.2044).epsilon(1e-5));
+  CHECK(f.number("cost_MPa") == Approx(0.004927).epsilon(1e-3));
+}
 
 #define SWEEP_POINT(k) \
   TEST_CASE("recovery sweep: point " #k " of 8 (Latin hypercube, CLI route, default start)", "[slow][sweep]") { run_point(k - 1); }
