@@ -8,6 +8,7 @@
 // (ε_y) or 5 % (β, α), or the tool itself reports it as not determined.
 //   ctest -L slow -R "recovery sweep"      (or: build/tests/calibrate_tests "[sweep]")
 // Each point appends its row to recovery_sweep.md in the working folder.
+// One case on point 8 is in the default suite: step 1's check round that fits the curve worse is undone.
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
 #include <unistd.h>
