@@ -7,7 +7,8 @@
 // step 1 is loaded at the speed of its elastic runs. A point passes when each parameter comes back within 2 %
 // (ε_y) or 5 % (β, α), or the tool itself reports it as not determined.
 //   ctest -L slow -R "recovery sweep"      (or: build/tests/calibrate_tests "[sweep]")
-// Each point appends its row to recovery_sweep.md in the working folder.
+// Each point appends its row to recovery_sweep.md in the working folder (truth, fitted, E_b's error, the errors, the
+// cost in MPa, the verdicts, the stop, the evaluations, minutes).
 // One case on point 8 is in the default suite: step 1's check round that fits the curve worse is undone.
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
@@ -92,8 +93,9 @@ void run_point(std::size_t k) {
     INFO(kNames[j] << ": truth " << x[j] << ", fitted " << v << " (" << verdict << ")");
     CHECK(ok);
   }
-  row += fmt::format(" {:+.2f} % | {} | {} | {} | {} | {:.1f} | {} |\n", 100 * (youngs / 20.0 - 1.0), errors, verdicts,
-                     f.string("stop_reason"), f.number("evaluations"), minutes, pass ? "pass" : "**fail**");
+  row += fmt::format(" {:+.2f} % | {} | {:.5f} | {} | {} | {} | {:.1f} | {} |\n", 100 * (youngs / 20.0 - 1.0), errors,
+                     f.number("cost_MPa"), verdicts, f.string("stop_reason"), f.number("evaluations"), minutes,
+                     pass ? "pass" : "**fail**");
   std::printf("%s", row.c_str());
   std::ofstream("recovery_sweep.md", std::ios::app) << row;
 }
