@@ -129,13 +129,7 @@ int main(int argc, char** argv) {
   const CompressionSpec spec = read_compression_spec(root);
   double height = 0, top = 0;
   Simulation sim(compression_scene(sp[0], model, spec, height, top));
-  const std::array<double, 3> ratio = std::visit(
-      [](const auto& law) {
-        using Law = std::decay_t<decltype(law)>;
-        return std::array<double, 3>{Law::stiffness_ratio(law, BondStatus::intact),
-                                     Law::stiffness_ratio(law, BondStatus::collapsed), 0.0};
-      },
-      sim.scene().bond_law);
+  const std::array<double, 3> ratio = status_stiffness_ratios(sim.scene().bond_law);
   BondStiffness k;
   k.compute(sim.scene().bonds);
   if (std::getenv("PROBE_TIME")) {  // the cost of one estimate of the first state, per power-step setting

@@ -122,6 +122,18 @@ void for_each_bond_law(F&& f) {
   [&]<class... Law>(std::variant<Law...>*) { (f(Law{}), ...); }(static_cast<BondLaw*>(nullptr));
 }
 
+// Each bond status's stiffest reachable branch in units of k_n (intact, collapsed, broken): the weights of the
+// time step's bounds (time_step.hpp, row_sum_bound.hpp).
+inline std::array<double, 3> status_stiffness_ratios(const BondLaw& law) {
+  return std::visit(
+      [](const auto& l) {
+        using Law = std::decay_t<decltype(l)>;
+        return std::array<double, 3>{Law::stiffness_ratio(l, BondStatus::intact),
+                                     Law::stiffness_ratio(l, BondStatus::collapsed), 0.0};
+      },
+      law);
+}
+
 std::string_view bond_law_name(const BondLaw& law);
 // The registered names, in registry order.
 std::vector<std::string_view> bond_law_names();

@@ -269,15 +269,7 @@ void Simulation::advance(std::uint64_t steps) {
   for (std::uint64_t s = 0; s < steps; ++s) step();
 }
 
-std::array<double, 3> Simulation::status_ratios() const {
-  return std::visit(
-      [](const auto& law) {
-        using Law = std::decay_t<decltype(law)>;
-        return std::array<double, 3>{Law::stiffness_ratio(law, BondStatus::intact),
-                                     Law::stiffness_ratio(law, BondStatus::collapsed), 0.0};
-      },
-      scene_.bond_law);
-}
+std::array<double, 3> Simulation::status_ratios() const { return status_stiffness_ratios(scene_.bond_law); }
 
 ContactState Simulation::contact_state() const {
   ContactState c;

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "kernel/scene.hpp"
+#include "kernel/simulation.hpp"
 
 namespace aerobpm::test {
 
@@ -53,6 +54,41 @@ inline void squeeze_between_layers(Scene& s, double speed) {
     if (z > 2.5 * a) s.particles.prescribed[i] = 1, s.particles.velocity[i] = Vec3(0, 0, -speed);
     if (z < 0.5 * a) s.particles.prescribed[i] = 1;
   }
+}
+
+// The scene with its bonds only: no contacts of any kind, the default effects otherwise.
+inline Scene bonds_only(Scene s) {
+  s.effects = Effects{};
+  s.effects.particle_contacts = s.effects.wall_contacts = s.effects.rolling_resistance = false;
+  return s;
+}
+
+// The time-step tests' squeeze: the 4 x 4 x 4 block of bonds only (the paper's law with alpha = 60, damping on)
+// squeezed between its layers at 1 m/s, with no full estimate after the first, so that between collapses only the
+// updates on state changes move the step.
+inline Scene squeezed_block() {
+  Scene s = bonds_only(bonded_block(4, 4, 4, 9));
+  s.bond_law = AerogelLaw{0.0352, -0.3, 60.0};
+  s.solver.time_step_interval = 1000000;
+  s.effects.damping = true;
+  squeeze_between_layers(s, 1.0);
+  return s;
+}
+
+// Steps sim until `count` bonds have collapsed (at most max_steps steps), calling check(sim) after every step in
+// which more of them collapsed; returns how many times it did.
+template <class Check>
+std::size_t for_each_collapse(Simulation& sim, std::size_t count, std::uint64_t max_steps, Check check) {
+  std::size_t calls = 0, collapsed = 0;
+  while (sim.count_bonds(BondStatus::collapsed) < count && sim.step_count() < max_steps) {
+    sim.step();
+    const std::size_t now = sim.count_bonds(BondStatus::collapsed);
+    if (now == collapsed) continue;
+    collapsed = now;
+    check(sim);
+    ++calls;
+  }
+  return calls;
 }
 
 // Gives every particle a random velocity and spin of the given magnitude scale.

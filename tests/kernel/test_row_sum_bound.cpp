@@ -24,15 +24,7 @@ ContactState contacts_of(const Simulation& sim) {
   return c;
 }
 
-std::array<double, 3> ratios(const Scene& s) {
-  return std::visit(
-      [](const auto& law) {
-        using Law = std::decay_t<decltype(law)>;
-        return std::array<double, 3>{Law::stiffness_ratio(law, BondStatus::intact),
-                                     Law::stiffness_ratio(law, BondStatus::collapsed), 0.0};
-      },
-      s.bond_law);
-}
+std::array<double, 3> ratios(const Scene& s) { return status_stiffness_ratios(s.bond_law); }
 
 // K from the kernel itself: one step from the state with one degree of freedom moving by h; the forces after the
 // step, minus those of the same step without the motion, are -K h e_r to first order.
@@ -89,11 +81,7 @@ BondStiffness stiffness_of(const Bonds& b) {
   return k;
 }
 
-Scene bonds_only(Scene s) {
-  s.effects = Effects{};
-  s.effects.particle_contacts = s.effects.wall_contacts = s.effects.rolling_resistance = false;
-  return s;
-}
+using test::bonds_only;
 
 // A block whose neighbours along the axes touch by `overlap` (bonds at rest at the squeezed spacing), with
 // contacts on, no damping and no rolling resistance (neither is a stiffness).
@@ -221,26 +209,16 @@ TEST_CASE("row-sum bound: a bond that collapses raises the rows of its ends at o
 TEST_CASE("row-sum bound: in a squeeze, the step after each collapse stays within the exact limit", "[time_step]") {
   // The block squeezed between its prescribed top and bottom layers with the row sums on and no full estimate after
   // the first, so that only the updates on state changes move the step.
-  Scene s = bonds_only(test::bonded_block(4, 4, 4, 9));
-  s.bond_law = AerogelLaw{0.0352, -0.3, 60.0};
-  s.solver.time_step_interval = 1000000;
+  Scene s = test::squeezed_block();
   s.solver.time_step_power_steps = 1;
-  s.effects.damping = true;
-  test::squeeze_between_layers(s, 1.0);
   Simulation sim(s);
   const BondStiffness bk = stiffness_of(sim.scene().bonds);
-  std::size_t checks = 0, collapsed = 0;
-  while (sim.count_bonds(BondStatus::collapsed) < 40 && sim.step_count() < 200000) {
-    sim.step();
-    const std::size_t now = sim.count_bonds(BondStatus::collapsed);
-    if (now == collapsed) continue;
-    collapsed = now;
-    const Scene& state = sim.scene();
+  const std::size_t checks = test::for_each_collapse(sim, 40, 200000, [&](const Simulation& now) {
+    const Scene& state = now.scene();
     const double exact =
         largest_eigenvalue(assembled_matrix(AssembledStiffness(state, bk, ratios(state), {}), false), state);
-    CHECK(sim.time_step() / state.solver.time_step_safety <= 2.0 / std::sqrt(exact) * (1.0 + 1e-12));
-    ++checks;
-  }
-  CHECK(collapsed >= 40);
+    CHECK(now.time_step() / state.solver.time_step_safety <= 2.0 / std::sqrt(exact) * (1.0 + 1e-12));
+  });
+  CHECK(sim.count_bonds(BondStatus::collapsed) >= 40);
   CHECK(checks >= 10);
 }

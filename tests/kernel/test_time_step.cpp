@@ -70,11 +70,7 @@ double even_split_bound(const Scene& s, const std::array<double, 3>& ratio) {
   return 2.0 / std::sqrt(worst);
 }
 
-Scene bonds_only(Scene s) {
-  s.effects = Effects{};
-  s.effects.particle_contacts = s.effects.wall_contacts = s.effects.rolling_resistance = false;
-  return s;
-}
+using test::bonds_only;
 }  // namespace
 
 TEST_CASE("time step: equal bonds share each particle's mass evenly, as before", "[time_step]") {
@@ -110,24 +106,13 @@ TEST_CASE("time step: a bond that collapses moves its particles' shares at once"
   // The block squeezed between its prescribed top and bottom layers (no contacts, so between full estimates only
   // the bonds' states change): after each change the step must not exceed the one a full estimate of that state
   // gives (it may be smaller: it keeps the earlier, larger maxima).
-  Scene s = bonds_only(test::bonded_block(4, 4, 4, 9));
-  s.bond_law = AerogelLaw{0.0352, -0.3, 60.0};
-  s.solver.time_step_interval = 1000000;  // no full estimate after the first: only the updates on state changes
-  s.effects.damping = true;
-  test::squeeze_between_layers(s, 1.0);
-  Simulation sim(s);
-  std::size_t checks = 0, collapsed = 0;
-  while (sim.count_bonds(BondStatus::collapsed) < 40 && sim.step_count() < 200000) {
-    sim.step();
-    const std::size_t now = sim.count_bonds(BondStatus::collapsed);
-    if (now == collapsed) continue;
-    collapsed = now;
-    Simulation fresh(sim);
+  Simulation sim(test::squeezed_block());
+  const std::size_t checks = test::for_each_collapse(sim, 40, 200000, [](const Simulation& now) {
+    Simulation fresh(now);
     fresh.update_time_step();
-    CHECK(sim.time_step() <= fresh.time_step() * (1.0 + 1e-12));
-    ++checks;
-  }
-  CHECK(collapsed >= 40);
+    CHECK(now.time_step() <= fresh.time_step() * (1.0 + 1e-12));
+  });
+  CHECK(sim.count_bonds(BondStatus::collapsed) >= 40);
   CHECK(checks >= 10);
 }
 
