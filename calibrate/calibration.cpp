@@ -53,6 +53,9 @@ ModulusScene modulus_scene(const CalibrationProblem& p, const CalibrationSpec& s
   s.compression.max_strain = window.to + 2.0 * s.compression.strain_spacing;
   s.compression.unload = false;
   s.compression.punch_speed *= spec.modulus_speed_ratio;
+  // The slow start at its ratio alone, below the floor too: these runs are short, and the slope is what they are
+  // for (the floor trades a little of it for the steps of whole runs).
+  s.compression.slow_min_speed = 0.0;
   return s;
 }
 

@@ -91,14 +91,20 @@ class CompressionProtocol {
     return e.elastic() > 0.0 ? e.kinetic() / e.elastic() : 0.0;
   }
 
-  // The speed factor of the slow start: slow_speed_ratio up to slow_end, then rising linearly (in strain) to 1
-  // over slow_transition_strain. A sudden jump to full speed sent a stress wave through the specimen that showed
-  // as a bump in the curve at slow_end.
+  // The slow start's speed as a fraction of the punch speed: slow_speed_ratio, raised to slow_min_speed, at most 1.
+  double slow_ratio() const {
+    return std::min(1.0, std::max(spec_.slow_speed_ratio, spec_.slow_min_speed / spec_.punch_speed));
+  }
+
+  // The speed factor of the slow start: slow_ratio() up to slow_end, then rising linearly (in strain) to 1 over
+  // slow_transition_strain. A sudden jump to full speed sent a stress wave through the specimen that showed as a
+  // bump in the curve at slow_end.
   double slow_factor(double moved, double slow_end) const {
-    if (moved < slow_end) return spec_.slow_speed_ratio;
+    const double ratio = slow_ratio();
+    if (moved < slow_end) return ratio;
     const double width = spec_.slow_transition_strain;
     if (slow_end <= 0.0 || width <= 0.0 || moved >= slow_end + width) return 1.0;
-    return spec_.slow_speed_ratio + (1.0 - spec_.slow_speed_ratio) * (moved - slow_end) / width;
+    return ratio + (1.0 - ratio) * (moved - slow_end) / width;
   }
 
   // Moves the punch at velocity v (down < 0: loading) until the branch's end, recording the averaged force.

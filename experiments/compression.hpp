@@ -28,10 +28,13 @@ struct CompressionSpec {
   // the whole elastic range.
   double ramp_strain = 0.005;
   // ... and runs slower over its first slow_strain (loading) or slow_unload_strain (unloading): the elastic range
-  // rings at speeds the plastic plateau tolerates (docs/compression.md).
+  // rings at speeds the plastic plateau tolerates (docs/compression.md). The slow speed is slow_speed_ratio times
+  // the punch speed, but never below slow_min_speed (the elastic slope is converged there: a slower start only
+  // costs steps) nor above the punch speed.
   double slow_strain = 0.05;
   double slow_unload_strain = 0.0;
   double slow_speed_ratio = 0.25;
+  double slow_min_speed = 250.0 * units::mm_per_s;
   double slow_transition_strain = 0.02;  // ... from which the speed rises linearly (in strain) to the full one
   // Materials of the platform and the punch: steel unless given, or the particles' own (the model's particle
   // modulus and Poisson ratio) with walls_of_particle_material.

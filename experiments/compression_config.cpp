@@ -10,7 +10,7 @@
 namespace aerobpm {
 
 namespace {
-constexpr std::array<Field<CompressionSpec>, 17> kCompression{{
+constexpr std::array<Field<CompressionSpec>, 18> kCompression{{
     {{"max_strain", 1.0, 1e-4, 0.95, "strain at which the punch turns back (paper: 0.4)"},
      &CompressionSpec::max_strain},
     {{"punch_speed_mm_s", units::mm_per_s, 1e-6, 1e6,
@@ -30,6 +30,9 @@ constexpr std::array<Field<CompressionSpec>, 17> kCompression{{
      &CompressionSpec::slow_unload_strain},
     {{"slow_speed_ratio", 1.0, 1e-3, 1.0, "speed over slow_strain, as a fraction of the punch speed"},
      &CompressionSpec::slow_speed_ratio},
+    {{"slow_min_speed_mm_s", units::mm_per_s, 0.0, 1e6,
+      "the slow start never runs slower than this (nor faster than the punch): 0 for slow_speed_ratio alone"},
+     &CompressionSpec::slow_min_speed},
     {{"slow_transition_strain", 1.0, 0.0, 1.0, "after slow_strain the speed rises to the full one over this"},
      &CompressionSpec::slow_transition_strain},
     {flag("unload", "after max_strain the punch moves back up (the unloading branch)"), &CompressionSpec::unload},

@@ -168,13 +168,22 @@ TEST_CASE("the peer protocol: constant speed from the first step, no local dampi
   CHECK_FALSE(job.config.model.effects.damping);
 }
 
-TEST_CASE("ramp_strain = 0: the punch moves at its full speed from the first step", "[compression]") {
-  // A bonded pair standing on the platform: travel = speed * simulated time exactly when the speed never varied.
+namespace {
+// A bonded pair standing on the platform: the punch's travel is what its speed integrates to over the simulated
+// time, which tells the speed profile apart.
+Specimen bonded_pair() {
   Specimen s;
   s.spec.shape = {.diameter = 1e-3, .length = 2e-3, .horizontal = false};
   s.particles.add(Vec3(0, 0, 0.5e-3), 0.5e-3, 147.0, 100e6, 0.2);
   s.particles.add(Vec3(0, 0, 1.6e-3), 0.5e-3, 147.0, 100e6, 0.2);
   s.bonds.add(0, 1, 1.1e-3, 0.4e-3, 100e6, 0.2);
+  return s;
+}
+}  // namespace
+
+TEST_CASE("ramp_strain = 0: the punch moves at its full speed from the first step", "[compression]") {
+  // travel = speed * simulated time exactly when the speed never varied.
+  const Specimen s = bonded_pair();
   CompressionSpec spec = compression_from("max_strain = 0.01\nstrain_spacing = 0.001\nunload = false\n"
                                           "punch_speed_mm_s = 20\nramp_strain = 0\nslow_strain = 0\n");
   const RunSummary r = run_compression(s, soft_model(), spec).summary;
@@ -184,4 +193,30 @@ TEST_CASE("ramp_strain = 0: the punch moves at its full speed from the first ste
   spec.ramp_strain = 0.005;
   const RunSummary ramped = run_compression(s, soft_model(), spec).summary;
   CHECK(ramped.simulated_seconds * spec.punch_speed / ramped.height / ramped.turn_strain > 1.2);
+}
+
+TEST_CASE("the slow start runs at slow_speed_ratio of the punch speed, raised to slow_min_speed, at most the punch's",
+          "[compression]") {
+  // No ramp: the time to the turn is the integral of H de / v(e) over the speed profile: slow_strain at r v,
+  // the transition (v rising linearly in strain from r v to v) in w H ln(1 / r) / ((1 - r) v), the rest at v.
+  const Specimen s = bonded_pair();
+  const double slow = 0.004, width = 0.002, turn = 0.01;
+  auto simulated_time = [&](const std::string& floor_mm_s) {
+    const CompressionSpec spec = compression_from(
+        "max_strain = 0.01\nstrain_spacing = 0.001\nunload = false\npunch_speed_mm_s = 20\nramp_strain = 0\n"
+        "slow_strain = 0.004\nslow_transition_strain = 0.002\nslow_speed_ratio = 0.25\nslow_min_speed_mm_s = " +
+        floor_mm_s + "\n");
+    const RunSummary r = run_compression(s, soft_model(), spec).summary;
+    CHECK(r.turn_strain < turn * 1.001);
+    return r.simulated_seconds * spec.punch_speed / r.height;  // strain the punch would travel at full speed
+  };
+  auto expected = [&](double r) {
+    const double transition = r < 1.0 ? width * std::log(1.0 / r) / (1.0 - r) : width;
+    return slow / r + transition + (turn - slow - width);
+  };
+  const double ratio_alone = simulated_time("0"), raised = simulated_time("10"), never_slow = simulated_time("250");
+  INFO("full-speed travel in the time to the turn: " << ratio_alone << ", " << raised << ", " << never_slow);
+  CHECK(ratio_alone == Approx(expected(0.25)).epsilon(2e-3));  // 0.25 of 20 mm/s: above a floor of 0
+  CHECK(raised == Approx(expected(0.5)).epsilon(2e-3));        // 5 mm/s raised to the floor of 10 mm/s
+  CHECK(never_slow == Approx(turn).epsilon(2e-3));             // a floor above the punch speed: no slow start
 }
