@@ -7,6 +7,7 @@
 // step 1 is loaded at the speed of its elastic runs. A point passes when each parameter comes back within 2 %
 // (ε_y) or 5 % (β, α), or the tool itself reports it as not determined.
 //   ctest -L slow -R "recovery sweep"      (or: build/tests/calibrate_tests "[sweep]")
+//   AEROBPM_SWEEP_CALIBRATION="restarts = 8" ctest ...   (a setting of [calibration] measured on the same points)
 // Each point appends its row to recovery_sweep.md in the working folder (truth, fitted, E_b's error, the errors, the
 // cost in MPa, the verdicts, the stop, the evaluations, minutes).
 // One case on point 8 is in the default suite: step 1's check round that fits the curve worse is undone.
@@ -17,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -52,6 +54,13 @@ const std::string kScene = fmt::format(
 
 void write(const std::filesystem::path& p, const std::string& text) { std::ofstream(p) << text; }
 
+// AEROBPM_SWEEP_CALIBRATION: more [calibration] lines for the fits (e.g. "restarts = 8"), to measure a setting on the
+// same eight points; the recorded table is the run without it.
+std::string extra_calibration_keys() {
+  const char* keys = std::getenv("AEROBPM_SWEEP_CALIBRATION");
+  return keys ? std::string(keys) + "\n" : "";
+}
+
 void run_point(std::size_t k) {
   const std::vector<double> x = truth(k), start = {0.0352, -0.3, 30.0};
   const std::filesystem::path dir = std::filesystem::absolute(fmt::format("recovery_sweep/point{}", k + 1));
@@ -69,8 +78,8 @@ void run_point(std::size_t k) {
   write(dir / "fit.toml",
         kScene + model_toml(30.0, start) +
             fmt::format("[calibration]\nmeasured_curve = \"{}\"\nlower = [0.005, -3.0, 1.0]\nupper = [0.2, -0.01, 300.0]\n"
-                        "xtol_rel = 1e-3\nftol_rel = 1e-3\n\n[output]\ndirectory = \"fit\"\n",
-                        (dir / "truth/compression.csv").string()));
+                        "xtol_rel = 1e-3\nftol_rel = 1e-3\n{}\n[output]\ndirectory = \"fit\"\n",
+                        (dir / "truth/compression.csv").string(), extra_calibration_keys()));
   const ProcessResult fit = run_process({aerobpm, "calibrate", (dir / "fit.toml").string(), "-o", (dir / "fit").string()},
                                         (dir / "fit.log").string());
   REQUIRE(fit.ok());
