@@ -46,7 +46,8 @@ class CompressionProtocol {
   CompressionProtocol(const Specimen& specimen, const ModelSpec& model, const CompressionSpec& spec)
       : spec_(spec), sim_(compression_scene(specimen, model, spec, height_, top_)),
         area_(compression_area(specimen, spec)),
-        load_(spec.strain_spacing), unload_(spec.strain_spacing) {}
+        load_(spec.strain_spacing), unload_(spec.strain_spacing),
+        slow_ratio_(std::min(1.0, std::max(spec.slow_speed_ratio, spec.slow_min_speed / spec.punch_speed))) {}
 
   // Time steps the punch takes at full speed to cross one interval of the strain grid, at the initial time step.
   double steps_per_grid_interval() const {
@@ -91,16 +92,11 @@ class CompressionProtocol {
     return e.elastic() > 0.0 ? e.kinetic() / e.elastic() : 0.0;
   }
 
-  // The slow start's speed as a fraction of the punch speed: slow_speed_ratio, raised to slow_min_speed, at most 1.
-  double slow_ratio() const {
-    return std::min(1.0, std::max(spec_.slow_speed_ratio, spec_.slow_min_speed / spec_.punch_speed));
-  }
-
-  // The speed factor of the slow start: slow_ratio() up to slow_end, then rising linearly (in strain) to 1 over
+  // The speed factor of the slow start: slow_ratio_ up to slow_end, then rising linearly (in strain) to 1 over
   // slow_transition_strain. A sudden jump to full speed sent a stress wave through the specimen that showed as a
   // bump in the curve at slow_end.
   double slow_factor(double moved, double slow_end) const {
-    const double ratio = slow_ratio();
+    const double ratio = slow_ratio_;
     if (moved < slow_end) return ratio;
     const double width = spec_.slow_transition_strain;
     if (slow_end <= 0.0 || width <= 0.0 || moved >= slow_end + width) return 1.0;
@@ -158,6 +154,8 @@ class CompressionProtocol {
   Simulation sim_;
   double area_;
   StrainGridAverager load_, unload_;
+  // The slow start's speed as a fraction of the punch speed: slow_speed_ratio, raised to slow_min_speed, at most 1.
+  double slow_ratio_;
   double dt_min_ = 0.0, dt_max_ = 0.0, max_kinetic_ratio_ = 0.0, final_kinetic_ratio_ = 0.0;
   double residual_strain_ = 0.0, turn_strain_ = 0.0;
 };
