@@ -8,6 +8,24 @@ import sys
 import tomllib
 
 
+def what_the_curve_determines(fit):
+    """The calibration's verdicts and whether its starts agree, so that the summary does not hide them."""
+    lines = []
+    starts = fit.get("starts", {})
+    if starts.get("count", 1) > 1:
+        agree = "agree" if starts.get("agree") else "**do not agree** (the cost has more than one valley)"
+        lines += [f"{starts['count']} starts of the simplex (the paper's values and the best of a "
+                  f"{starts.get('global_points', 0)}-point design over the bounds): they {agree}.", ""]
+    intervals = {k: v for k, v in fit.get("interval", {}).items() if isinstance(v, dict)}
+    if intervals:
+        lines += ["| parameter | verdict | interval | reason |", "|---|---|---|---|"]
+        for name, iv in intervals.items():
+            span = f"{iv['lower']:.4g} .. {iv['upper']:.4g}" if "lower" in iv else "none"
+            lines.append(f"| {name} | {iv['verdict']} | {span} | {iv['reason']} |")
+        lines.append("")
+    return lines
+
+
 def main(out):
     cal = os.path.join(out, "calibration")
     pred = os.path.join(out, "prediction")
@@ -39,6 +57,9 @@ def main(out):
         f"curve), from {fit['start_cost_MPa']:.4g} MPa at the paper's parameters; {fit['evaluations']} simplex "
         f"evaluations ({fit['stop_reason']}).",
         "",
+    ]
+    lines += what_the_curve_determines(fit)
+    lines += [
         "![calibration](calibration/fit.png)",
         "",
         "![cost history](calibration/cost.png)",
