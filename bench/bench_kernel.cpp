@@ -3,7 +3,8 @@
 // bench/compare_kernels.sh runs this file (and bench_scene.hpp) against an older kernel too, so both use only the
 // Simulation API.
 // Counters: bond_steps_per_s (bonds x steps / wall time), interaction_steps_per_s (bonds and touching contacts,
-// counted at the start, x steps / wall time), particles, bonds, contacts (touching at the start).
+// counted at the start, x steps / wall time), particles, bonds, contacts (touching at the start), candidates
+// (pairs of the Verlet list at the end).
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -24,6 +25,7 @@ void report(benchmark::State& state, const Simulation& sim, std::size_t contacts
   state.counters["particles"] = double(sim.particles().size());
   state.counters["bonds"] = bonds;
   state.counters["contacts"] = double(contacts);
+  state.counters["candidates"] = double(sim.pairs().size());  // pairs of the Verlet list, touching or not
 }
 
 void BM_Step(benchmark::State& state) {
@@ -54,12 +56,16 @@ void BM_Step(benchmark::State& state) {
 }  // namespace
 
 // No MinTime here, so that --benchmark_min_time decides (the library's default is 0.5 s).
-// A fresh state (squeezed by 2 %, few contacts) and a contact-rich one (20 %, about one contact per particle).
+// A fresh state (squeezed by 2 %, few contacts) and a contact-rich one (20 %, about one contact per particle); the
+// full-scale size (the 100k cases take a few minutes to squeeze).
 BENCHMARK(BM_Step)
     ->Args({1000, 1, 2})
     ->Args({20000, 1, 2})
     ->Args({20000, 2, 2})
+    ->Args({20000, 1, 20})  // one thread: for two binaries side by side, each on its own core
     ->Args({20000, 2, 20})
+    ->Args({100000, 1, 2})  // full scale: the state no longer fits the caches
+    ->Args({100000, 2, 2})
     ->ArgNames({"particles", "threads", "squeeze_percent"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

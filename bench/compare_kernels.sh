@@ -8,7 +8,7 @@
 #   -r  rounds; each round runs both binaries once, in alternating order (default 3)
 #   -t  --benchmark_min_time per case, seconds (default 2)
 #   -f  --benchmark_filter (default: every case of bench_kernel: 1k particles on 1 thread, 20k on 1 and 2 threads
-#       squeezed by 2 %, 20k on 2 threads squeezed by 20 %)
+#       squeezed by 2 % and by 20 %, 100k on 1 and 2 threads squeezed by 2 %; the 100k cases take minutes to set up)
 #
 # The base is built from a temporary git worktree with the CURRENT bench/bench_kernel.cpp and bench_scene.hpp copied in, so both
 # binaries run the same cases with the same harness and differ only in the kernel. The current tree (with

@@ -102,6 +102,18 @@ struct Packs3 {
 #endif
 }
 
+// Asks the memory system for the 3-vectors a[3 idx[l] ...] of kLanes indices, a few blocks before they are read.
+// At full scale the far ends of bonds and pairs miss every cache (a random load over 16-256 MB takes 160-360 ns on
+// this project's machine, a block of eight bonds ~140 ns of arithmetic), and the out-of-order window of the core
+// reaches only the next block's loads (docs/performance.md, "Prefetching the far ends").
+inline constexpr std::size_t kPrefetchBlocks = 8;  // how many blocks of kLanes ahead
+[[gnu::always_inline]] inline void prefetch3(const double* a, const std::uint32_t* idx) {
+  for (int l = 0; l < kLanes; ++l) __builtin_prefetch(a + 3 * std::size_t{idx[l]});
+}
+[[gnu::always_inline]] inline void prefetch1(const double* a, const std::uint32_t* idx) {
+  for (int l = 0; l < kLanes; ++l) __builtin_prefetch(a + idx[l]);
+}
+
 // Component c of the 3-vectors a[3 idx[l] ...] for kLanes indices: a hardware gather where the target has one.
 [[gnu::always_inline]] inline Pack gather3(const double* a, const std::uint32_t* idx, int c) {
 #if defined(__AVX512F__)
