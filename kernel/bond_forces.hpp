@@ -207,10 +207,8 @@ BondPassResult compute_bond_forces(const Law& law, Bonds& bonds, const BondStiff
       return V3<Pack>{c(0), c(1), c(2)};
     };
 
-    if (b0 + (simd::kPrefetchBlocks + 1) * kLanes <= nb) {  // the block that far ahead is a full one
-      const std::uint32_t* ahead = second + b0 + simd::kPrefetchBlocks * kLanes;
+    if (const std::uint32_t* ahead = simd::block_ahead(second, b0, nb))
       simd::prefetch3(x->data(), ahead), simd::prefetch3(v->data(), ahead), simd::prefetch3(w->data(), ahead);
-    }
     const V3<Pack> d = ends3(x, second) - ends3(x, first);
     const V3<Pack> dd = dt * (ends3(v, second) - ends3(v, first));
     const detail::BondMotion<Pack> m(d, dd, ends3(w, first), ends3(w, second), own3(bonds.tangential_force),

@@ -147,10 +147,8 @@ void compute_pair_forces(const ContactLaw& law, const PairList& pairs, const Pai
       };
       return V3<Pack>{c(0), c(1), c(2)};
     };
-    if (k0 + (simd::kPrefetchBlocks + 1) * kLanes <= np) {  // the block that far ahead is a full one
-      const std::uint32_t* ahead = pairs.second.data() + k0 + simd::kPrefetchBlocks * kLanes;
+    if (const std::uint32_t* ahead = simd::block_ahead(pairs.second.data(), k0, np))
       simd::prefetch3(x, ahead), simd::prefetch1(r, ahead);
-    }
     const V3<Pack> xi = ends3(x, first), xj = ends3(x, second);
     const Pack ri = simd::gather1(r, first), rj = simd::gather1(r, second);
     // Most candidates of a Verlet list do not touch: a block of them only clears its slots.

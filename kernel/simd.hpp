@@ -107,6 +107,12 @@ struct Packs3 {
 // this project's machine, a block of eight bonds ~140 ns of arithmetic), and the out-of-order window of the core
 // reaches only the next block's loads (docs/performance.md, "Prefetching the far ends").
 inline constexpr std::size_t kPrefetchBlocks = 8;  // how many blocks of kLanes ahead
+// The indices of the block kPrefetchBlocks ahead of the one starting at `at` among n, if that block is a full one.
+[[gnu::always_inline]] inline const std::uint32_t* block_ahead(const std::uint32_t* idx, std::size_t at,
+                                                              std::size_t n) {
+  const std::size_t ahead = at + kPrefetchBlocks * kLanes;
+  return ahead + kLanes <= n ? idx + ahead : nullptr;
+}
 [[gnu::always_inline]] inline void prefetch3(const double* a, const std::uint32_t* idx) {
   for (int l = 0; l < kLanes; ++l) __builtin_prefetch(a + 3 * std::size_t{idx[l]});
 }
