@@ -4,7 +4,7 @@
 // Simulation API.
 // Counters: bond_steps_per_s (bonds x steps / wall time), interaction_steps_per_s (bonds and touching contacts,
 // counted at the start, x steps / wall time), particles, bonds, contacts (touching at the start), candidates
-// (pairs of the Verlet list at the end).
+// (pairs the contact loop computes at the end: the contact list, or the Verlet list with an older kernel).
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -25,7 +25,7 @@ void report(benchmark::State& state, const Simulation& sim, std::size_t contacts
   state.counters["particles"] = double(sim.particles().size());
   state.counters["bonds"] = bonds;
   state.counters["contacts"] = double(contacts);
-  state.counters["candidates"] = double(sim.pairs().size());  // pairs of the Verlet list, touching or not
+  state.counters["candidates"] = double(sim.pairs().size());  // pairs computed each step, touching or not
 }
 
 void BM_Step(benchmark::State& state) {

@@ -34,8 +34,10 @@ void log_summary(const RunSummary& s) {
   if (s.turn_strain > 0.0)  // compression
     energy += fmt::format(" past strain {:.3g}, {:.3g} at the turn (strain {:.4f}); residual strain {:.4f}",
                           s.kinetic_ratio_from, s.final_kinetic_ratio, s.turn_strain, s.residual_strain);
-  spdlog::info("run: {} particles, {} bonds; {} steps (dt {:.3g} .. {:.3g} s), {:.1f} s wall; {} bonds collapsed; {}",
-               s.particles, s.bonds, s.steps, s.dt_min, s.dt_max, s.wall_seconds, s.bonds_collapsed, energy);
+  spdlog::info("run: {} particles, {} bonds; {} steps (dt {:.3g} .. {:.3g} s), {:.1f} s wall; {} bonds collapsed; {}; "
+               "{} Verlet list builds, {} contact list refreshes",
+               s.particles, s.bonds, s.steps, s.dt_min, s.dt_max, s.wall_seconds, s.bonds_collapsed, energy,
+               s.neighbor_builds, s.contact_list_refreshes);
 }
 
 }  // namespace aerobpm

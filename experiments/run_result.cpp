@@ -31,6 +31,8 @@ RunSummary simulation_summary(const Simulation& sim, double wall_seconds, double
   s.dt_min = dt_min, s.dt_max = dt_max;
   s.bonds_collapsed = sim.count_bonds(BondStatus::collapsed);
   s.bonds_broken = sim.count_bonds(BondStatus::broken);
+  s.neighbor_builds = sim.neighbor_builds();
+  s.contact_list_refreshes = sim.contact_list_refreshes();
   return s;
 }
 
@@ -44,6 +46,8 @@ std::vector<std::pair<std::string, double>> summary_fields(const RunSummary& s) 
           {"dt_max_s", s.dt_max},
           {"bonds_collapsed", double(s.bonds_collapsed)},
           {"bonds_broken", double(s.bonds_broken)},
+          {"neighbor_builds", double(s.neighbor_builds)},
+          {"contact_list_refreshes", double(s.contact_list_refreshes)},
           {"max_kinetic_over_elastic", s.max_kinetic_ratio},
           {"kinetic_over_elastic_at_max_strain", s.final_kinetic_ratio},
           {"turn_strain", s.turn_strain},

@@ -18,6 +18,7 @@ struct RunSummary {
   double wall_seconds = 0.0, simulated_seconds = 0.0;
   double dt_min = 0.0, dt_max = 0.0;
   std::size_t bonds_collapsed = 0, bonds_broken = 0;
+  std::uint64_t neighbor_builds = 0, contact_list_refreshes = 0;  // Verlet lists built, contact lists refreshed
   double max_kinetic_ratio = 0.0;   // largest kinetic / elastic energy seen during loading after ...
   double kinetic_ratio_from = 0.0;  // ... this strain (1 %, or half the test's strain if that is less)
   double final_kinetic_ratio = 0.0; // at the end of loading (compression) ...
@@ -40,9 +41,9 @@ struct FinalState {
 // Their fields, to pass them between ranks (kernel/wire.hpp). A field added to either struct must be added here:
 // the sizes below fail to compile until it is.
 inline auto wire_fields(RunSummary& s) {
-  static_assert(sizeof(RunSummary) == 17 * 8, "RunSummary changed: update its wire_fields");
+  static_assert(sizeof(RunSummary) == 19 * 8, "RunSummary changed: update its wire_fields");
   return std::tie(s.particles, s.bonds, s.steps, s.wall_seconds, s.simulated_seconds, s.dt_min, s.dt_max,
-                  s.bonds_collapsed, s.bonds_broken, s.max_kinetic_ratio, s.kinetic_ratio_from, s.final_kinetic_ratio,
+                  s.bonds_collapsed, s.bonds_broken, s.neighbor_builds, s.contact_list_refreshes, s.max_kinetic_ratio, s.kinetic_ratio_from, s.final_kinetic_ratio,
                   s.turn_strain, s.residual_strain, s.peak_force, s.height, s.area);
 }
 inline auto wire_fields(FinalState& f) {

@@ -52,6 +52,15 @@ struct PairConstants {
       inertia[k] = p.inertia[i] * p.inertia[j] / (p.inertia[i] + p.inertia[j]);
     }
   }
+  // The constants of the pairs `from` picks out of the list `all` was computed for.
+  void select(const PairConstants& all, const std::vector<std::uint32_t>& from) {
+    auto pick = [&](std::vector<double>& to, const std::vector<double>& of) {
+      to.resize(from.size());
+      for (std::size_t k = 0; k < from.size(); ++k) to[k] = of[from[k]];
+    };
+    pick(radius, all.radius), pick(mass, all.mass), pick(e_star, all.e_star), pick(g_star, all.g_star);
+    pick(inertia, all.inertia);
+  }
 };
 
 namespace detail {

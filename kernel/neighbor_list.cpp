@@ -55,6 +55,35 @@ void build_pair_list(std::span<const Vec3> x, std::span<const double> r, double 
   build_transpose(n, out);
 }
 
+void filter_pair_list(const PairList& verlet, std::span<const Vec3> x, std::span<const double> r, double gap,
+                      PairList& out, std::vector<std::uint32_t>& from) {
+  const std::size_t n = x.size();
+  auto near = [&](std::uint32_t k) {
+    const std::uint32_t i = verlet.first[k], j = verlet.second[k];
+    const double cut = r[i] + r[j] + gap;
+    return (x[j] - x[i]).squaredNorm() < cut * cut;
+  };
+  // Count, then fill: each particle writes only its own range, as in build_pair_list.
+  out.start.assign(n + 1, 0);
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t c = 0;
+    for (std::uint32_t k = verlet.start[i]; k < verlet.start[i + 1]; ++k) c += near(k);
+    out.start[i + 1] = c;
+  }
+  for (std::size_t i = 0; i < n; ++i) out.start[i + 1] += out.start[i];
+  out.first.resize(out.start[n]);
+  out.second.resize(out.start[n]);
+  from.resize(out.start[n]);
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t o = out.start[i];
+    for (std::uint32_t k = verlet.start[i]; k < verlet.start[i + 1]; ++k)
+      if (near(k)) out.first[o] = verlet.first[k], out.second[o] = verlet.second[k], from[o++] = k;
+  }
+  build_transpose(n, out);
+}
+
 std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(std::span<const Vec3> x,
                                                                          std::span<const double> r, double skin) {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;

@@ -24,6 +24,12 @@ struct PairList {
 void build_pair_list(std::span<const Vec3> x, std::span<const double> r, double skin, CellGrid& grid,
                      PairList& out);
 
+// The pairs of `verlet` with |x_i - x_j| < r_i + r_j + gap, in the same order; from[k] is the index in `verlet`
+// of the pair k of `out`. A subset of a Verlet list built with a skin >= gap holds every pair within gap as long
+// as no particle has moved half the skin since that build.
+void filter_pair_list(const PairList& verlet, std::span<const Vec3> x, std::span<const double> r, double gap,
+                      PairList& out, std::vector<std::uint32_t>& from);
+
 // The same by brute force, O(n^2): the reference of the tests.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(std::span<const Vec3> x,
                                                                          std::span<const double> r, double skin);

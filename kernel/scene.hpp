@@ -49,11 +49,14 @@ struct SolverSettings {
   double max_time_step = std::numeric_limits<double>::infinity();
   // Verlet skin as a fraction of the smallest particle radius.
   double skin_ratio = 0.15;
+  // The gap of the contact list, refreshed from the Verlet list when a particle has moved half of it (a
+  // fraction of the smallest radius); 0, or at least skin_ratio, computes every Verlet candidate (no refresh).
+  double contact_gap_ratio = 0.05;
   // Cundall local damping coefficient (used with Effects::damping).
   double local_damping = 0.7;
   // A particle moving more than this fraction of its radius in one step means the run is unstable.
   double max_step_displacement_ratio = 0.25;
-  static constexpr std::array<Field<SolverSettings>, 8> fields{{
+  static constexpr std::array<Field<SolverSettings>, 9> fields{{
       {{"time_step_safety", 1.0, 1e-3, 10.0, "fraction of the stable time step bound used"},
        &SolverSettings::time_step_safety},
       {{"time_step_interval", 1.0, 1, 1e9, "steps between full time-step estimates"},
@@ -65,6 +68,9 @@ struct SolverSettings {
        &SolverSettings::rayleigh_fraction},
       {{"max_time_step_s", 1.0, 1e-12, 1e300, "upper limit on the time step", "none"}, &SolverSettings::max_time_step},
       {{"skin_ratio", 1.0, 0.0, 10.0, "Verlet skin / smallest particle radius"}, &SolverSettings::skin_ratio},
+      {{"contact_gap_ratio", 1.0, 0.0, 10.0,
+        "gap of the contact list refreshed from the Verlet list / smallest radius; 0 computes every candidate"},
+       &SolverSettings::contact_gap_ratio},
       {{"local_damping", 1.0, 0.0, 0.99, "Cundall local damping coefficient (effects.damping)"},
        &SolverSettings::local_damping},
       {{"max_step_displacement_ratio", 1.0, 1e-6, 10.0,

@@ -61,6 +61,8 @@ Simulation::Simulation(Scene scene) : scene_(std::move(scene)) {
   double r_min = std::numeric_limits<double>::infinity();
   for (double r : p.radius) r_min = std::min(r_min, r);
   skin_ = scene_.solver.skin_ratio * (p.size() ? r_min : 1.0);
+  const double gap = scene_.solver.contact_gap_ratio * (p.size() ? r_min : 1.0);
+  contact_gap_ = scene_.effects.particle_contacts && gap > 0.0 && gap < skin_ ? gap : 0.0;
   stiffness_.compute(scene_.bonds);
   bond_slots_.resize(scene_.bonds.size());
   build_bond_incidence();
@@ -110,10 +112,16 @@ void Simulation::rebuild_neighbors() {
   if (scene_.effects.particle_contacts) {
     PairList fresh;
     build_pair_list(p.position, p.radius, skin_, grid_, fresh);
-    pair_springs_ = carry_history(pairs_.first, pairs_.second, pair_springs_, fresh.first, fresh.second);
-    pairs_ = std::move(fresh);
-    pair_constants_.compute(pairs_, p);
-    pair_slots_.resize(pairs_.size(), true);
+    if (contact_gap_ > 0.0) {
+      verlet_ = std::move(fresh);
+      verlet_constants_.compute(verlet_, p);
+      refresh_contact_list();
+    } else {
+      pair_springs_ = carry_history(pairs_.first, pairs_.second, pair_springs_, fresh.first, fresh.second);
+      pairs_ = std::move(fresh);
+      pair_constants_.compute(pairs_, p);
+      pair_slots_.resize(pairs_.size(), true);
+    }
   }
   if (scene_.effects.wall_contacts && !scene_.walls.empty()) {
     WallPairList fresh;
@@ -129,14 +137,33 @@ void Simulation::rebuild_neighbors() {
   ++neighbor_builds_;
 }
 
+// The contact list is the part of the Verlet list within the gap; a pair outside it cannot touch before some
+// particle has moved half the gap, when the list is refreshed (no cell grid: one pass over the Verlet list).
+// The pairs keep the Verlet list's order, so the sums of the gather, and every result, are those of a run on
+// the whole Verlet list bit for bit (pairs that do not touch add nothing there).
+void Simulation::refresh_contact_list() {
+  const Particles& p = scene_.particles;
+  PairList fresh;
+  filter_pair_list(verlet_, p.position, p.radius, contact_gap_, fresh, contact_from_);
+  pair_springs_ = carry_history(pairs_.first, pairs_.second, pair_springs_, fresh.first, fresh.second);
+  pairs_ = std::move(fresh);
+  pair_constants_.select(verlet_constants_, contact_from_);
+  pair_slots_.resize(pairs_.size(), true);
+  contact_reference_ = p.position;
+  max_contact_drift2_ = 0.0;
+  ++contact_refreshes_;
+}
+
 void Simulation::kick_and_drift() {
   Particles& p = scene_.particles;
   const std::size_t n = p.size();
   const double dt = dt_, h = 0.5 * dt_;
   const double limit = scene_.solver.max_step_displacement_ratio;
-  double drift2 = 0.0;
+  const bool contact_list = contact_gap_ > 0.0;
+  double drift2 = 0.0, contact_drift2 = 0.0;
   std::uint32_t bad = std::numeric_limits<std::uint32_t>::max();
-#pragma omp parallel for schedule(static) if (n > kParallelThreshold) reduction(max : drift2) reduction(min : bad)
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold) reduction(max : drift2, contact_drift2) \
+    reduction(min : bad)
   for (std::size_t i = 0; i < n; ++i) {
     if (!p.prescribed[i]) {
       p.velocity[i] += (h / p.mass[i]) * p.force[i];
@@ -149,7 +176,9 @@ void Simulation::kick_and_drift() {
       bad = std::min(bad, static_cast<std::uint32_t>(i));
     p.position[i] += dx;
     drift2 = std::max(drift2, (p.position[i] - reference_positions_[i]).squaredNorm());
+    if (contact_list) contact_drift2 = std::max(contact_drift2, (p.position[i] - contact_reference_[i]).squaredNorm());
   }
+  max_contact_drift2_ = contact_drift2;
   if (bad != std::numeric_limits<std::uint32_t>::max()) report_instability(bad);
   for (std::size_t k = 0; k < scene_.walls.size(); ++k) {
     Wall& w = scene_.walls[k];
@@ -255,6 +284,7 @@ void Simulation::kick() {
 void Simulation::step() {
   kick_and_drift();
   if (max_drift2_ > 0.25 * skin_ * skin_) rebuild_neighbors();
+  else if (max_contact_drift2_ > 0.25 * contact_gap_ * contact_gap_) refresh_contact_list();
   const BondPassResult res = compute_forces(dt_);
   gather();
   kick();

@@ -42,7 +42,10 @@ class Simulation {
   std::uint64_t step_count() const { return steps_; }
   const TimeStepEstimate& time_step_estimate() const { return estimate_; }
   std::uint64_t neighbor_builds() const { return neighbor_builds_; }
+  std::uint64_t contact_list_refreshes() const { return contact_refreshes_; }
+  // The pairs whose contacts are computed: the Verlet list, or its part within solver.contact_gap_ratio.
   const PairList& pairs() const { return pairs_; }
+  const PairList& verlet_pairs() const { return contact_gap_ > 0.0 ? verlet_ : pairs_; }
   const WallPairList& wall_pairs() const { return wall_pairs_; }
   // The contact slots of the last step (force, moments, current normal stiffness; 0 when not touching).
   const ContactSlots& pair_slots() const { return pair_slots_; }
@@ -59,6 +62,7 @@ class Simulation {
   void validate() const;
   void build_bond_incidence();
   void rebuild_neighbors();
+  void refresh_contact_list();
   void kick_and_drift();
   BondPassResult compute_forces(double dt);
   void gather();
@@ -76,7 +80,9 @@ class Simulation {
   std::vector<std::uint32_t> bond_start_, bond_entries_;  // per particle: (bond << 1) | is_second, ascending
 
   CellGrid grid_;
-  PairList pairs_;
+  PairList verlet_;                 // with a contact list: the Verlet list it is refreshed from
+  PairConstants verlet_constants_;  // and the law's constants of its pairs
+  PairList pairs_;                  // the pairs computed every step (below: their springs, constants, slots)
   std::vector<Vec3> pair_springs_;
   PairConstants pair_constants_;
   ContactSlots pair_slots_;
@@ -86,6 +92,11 @@ class Simulation {
   std::vector<Vec3> reference_positions_, reference_wall_points_;
   double skin_ = 0.0;
   double max_drift2_ = 0.0;  // largest squared displacement since the last neighbour build (particles, walls)
+  double contact_gap_ = 0.0;  // of the contact list; 0 without one (pairs_ is then the Verlet list)
+  std::vector<std::uint32_t> contact_from_;  // index in verlet_ of each pair of pairs_
+  std::vector<Vec3> contact_reference_;      // positions at the last refresh of the contact list
+  double max_contact_drift2_ = 0.0;
+  std::uint64_t contact_refreshes_ = 0;
 
   TimeStepEstimate estimate_;
   AssembledStiffness time_step_work_;    // the row-sum bound's assembly, kept between estimates

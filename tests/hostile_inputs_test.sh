@@ -25,12 +25,14 @@ expect() {
   # A run that succeeds (exit 0) prints its result on stdout: the pattern is looked for there too.
   local where=err.txt
   [ "$rc_want" -eq 0 ] && where="err.txt out.txt"
+  # No reader in these pipes stops early: under pipefail a writer cut off by SIGPIPE would fail the case.
   local message
-  message=$(cat $where | grep -v '\[info\]' | grep -m1 -iE -e "$pattern" || head -1 err.txt)
+  message=$(grep -hv '\[info\]' $where | grep -iE -e "$pattern" | sed -n 1p)
+  [ -n "$message" ] || message=$(head -1 err.txt)
   message=$(echo "$message" | sed 's/^\[[^]]*\] //' | cut -c1-200)
   local verdict=ok
   if [ "$rc" -ne "$rc_want" ]; then verdict="FAILED (exit $rc, wanted $rc_want)"
-  elif ! cat $where | grep -qiE -e "$pattern"; then verdict="FAILED (no /$pattern/ in the output)"
+  elif ! grep -qiE -e "$pattern" $where; then verdict="FAILED (no /$pattern/ in the output)"
   elif [ "$rc_want" -ne 0 ] && grep -qiE "error" out.txt; then verdict="FAILED (an error on stdout, not stderr)"
   fi
   printf '| %s | %s | %s | %s |\n' "$cases" "$name" "$rc" "${message//|/\\|}"

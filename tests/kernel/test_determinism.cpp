@@ -58,12 +58,34 @@ TEST_CASE("1 and 2 threads give bitwise identical states after 1000 steps", "[de
   CHECK(one.time() == two.time());
 }
 
+// The contact list (solver.contact_gap_ratio) leaves out only pairs that cannot touch and keeps the order of the
+// Verlet list's pairs, so the sums of the gather are the same.
+TEST_CASE("a run on the contact list equals the run on the whole Verlet list bit for bit", "[determinism]") {
+  Scene s = squeezed_block();
+  s.solver.contact_gap_ratio = 0.02;
+  const Simulation whole = run(squeezed_block(), 2, 1000);
+  const Simulation one = run(s, 1, 1000), two = run(s, 2, 1000);
+  REQUIRE(one.count_bonds(BondStatus::collapsed) > 0);
+  REQUIRE(one.active_contacts() > 50);
+  REQUIRE(one.contact_list_refreshes() > one.neighbor_builds());
+  REQUIRE(one.pairs().size() < one.verlet_pairs().size());
+  for (const Simulation* sim : {&one, &two}) {
+    CHECK(same_bits(whole.particles().position, sim->particles().position));
+    CHECK(same_bits(whole.particles().velocity, sim->particles().velocity));
+    CHECK(same_bits(whole.particles().angular_velocity, sim->particles().angular_velocity));
+    CHECK(same_bits(whole.bonds().tangential_force, sim->bonds().tangential_force));
+    CHECK(whole.scene().walls[1].force == sim->scene().walls[1].force);
+    CHECK(whole.time_step() == sim->time_step());
+  }
+}
+
 TEST_CASE("switching off particle contacts where no particles touch changes no bit", "[determinism]") {
   // Bonded neighbours sit 370 um apart with radii 152.5 um: a 65 um gap that a gentle shake never closes.
   Scene on = test::bonded_block(6, 6, 6, 4, 0.02);
   test::shake(on, 0.01, 10.0, 2);
   on.effects.wall_contacts = false;
   on.solver.skin_ratio = 0.5;  // a wide skin puts the bonded neighbours into the Verlet list
+  on.solver.contact_gap_ratio = 0.0;  // and the contact loop runs on all of it
   Scene off = on;
   off.effects.particle_contacts = false;
   const Simulation a = run(on, 2, 2000);
@@ -182,6 +204,7 @@ Simulation touching_block() {
     if (lower) x += Vec3(u(rng), u(rng), u(rng));
   }
   s.effects.wall_contacts = false;
+  s.solver.contact_gap_ratio = 0.0;  // the candidates that do not touch stay in the list
   test::shake(s, 0.5, 2000.0, 9);
   return Simulation(std::move(s));
 }

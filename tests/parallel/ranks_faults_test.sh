@@ -56,7 +56,7 @@ descendants() {
 }
 rank1=""
 for pid in $(descendants "$launcher"); do
-  if tr '\0' '\n' < "/proc/$pid/environ" 2>/dev/null | grep -qx 'OMPI_COMM_WORLD_RANK=1'; then rank1=$pid; fi
+  if tr '\0' '\n' < "/proc/$pid/environ" 2>/dev/null | grep -x 'OMPI_COMM_WORLD_RANK=1' > /dev/null; then rank1=$pid; fi
 done
 [ -n "$rank1" ] || fail "no process of rank 1 under the launcher"
 kill -9 "$rank1"
