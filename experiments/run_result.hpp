@@ -43,8 +43,9 @@ struct FinalState {
 inline auto wire_fields(RunSummary& s) {
   static_assert(sizeof(RunSummary) == 19 * 8, "RunSummary changed: update its wire_fields");
   return std::tie(s.particles, s.bonds, s.steps, s.wall_seconds, s.simulated_seconds, s.dt_min, s.dt_max,
-                  s.bonds_collapsed, s.bonds_broken, s.neighbor_builds, s.contact_list_refreshes, s.max_kinetic_ratio, s.kinetic_ratio_from, s.final_kinetic_ratio,
-                  s.turn_strain, s.residual_strain, s.peak_force, s.height, s.area);
+                  s.bonds_collapsed, s.bonds_broken, s.neighbor_builds, s.contact_list_refreshes, s.max_kinetic_ratio,
+                  s.kinetic_ratio_from, s.final_kinetic_ratio, s.turn_strain, s.residual_strain, s.peak_force,
+                  s.height, s.area);
 }
 inline auto wire_fields(FinalState& f) {
   static_assert(sizeof(FinalState) == 8 * sizeof(std::vector<double>), "FinalState changed: update its wire_fields");

@@ -61,9 +61,11 @@ TEST_CASE("1 and 2 threads give bitwise identical states after 1000 steps", "[de
 // The contact list (solver.contact_gap_ratio) leaves out only pairs that cannot touch and keeps the order of the
 // Verlet list's pairs, so the sums of the gather are the same.
 TEST_CASE("a run on the contact list equals the run on the whole Verlet list bit for bit", "[determinism]") {
-  Scene s = squeezed_block();
+  Scene s = squeezed_block(), all = s;
   s.solver.contact_gap_ratio = 0.02;
-  const Simulation whole = run(squeezed_block(), 2, 1000);
+  all.solver.contact_gap_ratio = 0.0;  // the contact loop on every pair of the Verlet list
+  const Simulation whole = run(all, 2, 1000);
+  REQUIRE(whole.contact_list_refreshes() == 0);
   const Simulation one = run(s, 1, 1000), two = run(s, 2, 1000);
   REQUIRE(one.count_bonds(BondStatus::collapsed) > 0);
   REQUIRE(one.active_contacts() > 50);

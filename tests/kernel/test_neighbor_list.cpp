@@ -104,7 +104,8 @@ TEST_CASE("the contact list is the part of the Verlet list within its gap", "[ne
 
 TEST_CASE("during a run every touching pair is in the Verlet list, also after moves far beyond the skin",
           "[neighbors]") {
-  const Scene s = colliding_gas();
+  Scene s = colliding_gas();
+  s.solver.contact_gap_ratio = 0.0;  // the contact loop on the Verlet list itself
   Simulation sim(s);
   const Vec3 start = sim.particles().position[0];
   const double skin = s.solver.skin_ratio * 100e-6;
