@@ -143,10 +143,11 @@ void Simulation::rebuild_neighbors() {
 // the whole Verlet list bit for bit (pairs that do not touch add nothing there).
 void Simulation::refresh_contact_list() {
   const Particles& p = scene_.particles;
-  PairList fresh;
+  // Into the previous list's memory (swapped back below): a run refreshes thousands of times.
+  PairList& fresh = contact_scratch_;
   filter_pair_list(verlet_, p.position, p.radius, contact_gap_, fresh, contact_from_);
   pair_springs_ = carry_history(pairs_.first, pairs_.second, pair_springs_, fresh.first, fresh.second);
-  pairs_ = std::move(fresh);
+  std::swap(pairs_, fresh);
   pair_constants_.select(verlet_constants_, contact_from_);
   pair_slots_.resize(pairs_.size(), true);
   contact_reference_ = p.position;

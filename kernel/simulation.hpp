@@ -94,6 +94,7 @@ class Simulation {
   double max_drift2_ = 0.0;  // largest squared displacement since the last neighbour build (particles, walls)
   double contact_gap_ = 0.0;  // of the contact list; 0 without one (pairs_ is then the Verlet list)
   std::vector<std::uint32_t> contact_from_;  // index in verlet_ of each pair of pairs_
+  PairList contact_scratch_;                 // the list before the last refresh, reused by the next one
   std::vector<Vec3> contact_reference_;      // positions at the last refresh of the contact list
   double max_contact_drift2_ = 0.0;
   std::uint64_t contact_refreshes_ = 0;
