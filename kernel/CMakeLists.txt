@@ -7,6 +7,7 @@ add_library(aerobpm_kernel
   cell_grid.cpp
   energy.cpp
   hertz_mindlin.cpp
+  list_drift.cpp
   neighbor_list.cpp
   params.cpp
   particles.cpp

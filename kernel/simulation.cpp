@@ -59,7 +59,7 @@ Simulation::Simulation(Scene scene) : scene_(std::move(scene)) {
   validate();
   const Particles& p = scene_.particles;
   double r_min = std::numeric_limits<double>::infinity();
-  for (double r : p.radius) r_min = std::min(r_min, r);
+  for (double r : p.radius) r_min = std::min(r_min, r), r_max_ = std::max(r_max_, r);
   skin_ = scene_.solver.skin_ratio * (p.size() ? r_min : 1.0);
   const double gap = scene_.solver.contact_gap_ratio * (p.size() ? r_min : 1.0);
   contact_gap_ = scene_.effects.particle_contacts && gap > 0.0 && gap < skin_ ? gap : 0.0;
@@ -68,7 +68,7 @@ Simulation::Simulation(Scene scene) : scene_(std::move(scene)) {
   build_bond_incidence();
   rebuild_neighbors();
   compute_forces(0.0);
-  gather();
+  gather(false);
   update_time_step();
 }
 
@@ -122,19 +122,41 @@ void Simulation::rebuild_neighbors() {
       pair_constants_.compute(pairs_, p);
       pair_slots_.resize(pairs_.size(), true);
     }
+    verlet_drift_.reset(p.position);
+    verlet_moved2_ = verlet_residual2_ = 0.0;
   }
-  if (scene_.effects.wall_contacts && !scene_.walls.empty()) {
-    WallPairList fresh;
-    build_wall_pair_list(p.position, p.radius, scene_.walls, skin_, fresh);
-    wall_springs_ = carry_history(wall_pairs_.particle, wall_pairs_.wall, wall_springs_, fresh.particle, fresh.wall);
-    wall_pairs_ = std::move(fresh);
-    wall_slots_.resize(wall_pairs_.size(), false);
-  }
-  reference_positions_ = p.position;
+  rebuild_wall_list();
+  ++neighbor_builds_;
+}
+
+void Simulation::rebuild_wall_list() {
+  if (!scene_.effects.wall_contacts || scene_.walls.empty()) return;
+  const Particles& p = scene_.particles;
+  WallPairList fresh;
+  build_wall_pair_list(p.position, p.radius, scene_.walls, skin_, fresh);
+  wall_springs_ = carry_history(wall_pairs_.particle, wall_pairs_.wall, wall_springs_, fresh.particle, fresh.wall);
+  wall_pairs_ = std::move(fresh);
+  wall_slots_.resize(wall_pairs_.size(), false);
+  wall_drift_.reset(p.position);
   reference_wall_points_.clear();
   for (const auto& w : scene_.walls) reference_wall_points_.push_back(w.point);
-  max_drift2_ = 0.0;
-  ++neighbor_builds_;
+  wall_moved2_ = 0.0;
+}
+
+// Neighbours move almost together in a compression: the Verlet and contact lists are kept while the motion apart
+// from a common affine one stays within their margins (list_drift.hpp); the wall list, cheap to rebuild, on the
+// plain test (a particle next to the punch moves with it, but one that is not must not reach it unseen).
+void Simulation::update_lists() {
+  const bool pairs = scene_.effects.particle_contacts;
+  const bool walls = scene_.effects.wall_contacts && !scene_.walls.empty();
+  const bool walls_stale = walls && 4.0 * wall_moved2_ > skin_ * skin_;
+  if ((pairs && !verlet_drift_.holds(verlet_moved2_, verlet_residual2_, skin_, r_max_)) || (!pairs && walls_stale)) {
+    rebuild_neighbors();
+    return;
+  }
+  if (walls_stale) rebuild_wall_list();
+  if (contact_gap_ > 0.0 && !contact_drift_.holds(contact_moved2_, contact_residual2_, contact_gap_, r_max_))
+    refresh_contact_list();
 }
 
 // The contact list is the part of the Verlet list within the gap; a pair outside it cannot touch before some
@@ -150,8 +172,8 @@ void Simulation::refresh_contact_list() {
   std::swap(pairs_, fresh);
   pair_constants_.select(verlet_constants_, contact_from_);
   pair_slots_.resize(pairs_.size(), true);
-  contact_reference_ = p.position;
-  max_contact_drift2_ = 0.0;
+  contact_drift_.reset(p.position);
+  contact_moved2_ = contact_residual2_ = 0.0;
   ++contact_refreshes_;
 }
 
@@ -160,11 +182,15 @@ void Simulation::kick_and_drift() {
   const std::size_t n = p.size();
   const double dt = dt_, h = 0.5 * dt_;
   const double limit = scene_.solver.max_step_displacement_ratio;
-  const bool contact_list = contact_gap_ > 0.0;
-  double drift2 = 0.0, contact_drift2 = 0.0;
+  const bool pairs = scene_.effects.particle_contacts, contact_list = contact_gap_ > 0.0;
+  const bool walls = scene_.effects.wall_contacts && !scene_.walls.empty();
+  // The affine motions are fitted to the positions before this drift: any A keeps the lists' tests rigorous.
+  if (pairs) verlet_drift_.fit(p.position);
+  if (contact_list) contact_drift_.fit(p.position);
+  double v_moved = 0.0, v_res = 0.0, c_moved = 0.0, c_res = 0.0, w_moved = 0.0;
   std::uint32_t bad = std::numeric_limits<std::uint32_t>::max();
-#pragma omp parallel for schedule(static) if (n > kParallelThreshold) reduction(max : drift2, contact_drift2) \
-    reduction(min : bad)
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold) \
+    reduction(max : v_moved, v_res, c_moved, c_res, w_moved) reduction(min : bad)
   for (std::size_t i = 0; i < n; ++i) {
     if (!p.prescribed[i]) {
       p.velocity[i] += (h / p.mass[i]) * p.force[i];
@@ -176,17 +202,21 @@ void Simulation::kick_and_drift() {
     if (!(dx.squaredNorm() <= lim * lim) || !p.angular_velocity[i].allFinite())
       bad = std::min(bad, static_cast<std::uint32_t>(i));
     p.position[i] += dx;
-    drift2 = std::max(drift2, (p.position[i] - reference_positions_[i]).squaredNorm());
-    if (contact_list) contact_drift2 = std::max(contact_drift2, (p.position[i] - contact_reference_[i]).squaredNorm());
+    const Vec3& x = p.position[i];
+    if (pairs) v_moved = std::max(v_moved, verlet_drift_.displacement2(i, x));
+    if (pairs) v_res = std::max(v_res, verlet_drift_.residual2(i, x));
+    if (contact_list) c_moved = std::max(c_moved, contact_drift_.displacement2(i, x));
+    if (contact_list) c_res = std::max(c_res, contact_drift_.residual2(i, x));
+    if (walls) w_moved = std::max(w_moved, wall_drift_.displacement2(i, x));
   }
-  max_contact_drift2_ = contact_drift2;
   if (bad != std::numeric_limits<std::uint32_t>::max()) report_instability(bad);
   for (std::size_t k = 0; k < scene_.walls.size(); ++k) {
     Wall& w = scene_.walls[k];
     w.point += dt * w.velocity;
-    drift2 = std::max(drift2, (w.point - reference_wall_points_[k]).squaredNorm());
+    if (walls) w_moved = std::max(w_moved, (w.point - reference_wall_points_[k]).squaredNorm());
   }
-  max_drift2_ = drift2;
+  verlet_moved2_ = v_moved, verlet_residual2_ = v_res, contact_moved2_ = c_moved, contact_residual2_ = c_res;
+  wall_moved2_ = w_moved;
 }
 
 BondPassResult Simulation::compute_forces(double dt) {
@@ -219,13 +249,15 @@ BondPassResult Simulation::compute_forces(double dt) {
   return res;
 }
 
-void Simulation::gather() {
+// `kick`: the half kick that ends a step is done here too, from the force just summed (the same numbers as a
+// pass of its own, without another pass over the particles).
+void Simulation::gather(bool kick) {
   Particles& p = scene_.particles;
   const std::size_t n = p.size();
   const Effects& fx = scene_.effects;
   const bool contacts = fx.particle_contacts, walls = fx.wall_contacts && !scene_.walls.empty();
   const Vec3 g = scene_.gravity;
-  const double lambda = scene_.solver.local_damping;
+  const double lambda = scene_.solver.local_damping, h = 0.5 * dt_;
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 f = Vec3::Zero(), m = Vec3::Zero();
@@ -263,6 +295,10 @@ void Simulation::gather() {
     }
     p.force[i] = f;
     p.moment[i] = m;
+    if (kick && !p.prescribed[i]) {
+      p.velocity[i] += (h / p.mass[i]) * f;
+      p.angular_velocity[i] += (h / p.inertia[i]) * m;
+    }
   }
   // Wall totals: a serial sum in list order (deterministic, and the lists are short).
   for (auto& w : scene_.walls) w.force.setZero();
@@ -270,25 +306,11 @@ void Simulation::gather() {
     for (std::size_t k = 0; k < wall_pairs_.size(); ++k) scene_.walls[wall_pairs_.wall[k]].force -= wall_slots_.force[k];
 }
 
-void Simulation::kick() {
-  Particles& p = scene_.particles;
-  const std::size_t n = p.size();
-  const double h = 0.5 * dt_;
-#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (p.prescribed[i]) continue;
-    p.velocity[i] += (h / p.mass[i]) * p.force[i];
-    p.angular_velocity[i] += (h / p.inertia[i]) * p.moment[i];
-  }
-}
-
 void Simulation::step() {
   kick_and_drift();
-  if (max_drift2_ > 0.25 * skin_ * skin_) rebuild_neighbors();
-  else if (max_contact_drift2_ > 0.25 * contact_gap_ * contact_gap_) refresh_contact_list();
+  update_lists();
   const BondPassResult res = compute_forces(dt_);
-  gather();
-  kick();
+  gather(true);
   time_ += dt_;
   ++steps_;
   // New time steps take effect from the next step on (velocity Verlet allows a change between steps).

@@ -10,6 +10,7 @@
 #include "kernel/bond_forces.hpp"
 #include "kernel/contact_forces.hpp"
 #include "kernel/energy.hpp"
+#include "kernel/list_drift.hpp"
 #include "kernel/neighbor_list.hpp"
 #include "kernel/scene.hpp"
 #include "kernel/time_step.hpp"
@@ -62,11 +63,12 @@ class Simulation {
   void validate() const;
   void build_bond_incidence();
   void rebuild_neighbors();
+  void rebuild_wall_list();
   void refresh_contact_list();
+  void update_lists();  // rebuilds or refreshes the lists whose particles have moved too far
   void kick_and_drift();
   BondPassResult compute_forces(double dt);
-  void gather();
-  void kick();
+  void gather(bool kick);
   [[noreturn]] void report_instability(std::uint32_t particle) const;
   std::array<double, 3> status_ratios() const;
   ContactState contact_state() const;
@@ -89,14 +91,18 @@ class Simulation {
   WallPairList wall_pairs_;
   std::vector<Vec3> wall_springs_;
   ContactSlots wall_slots_;
-  std::vector<Vec3> reference_positions_, reference_wall_points_;
+  // How far the particles have moved since each list was built (list_drift.hpp), and the largest |u|^2 and |e|^2
+  // of the last drift: the Verlet list (margin skin_), the contact list (contact_gap_), the wall list (skin_, walls'
+  // own travel included, the plain test only).
+  ListDrift verlet_drift_, contact_drift_, wall_drift_;
+  std::vector<Vec3> reference_wall_points_;
+  double verlet_moved2_ = 0.0, verlet_residual2_ = 0.0, contact_moved2_ = 0.0, contact_residual2_ = 0.0;
+  double wall_moved2_ = 0.0;
   double skin_ = 0.0;
-  double max_drift2_ = 0.0;  // largest squared displacement since the last neighbour build (particles, walls)
+  double r_max_ = 0.0;        // the largest particle radius
   double contact_gap_ = 0.0;  // of the contact list; 0 without one (pairs_ is then the Verlet list)
   std::vector<std::uint32_t> contact_from_;  // index in verlet_ of each pair of pairs_
   PairList contact_scratch_;                 // the list before the last refresh, reused by the next one
-  std::vector<Vec3> contact_reference_;      // positions at the last refresh of the contact list
-  double max_contact_drift2_ = 0.0;
   std::uint64_t contact_refreshes_ = 0;
 
   TimeStepEstimate estimate_;

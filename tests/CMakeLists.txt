@@ -18,6 +18,7 @@ aerobpm_test_program(kernel_tests
   kernel/test_time_step.cpp
   kernel/test_row_sum_bound.cpp
   kernel/test_hertz_mindlin.cpp
+  kernel/test_list_drift.cpp
   kernel/test_neighbor_list.cpp
   kernel/test_toml_document.cpp
   kernel/test_params.cpp
