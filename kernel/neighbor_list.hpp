@@ -1,6 +1,7 @@
 #pragma once
 // Verlet lists: candidate particle pairs and particle-wall pairs within the contact distance plus a skin.
-// Rebuilt by the simulation when a particle or a wall has moved more than half the skin since the last build.
+// The simulation rebuilds the pair list when a pair it left out may have come into touch (list_drift.hpp), the
+// wall list when a particle or a wall has moved more than half the skin since its build.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -26,7 +27,7 @@ void build_pair_list(std::span<const Vec3> x, std::span<const double> r, double 
 
 // The pairs of `verlet` with |x_i - x_j| < r_i + r_j + gap, in the same order; from[k] is the index in `verlet`
 // of the pair k of `out`. A subset of a Verlet list built with a skin >= gap holds every pair within gap as long
-// as no particle has moved half the skin since that build.
+// as no pair has closed by the skin since that build (list_drift.hpp).
 void filter_pair_list(const PairList& verlet, std::span<const Vec3> x, std::span<const double> r, double gap,
                       PairList& out, std::vector<std::uint32_t>& from);
 

@@ -49,8 +49,9 @@ struct SolverSettings {
   double max_time_step = std::numeric_limits<double>::infinity();
   // Verlet skin as a fraction of the smallest particle radius.
   double skin_ratio = 0.15;
-  // The gap of the contact list, refreshed from the Verlet list when a particle has moved half of it (a
-  // fraction of the smallest radius); 0, or at least skin_ratio, computes every Verlet candidate (no refresh).
+  // The gap of the contact list, refreshed from the Verlet list when a pair it left out may have closed it
+  // (list_drift.hpp; a fraction of the smallest radius); 0, or at least skin_ratio, computes every Verlet
+  // candidate (no refresh).
   double contact_gap_ratio = 0.05;
   // Cundall local damping coefficient (used with Effects::damping).
   double local_damping = 0.7;

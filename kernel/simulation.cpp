@@ -159,8 +159,9 @@ void Simulation::update_lists() {
     refresh_contact_list();
 }
 
-// The contact list is the part of the Verlet list within the gap; a pair outside it cannot touch before some
-// particle has moved half the gap, when the list is refreshed (no cell grid: one pass over the Verlet list).
+// The contact list is the part of the Verlet list within the gap; a pair outside it cannot touch while the drift
+// test holds with the gap (list_drift.hpp), and then the list is refreshed (no cell grid: one pass over the
+// Verlet list).
 // The pairs keep the Verlet list's order, so the sums of the gather, and every result, are those of a run on
 // the whole Verlet list bit for bit (pairs that do not touch add nothing there).
 void Simulation::refresh_contact_list() {
