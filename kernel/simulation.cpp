@@ -137,7 +137,7 @@ void Simulation::rebuild_wall_list() {
   wall_springs_ = carry_history(wall_pairs_.particle, wall_pairs_.wall, wall_springs_, fresh.particle, fresh.wall);
   wall_pairs_ = std::move(fresh);
   wall_slots_.resize(wall_pairs_.size(), false);
-  wall_drift_.reset(p.position);
+  wall_reference_ = p.position;
   reference_wall_points_.clear();
   for (const auto& w : scene_.walls) reference_wall_points_.push_back(w.point);
   wall_moved2_ = 0.0;
@@ -208,7 +208,7 @@ void Simulation::kick_and_drift() {
     if (pairs) v_res = std::max(v_res, verlet_drift_.residual2(i, x));
     if (contact_list) c_moved = std::max(c_moved, contact_drift_.displacement2(i, x));
     if (contact_list) c_res = std::max(c_res, contact_drift_.residual2(i, x));
-    if (walls) w_moved = std::max(w_moved, wall_drift_.displacement2(i, x));
+    if (walls) w_moved = std::max(w_moved, (x - wall_reference_[i]).squaredNorm());
   }
   if (bad != std::numeric_limits<std::uint32_t>::max()) report_instability(bad);
   for (std::size_t k = 0; k < scene_.walls.size(); ++k) {

@@ -91,11 +91,11 @@ class Simulation {
   WallPairList wall_pairs_;
   std::vector<Vec3> wall_springs_;
   ContactSlots wall_slots_;
-  // How far the particles have moved since each list was built (list_drift.hpp), and the largest |u|^2 and |e|^2
-  // of the last drift: the Verlet list (margin skin_), the contact list (contact_gap_), the wall list (skin_, walls'
-  // own travel included, the plain test only).
-  ListDrift verlet_drift_, contact_drift_, wall_drift_;
-  std::vector<Vec3> reference_wall_points_;
+  // How far the particles have moved since each list was built, and the largest |u|^2 and |e|^2 of the last
+  // drift: the Verlet list (margin skin_) and the contact list (contact_gap_) by list_drift.hpp's test, the wall
+  // list (skin_, the walls' own travel included) by the plain test.
+  ListDrift verlet_drift_, contact_drift_;
+  std::vector<Vec3> wall_reference_, reference_wall_points_;
   double verlet_moved2_ = 0.0, verlet_residual2_ = 0.0, contact_moved2_ = 0.0, contact_residual2_ = 0.0;
   double wall_moved2_ = 0.0;
   double skin_ = 0.0;
