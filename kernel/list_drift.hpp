@@ -9,9 +9,9 @@
 // (1 - |A|) |x0_j - x0_i| - |e_i| - |e_j| (|A| the Frobenius norm, a bound on the spectral one), and a pair left out
 // of the list (|x0_j - x0_i| >= r_i + r_j + s) cannot touch while
 //     2 max_i |e_i| + |A| (2 r_max + s) <= s.
-// Any A keeps this rigorous; a least-squares fit to the displacements of a sample of the particles makes it keep lists long
-// (|A| is then about the strain since the build, and e_i the non-affine part of the motion). With A = 0 it is the
-// plain test.
+// Any A keeps this rigorous; a least-squares fit to the displacements of a sample of the particles makes it keep
+// lists long (|A| is then about the strain since the build, and e_i the non-affine part of the motion). With A = 0
+// it is the plain test.
 #include <cstdint>
 #include <span>
 #include <vector>

@@ -51,7 +51,8 @@ struct Layers {
     drift.fit(x);
     double moved2 = 0.0, residual2 = 0.0;
     for (std::size_t i = 0; i < x.size(); ++i)
-      moved2 = std::max(moved2, drift.displacement2(i, x[i])), residual2 = std::max(residual2, drift.residual2(i, x[i]));
+      moved2 = std::max(moved2, drift.displacement2(i, x[i])),
+      residual2 = std::max(residual2, drift.residual2(i, x[i]));
     return drift.holds(moved2, residual2, margin, r);
   }
 };
