@@ -9,16 +9,15 @@ namespace aerobpm {
 
 void ListDrift::reset(std::span<const Vec3> x) {
   reference_.assign(x.begin(), x.end());
-  const std::vector<Vec3>& reference = reference_;
-  const std::size_t n = reference.size();
+  const std::size_t n = reference_.size();
   const std::size_t stride = std::max<std::size_t>(1, (n + kSample - 1) / kSample);
   sample_.clear();
   for (std::size_t i = 0; i < n; i += stride) sample_.push_back(static_cast<std::uint32_t>(i));
   centre_.setZero();
-  for (std::uint32_t i : sample_) centre_ += reference[i];
+  for (std::uint32_t i : sample_) centre_ += reference_[i];
   if (!sample_.empty()) centre_ /= double(sample_.size());
   Eigen::Matrix3d moments = Eigen::Matrix3d::Zero();
-  for (std::uint32_t i : sample_) moments += (reference[i] - centre_) * (reference[i] - centre_).transpose();
+  for (std::uint32_t i : sample_) moments += (reference_[i] - centre_) * (reference_[i] - centre_).transpose();
   // A pseudo-inverse: a sample that spans fewer than three directions (a layer, a line) fits no stretch across
   // them, which is as rigorous (any A is) and keeps A finite.
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(moments);
@@ -32,13 +31,12 @@ void ListDrift::reset(std::span<const Vec3> x) {
 
 void ListDrift::fit(std::span<const Vec3> x) {
   if (sample_.empty()) return;
-  const std::vector<Vec3>& reference = reference_;
   Vec3 mean = Vec3::Zero();
   Eigen::Matrix3d cross = Eigen::Matrix3d::Zero();  // sum u (x0 - c)^T
   for (std::uint32_t i : sample_) {
-    const Vec3 u = x[i] - reference[i];
+    const Vec3 u = x[i] - reference_[i];
     mean += u;
-    cross += u * (reference[i] - centre_).transpose();
+    cross += u * (reference_[i] - centre_).transpose();
   }
   // Least squares: b = mean u (the sample's x0 - c sum to zero), A = cross * moments^-1.
   b_ = mean / double(sample_.size());

@@ -130,7 +130,7 @@ void Simulation::rebuild_neighbors() {
 }
 
 void Simulation::rebuild_wall_list() {
-  if (!scene_.effects.wall_contacts || scene_.walls.empty()) return;
+  if (!wall_contacts_on()) return;
   const Particles& p = scene_.particles;
   WallPairList fresh;
   build_wall_pair_list(p.position, p.radius, scene_.walls, skin_, fresh);
@@ -148,7 +148,7 @@ void Simulation::rebuild_wall_list() {
 // plain test (a particle next to the punch moves with it, but one that is not must not reach it unseen).
 void Simulation::update_lists() {
   const bool pairs = scene_.effects.particle_contacts;
-  const bool walls = scene_.effects.wall_contacts && !scene_.walls.empty();
+  const bool walls = wall_contacts_on();
   const bool walls_stale = walls && 4.0 * wall_moved2_ > skin_ * skin_;
   if ((pairs && !verlet_drift_.holds(verlet_moved2_, verlet_residual2_, skin_, r_max_)) || (!pairs && walls_stale)) {
     rebuild_neighbors();
@@ -184,7 +184,7 @@ void Simulation::kick_and_drift() {
   const double dt = dt_, h = 0.5 * dt_;
   const double limit = scene_.solver.max_step_displacement_ratio;
   const bool pairs = scene_.effects.particle_contacts, contact_list = contact_gap_ > 0.0;
-  const bool walls = scene_.effects.wall_contacts && !scene_.walls.empty();
+  const bool walls = wall_contacts_on();
   // The affine motions are fitted to the positions before this drift: any A keeps the lists' tests rigorous.
   if (pairs) verlet_drift_.fit(p.position);
   if (contact_list) contact_drift_.fit(p.position);
@@ -204,10 +204,14 @@ void Simulation::kick_and_drift() {
       bad = std::min(bad, static_cast<std::uint32_t>(i));
     p.position[i] += dx;
     const Vec3& x = p.position[i];
-    if (pairs) v_moved = std::max(v_moved, verlet_drift_.displacement2(i, x));
-    if (pairs) v_res = std::max(v_res, verlet_drift_.residual2(i, x));
-    if (contact_list) c_moved = std::max(c_moved, contact_drift_.displacement2(i, x));
-    if (contact_list) c_res = std::max(c_res, contact_drift_.residual2(i, x));
+    if (pairs) {
+      v_moved = std::max(v_moved, verlet_drift_.displacement2(i, x));
+      v_res = std::max(v_res, verlet_drift_.residual2(i, x));
+    }
+    if (contact_list) {
+      c_moved = std::max(c_moved, contact_drift_.displacement2(i, x));
+      c_res = std::max(c_res, contact_drift_.residual2(i, x));
+    }
     if (walls) w_moved = std::max(w_moved, (x - wall_reference_[i]).squaredNorm());
   }
   if (bad != std::numeric_limits<std::uint32_t>::max()) report_instability(bad);
@@ -241,7 +245,7 @@ BondPassResult Simulation::compute_forces(double dt) {
     else
       compute_pair_forces<false>(law, pairs_, pair_constants_, scene_.particles, dt, pair_springs_, pair_slots_);
   }
-  if (fx.wall_contacts && !scene_.walls.empty()) {
+  if (wall_contacts_on()) {
     if (fx.rolling_resistance)
       compute_wall_forces<true>(law, wall_pairs_, scene_.walls, scene_.particles, dt, wall_springs_, wall_slots_);
     else
@@ -256,7 +260,7 @@ void Simulation::gather(bool kick) {
   Particles& p = scene_.particles;
   const std::size_t n = p.size();
   const Effects& fx = scene_.effects;
-  const bool contacts = fx.particle_contacts, walls = fx.wall_contacts && !scene_.walls.empty();
+  const bool contacts = fx.particle_contacts, walls = wall_contacts_on();
   const Vec3 g = scene_.gravity;
   const double lambda = scene_.solver.local_damping, h = 0.5 * dt_;
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
@@ -328,7 +332,7 @@ std::array<double, 3> Simulation::status_ratios() const { return status_stiffnes
 ContactState Simulation::contact_state() const {
   ContactState c;
   if (scene_.effects.particle_contacts) c.pairs = &pairs_, c.pair_slots = &pair_slots_;
-  if (scene_.effects.wall_contacts && !scene_.walls.empty()) c.wall_pairs = &wall_pairs_, c.wall_slots = &wall_slots_;
+  if (wall_contacts_on()) c.wall_pairs = &wall_pairs_, c.wall_slots = &wall_slots_;
   return c;
 }
 

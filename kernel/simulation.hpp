@@ -66,6 +66,7 @@ class Simulation {
   void rebuild_wall_list();
   void refresh_contact_list();
   void update_lists();  // rebuilds or refreshes the lists whose particles have moved too far
+  bool wall_contacts_on() const { return scene_.effects.wall_contacts && !scene_.walls.empty(); }
   void kick_and_drift();
   BondPassResult compute_forces(double dt);
   void gather(bool kick);
