@@ -65,6 +65,8 @@ target_compile_definitions(aerobpm_flags INTERFACE AEROBPM_VERSION="${PROJECT_VE
                                                    AEROBPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_subdirectory(kernel)
+add_subdirectory(io)
+add_subdirectory(specimen)
 add_subdirectory(experiments)
 add_subdirectory(calibrate)
 add_subdirectory(app)

@@ -1,5 +1,5 @@
 # The `aerobpm` executable: it parses options, reads the config, calls one library function per command and
-# prints what it did. Every command's logic lives in the libraries (kernel, experiments, calibrate).
+# prints what it did. Every command's logic lives in the libraries (kernel, io, specimen, experiments, calibrate).
 add_executable(aerobpm
   main.cpp
   common.cpp

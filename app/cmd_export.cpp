@@ -12,7 +12,7 @@
 
 #include "app/commands.hpp"
 #include "experiments/export_job.hpp"
-#include "kernel/specimen/specimen_import.hpp"
+#include "specimen/specimen_import.hpp"
 
 namespace aerobpm::cli {
 

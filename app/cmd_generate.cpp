@@ -10,10 +10,10 @@
 #include <string>
 
 #include "app/commands.hpp"
-#include "kernel/io/xdmf.hpp"
-#include "kernel/specimen/generator.hpp"
-#include "kernel/specimen/specimen_config.hpp"
-#include "kernel/specimen/specimen_io.hpp"
+#include "io/xdmf.hpp"
+#include "specimen/generator.hpp"
+#include "specimen/specimen_config.hpp"
+#include "specimen/specimen_io.hpp"
 
 namespace aerobpm::cli {
 

@@ -1,5 +1,5 @@
 // aerobpm import CONFIG (--csv PARTICLES [BONDS] | --lammps FILE) -o specimen.h5: a specimen from another tool's
-// files (kernel/specimen/specimen_import.hpp, docs/import_export.md), written as `generate` writes one.
+// files (specimen/specimen_import.hpp, docs/import_export.md), written as `generate` writes one.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "app/commands.hpp"
-#include "kernel/io/xdmf.hpp"
-#include "kernel/specimen/specimen_import.hpp"
-#include "kernel/specimen/specimen_io.hpp"
+#include "io/xdmf.hpp"
+#include "specimen/specimen_import.hpp"
+#include "specimen/specimen_io.hpp"
 
 namespace aerobpm::cli {
 

@@ -9,8 +9,8 @@
 
 #include "experiments/model.hpp"
 #include "kernel/simulation.hpp"
-#include "kernel/specimen/generator.hpp"
-#include "kernel/specimen/specimen_config.hpp"
+#include "specimen/generator.hpp"
+#include "specimen/specimen_config.hpp"
 
 namespace aerobpm::bench {
 

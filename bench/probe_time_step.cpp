@@ -19,7 +19,7 @@
 #include "experiments/compression_config.hpp"
 #include "experiments/model.hpp"
 #include "experiments/specimen_source.hpp"
-#include "kernel/io/config.hpp"
+#include "io/config.hpp"
 
 using namespace aerobpm;
 

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "calibrate/calibration.hpp"
-#include "kernel/io/config.hpp"
+#include "io/config.hpp"
 
 namespace aerobpm {
 

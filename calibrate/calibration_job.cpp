@@ -11,8 +11,8 @@
 #include "experiments/compression_config.hpp"
 #include "experiments/run_log.hpp"
 #include "experiments/warnings.hpp"
-#include "kernel/io/toml_document.hpp"
-#include "kernel/io/folder_lock.hpp"
+#include "io/toml_document.hpp"
+#include "io/folder_lock.hpp"
 
 namespace aerobpm {
 

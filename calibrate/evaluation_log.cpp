@@ -12,7 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "kernel/io/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 
 namespace aerobpm {
 

@@ -16,9 +16,9 @@
 #include "experiments/outputs.hpp"
 #include "experiments/specimen_source.hpp"
 #include "experiments/subprocess.hpp"
-#include "kernel/io/config.hpp"
-#include "kernel/io/toml_document.hpp"
-#include "kernel/io/folder_lock.hpp"
+#include "io/config.hpp"
+#include "io/toml_document.hpp"
+#include "io/folder_lock.hpp"
 
 namespace aerobpm {
 

@@ -13,7 +13,7 @@
 #include "experiments/model_file.hpp"
 #include "experiments/run_log.hpp"
 #include "experiments/warnings.hpp"
-#include "kernel/io/folder_lock.hpp"
+#include "io/folder_lock.hpp"
 
 namespace aerobpm {
 

@@ -12,7 +12,7 @@
 #include "experiments/compression_config.hpp"
 #include "experiments/run_log.hpp"
 #include "experiments/subprocess.hpp"
-#include "kernel/io/folder_lock.hpp"
+#include "io/folder_lock.hpp"
 
 namespace aerobpm {
 

@@ -19,4 +19,4 @@ add_library(aerobpm_experiments
   subprocess.cpp
   warnings.cpp
 )
-target_link_libraries(aerobpm_experiments PUBLIC aerobpm_kernel spdlog::spdlog)
+target_link_libraries(aerobpm_experiments PUBLIC aerobpm_specimen aerobpm_io spdlog::spdlog)

@@ -11,7 +11,7 @@
 #include "experiments/model.hpp"
 #include "experiments/progress.hpp"
 #include "experiments/run_result.hpp"
-#include "kernel/specimen/specimen.hpp"
+#include "specimen/specimen.hpp"
 
 namespace aerobpm {
 

@@ -1,7 +1,7 @@
 #pragma once
 // [bending] table -> BendingSpec; every key declared once (key, unit, range, meaning), bound to its member.
 #include "experiments/bending.hpp"
-#include "kernel/io/config.hpp"
+#include "io/config.hpp"
 
 namespace aerobpm {
 

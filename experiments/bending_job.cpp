@@ -9,7 +9,7 @@
 
 #include "experiments/bending_config.hpp"
 #include "experiments/run_log.hpp"
-#include "kernel/io/folder_lock.hpp"
+#include "io/folder_lock.hpp"
 
 namespace aerobpm {
 

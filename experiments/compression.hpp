@@ -12,7 +12,7 @@
 #include "experiments/progress.hpp"
 #include "experiments/run_result.hpp"
 #include "kernel/simulation.hpp"
-#include "kernel/specimen/specimen.hpp"
+#include "specimen/specimen.hpp"
 
 namespace aerobpm {
 

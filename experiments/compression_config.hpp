@@ -1,7 +1,7 @@
 #pragma once
 // [compression] table -> CompressionSpec; every key declared once (key, unit, range, meaning), bound to its member.
 #include "experiments/compression.hpp"
-#include "kernel/io/config.hpp"
+#include "io/config.hpp"
 
 #include <string_view>
 #include <vector>

@@ -15,7 +15,7 @@
 
 #include "experiments/curve.hpp"
 #include "kernel/ranks.hpp"
-#include "kernel/specimen/specimen.hpp"
+#include "specimen/specimen.hpp"
 
 namespace aerobpm {
 

@@ -9,7 +9,7 @@
 
 #include "experiments/model.hpp"
 #include "experiments/specimen_source.hpp"
-#include "kernel/io/config.hpp"
+#include "io/config.hpp"
 
 namespace aerobpm {
 

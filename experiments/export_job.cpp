@@ -7,10 +7,10 @@
 #include "experiments/model.hpp"
 #include "experiments/outputs.hpp"
 #include "experiments/run_result.hpp"
-#include "kernel/io/atomic_file.hpp"
-#include "kernel/io/config.hpp"
-#include "kernel/io/hdf5_file.hpp"
-#include "kernel/specimen/specimen_io.hpp"
+#include "io/atomic_file.hpp"
+#include "io/config.hpp"
+#include "io/hdf5_file.hpp"
+#include "specimen/specimen_io.hpp"
 
 namespace aerobpm {
 

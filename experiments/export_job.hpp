@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "kernel/specimen/specimen_export.hpp"
+#include "specimen/specimen_export.hpp"
 
 namespace aerobpm {
 

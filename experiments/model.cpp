@@ -6,8 +6,8 @@
 #include <array>
 #include <limits>
 
-#include "kernel/specimen/material.hpp"
-#include "kernel/specimen/specimen_config.hpp"
+#include "specimen/material.hpp"
+#include "specimen/specimen_config.hpp"
 
 namespace aerobpm {
 

@@ -4,9 +4,9 @@
 #include <string>
 #include <string_view>
 
-#include "kernel/io/config.hpp"
+#include "io/config.hpp"
 #include "kernel/scene.hpp"
-#include "kernel/specimen/specimen.hpp"
+#include "specimen/specimen.hpp"
 
 namespace aerobpm {
 

@@ -9,9 +9,9 @@
 #include <numeric>
 
 #include "experiments/subprocess.hpp"
-#include "kernel/io/atomic_file.hpp"
-#include "kernel/io/hdf5_file.hpp"
-#include "kernel/io/xdmf.hpp"
+#include "io/atomic_file.hpp"
+#include "io/hdf5_file.hpp"
+#include "io/xdmf.hpp"
 
 namespace aerobpm {
 

@@ -11,7 +11,7 @@
 
 #include "experiments/run_result.hpp"
 #include "experiments/curve.hpp"
-#include "kernel/io/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 
 namespace aerobpm {
 

@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "kernel/specimen/generator.hpp"
-#include "kernel/specimen/specimen_config.hpp"
-#include "kernel/specimen/specimen_io.hpp"
+#include "specimen/generator.hpp"
+#include "specimen/specimen_config.hpp"
+#include "specimen/specimen_io.hpp"
 
 namespace aerobpm {
 

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "experiments/progress.hpp"
-#include "kernel/io/config.hpp"
-#include "kernel/specimen/specimen.hpp"
+#include "io/config.hpp"
+#include "specimen/specimen.hpp"
 
 namespace aerobpm {
 

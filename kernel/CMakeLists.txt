@@ -1,5 +1,5 @@
-include(specimen/sources.cmake)
-
+# The DEM core: particles, bonds and their laws, contacts, walls, neighbour lists, the time step and the step loop,
+# the ranks. No files or formats here (io/) and no specimen generator (specimen/).
 add_library(aerobpm_kernel
   bond_forces.cpp
   bond_law.cpp
@@ -16,17 +16,8 @@ add_library(aerobpm_kernel
   simulation.cpp
   time_step.cpp
   walls.cpp
-  io/atomic_file.cpp
-  io/config.cpp
-  io/folder_lock.cpp
-  io/hdf5_file.cpp
-  io/sha256.cpp
-  io/toml_document.cpp
-  io/xdmf.cpp
-  ${AEROBPM_SPECIMEN_SOURCES}
 )
-target_link_libraries(aerobpm_kernel PUBLIC aerobpm_flags Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt
-                      PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5_cpp hdf5::hdf5)
+target_link_libraries(aerobpm_kernel PUBLIC aerobpm_flags Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt)
 # The ranks' transport: MPI, or the build without it (kernel/ranks_transport.hpp).
 if(AEROBPM_MPI)
   target_sources(aerobpm_kernel PRIVATE ranks_mpi.cpp)

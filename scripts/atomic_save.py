@@ -1,5 +1,5 @@
 """Figures replace their previous version only when complete: written to a temporary file in the same folder,
-flushed to the disk, then renamed (as every other output of aerobpm, kernel/io/atomic_file.hpp)."""
+flushed to the disk, then renamed (as every other output of aerobpm, io/atomic_file.hpp)."""
 import os
 
 

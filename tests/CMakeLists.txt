@@ -20,14 +20,16 @@ aerobpm_test_program(kernel_tests
   kernel/test_hertz_mindlin.cpp
   kernel/test_list_drift.cpp
   kernel/test_neighbor_list.cpp
-  kernel/test_toml_document.cpp
   kernel/test_params.cpp
   kernel/test_ranks.cpp
   kernel/test_walls.cpp
 )
+aerobpm_test_program(io_tests
+  io/test_toml_document.cpp
+)
 aerobpm_test_program(specimen_tests
-  kernel/test_specimen.cpp
-  kernel/test_specimen_import.cpp
+  specimen/test_specimen.cpp
+  specimen/test_specimen_import.cpp
 )
 target_link_libraries(specimen_tests PRIVATE hdf5::hdf5)  # writes the hostile files it loads
 
@@ -84,7 +86,7 @@ set_tests_properties("hostile inputs: each refused with the culprit named (file,
                      PROPERTIES TIMEOUT 600)
 
 add_test(NAME "import: a LAMMPS data file that aerobpm did not write, every centre, bond and checksum as the script wrote it"
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kernel/lammps_import_test.sh $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR})
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/specimen/lammps_import_test.sh $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR})
 set_tests_properties("import: a LAMMPS data file that aerobpm did not write, every centre, bond and checksum as the script wrote it"
                      PROPERTIES TIMEOUT 120)
 

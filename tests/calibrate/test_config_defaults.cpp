@@ -9,7 +9,7 @@
 #include "experiments/bending_config.hpp"
 #include "experiments/compression_config.hpp"
 #include "experiments/model.hpp"
-#include "kernel/specimen/specimen_config.hpp"
+#include "specimen/specimen_config.hpp"
 
 using namespace aerobpm;
 

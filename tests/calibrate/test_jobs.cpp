@@ -13,7 +13,7 @@
 #include "calibrate/prediction_job.hpp"
 #include "calibrate/profile.hpp"
 #include "experiments/compression_job.hpp"
-#include "kernel/io/config.hpp"
+#include "io/config.hpp"
 
 using namespace aerobpm;
 using namespace aerobpm::testing;

@@ -5,8 +5,8 @@
 
 #include "calibrate/power_law.hpp"
 #include "calibrate/prediction.hpp"
-#include "kernel/specimen/generator.hpp"
-#include "kernel/specimen/specimen_config.hpp"
+#include "specimen/generator.hpp"
+#include "specimen/specimen_config.hpp"
 
 using namespace aerobpm;
 

@@ -9,8 +9,8 @@
 #include <filesystem>
 
 #include "calibrate/calibration.hpp"
-#include "kernel/specimen/generator.hpp"
-#include "kernel/specimen/specimen_config.hpp"
+#include "specimen/generator.hpp"
+#include "specimen/specimen_config.hpp"
 
 using namespace aerobpm;
 

@@ -24,7 +24,7 @@
 
 #include "calibrate/global_design.hpp"
 #include "experiments/subprocess.hpp"
-#include "kernel/io/config.hpp"
+#include "io/config.hpp"
 
 using namespace aerobpm;
 

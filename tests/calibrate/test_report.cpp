@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "calibrate/report.hpp"
-#include "kernel/io/config.hpp"
+#include "io/config.hpp"
 
 using namespace aerobpm;
 

@@ -7,8 +7,8 @@
 
 #include "calibrate/cost.hpp"
 #include "experiments/bending.hpp"
-#include "kernel/specimen/generator.hpp"
-#include "kernel/specimen/specimen_config.hpp"
+#include "specimen/generator.hpp"
+#include "specimen/specimen_config.hpp"
 
 using namespace aerobpm;
 

@@ -10,8 +10,8 @@
 #include "calibrate/modulus.hpp"
 #include "experiments/compression.hpp"
 #include "kernel/simulation.hpp"
-#include "kernel/specimen/generator.hpp"
-#include "kernel/specimen/specimen_config.hpp"
+#include "specimen/generator.hpp"
+#include "specimen/specimen_config.hpp"
 
 using namespace aerobpm;
 

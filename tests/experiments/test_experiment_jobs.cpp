@@ -16,7 +16,7 @@
 #include "experiments/outputs.hpp"
 #include "experiments/subprocess.hpp"
 #include "experiments/warnings.hpp"
-#include "kernel/io/hdf5_file.hpp"
+#include "io/hdf5_file.hpp"
 
 using namespace aerobpm;
 using namespace aerobpm::testing;

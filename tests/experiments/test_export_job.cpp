@@ -6,8 +6,8 @@
 
 #include "experiments/export_job.hpp"
 #include "experiments/outputs.hpp"
-#include "kernel/specimen/specimen_import.hpp"
-#include "kernel/specimen/specimen_io.hpp"
+#include "specimen/specimen_import.hpp"
+#include "specimen/specimen_io.hpp"
 #include "tests/scratch.hpp"
 
 using namespace aerobpm;

@@ -30,7 +30,7 @@ target_link_libraries(fuzz_specimen_content PRIVATE hdf5::hdf5)  # writes the fi
 # The specimen corpus is HDF5, kept out of git: written at build time by the project's own writer (specimen_seeds),
 # then edited into the hostile files the fuzzer found (hostile_specimens.py, with Debian's h5py).
 add_executable(specimen_seeds specimen_seeds.cpp)
-target_link_libraries(specimen_seeds PRIVATE aerobpm_kernel)
+target_link_libraries(specimen_seeds PRIVATE aerobpm_specimen)
 set(specimen_corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus/specimen)
 add_custom_command(OUTPUT ${specimen_corpus}/three_particles.h5
                    COMMAND specimen_seeds ${specimen_corpus}

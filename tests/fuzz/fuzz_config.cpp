@@ -14,8 +14,8 @@
 #include "experiments/compression_config.hpp"
 #include "experiments/experiment_config.hpp"
 #include "experiments/model_file.hpp"
-#include "kernel/io/toml_document.hpp"
-#include "kernel/specimen/specimen_config.hpp"
+#include "io/toml_document.hpp"
+#include "specimen/specimen_config.hpp"
 #include "tests/fuzz/fuzz_check.hpp"
 
 using namespace aerobpm;

@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <string>
 
-#include "kernel/specimen/specimen_io.hpp"
+#include "specimen/specimen_io.hpp"
 #include "tests/fuzz/specimen_check.hpp"
 
 using namespace aerobpm;

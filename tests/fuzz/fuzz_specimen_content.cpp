@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-#include "kernel/specimen/specimen_io.hpp"
+#include "specimen/specimen_io.hpp"
 #include "tests/fuzz/specimen_check.hpp"
 
 using namespace aerobpm;

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Writes the hostile specimens of the fuzz corpus (regression inputs of the HDF5 loader, also rebuilt by
-tests/kernel/test_specimen.cpp): three_particles.h5 (from specimen_seeds) with one object edited. Debian's h5py.
+tests/specimen/test_specimen.cpp): three_particles.h5 (from specimen_seeds) with one object edited. Debian's h5py.
     hostile_specimens.py FOLDER   (the folder specimen_seeds wrote; the build's tests/fuzz/corpus/specimen)"""
 import shutil
 import sys

@@ -3,7 +3,7 @@
 // that are particles. Shared by the two specimen harnesses.
 #include <cstddef>
 
-#include "kernel/specimen/specimen.hpp"
+#include "specimen/specimen.hpp"
 #include "tests/fuzz/fuzz_check.hpp"
 
 namespace aerobpm::fuzz {

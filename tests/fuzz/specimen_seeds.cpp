@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "kernel/specimen/specimen_io.hpp"
+#include "specimen/specimen_io.hpp"
 
 using namespace aerobpm;
 

@@ -7,8 +7,8 @@
 #include <cstring>
 #include <limits>
 
+#include "io/config.hpp"
 #include "kernel/bond_law.hpp"
-#include "kernel/io/config.hpp"
 #include "kernel/params.hpp"
 
 using namespace aerobpm;
