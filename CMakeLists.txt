@@ -21,6 +21,7 @@ endif()
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(OpenMP REQUIRED)
 find_package(NLopt REQUIRED CONFIG)
+find_package(pagmo REQUIRED CONFIG)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(tomlplusplus REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
@@ -48,8 +49,11 @@ target_compile_options(aerobpm_flags INTERFACE -Wno-psabi)
 # inlined where, so the same expression could round differently in two places (the kernel and a test checking
 # it, the pack and the one-by-one bond loops). Off, every result is reproducible from the source alone.
 target_compile_options(aerobpm_flags INTERFACE -ffp-contract=off)
+# A target with the property AEROBPM_BASELINE_ISA keeps the distribution's instruction set (calibrate/CMakeLists.txt
+# says which one and why).
 if(AEROBPM_NATIVE AND NOT AEROBPM_SANITIZE AND NOT AEROBPM_FUZZ)
-  target_compile_options(aerobpm_flags INTERFACE $<$<CONFIG:Release>:-march=native>)
+  target_compile_options(aerobpm_flags INTERFACE
+    $<$<AND:$<CONFIG:Release>,$<NOT:$<BOOL:$<TARGET_PROPERTY:AEROBPM_BASELINE_ISA>>>>:-march=native>)
 endif()
 if(AEROBPM_SANITIZE OR AEROBPM_FUZZ)
   target_compile_options(aerobpm_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer

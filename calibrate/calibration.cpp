@@ -349,15 +349,28 @@ void assess_uncertainty(Objective& obj, const CalibrationSpec& spec, Calibration
                out.optimum_noise->threshold() * 1e-6, spec.ftol_rel * obj.best * 1e-6);
   out.intervals = parameter_intervals(obj.names, x, u, costs, out.interval_threshold, spec.uncertainty);
   out.design_step = h;
-  // A design point clearly below the optimum (by more than the simplex was asked to resolve): it stopped before
-  // the minimum, and the intervals describe a slope, not a minimum.
+  // A point clearly below the optimum (by more than the search was asked to resolve): the search stopped before
+  // the minimum, and the intervals describe a slope, not a minimum. Every parameter such a point moves is not
+  // determined: the cost still falls along it.
   const auto lowest = std::min_element(costs.begin(), costs.end());
   if (*lowest < obj.best - out.interval_threshold) {
     std::string where;
     for (std::size_t k = 0; k < n; ++k) where += fmt::format(" {} {:+.3g} %", obj.names[k], 100.0 * u[lowest - costs.begin()][k]);
-    spdlog::warn("the fitted point is not a minimum: {:.3g} % lower cost at{} from it; the simplex stopped before the "
+    spdlog::warn("the fitted point is not a minimum: {:.3g} % lower cost at{} from it; the search stopped before the "
                  "minimum (raise max_evaluations, or restart from the lower point with --start)",
                  100.0 * (1.0 - *lowest / obj.best), where);
+    for (std::size_t j = 0; j < costs.size(); ++j) {
+      if (!(costs[j] < obj.best - out.interval_threshold)) continue;
+      for (std::size_t k = 0; k < n; ++k) {
+        ParameterInterval& iv = out.intervals[k];
+        if (std::abs(u[j][k]) < 1e-6 || iv.verdict == Determination::not_determined) continue;
+        iv.reason = fmt::format("the cost still falls along it ({:.3g} % lower at {} {:+.3g} %): the search stopped "
+                                "on a slope; by its interval alone {} ({})",
+                                100.0 * (1.0 - costs[j] / obj.best), iv.name, 100.0 * u[j][k], to_string(iv.verdict),
+                                iv.reason);
+        iv.verdict = Determination::not_determined;
+      }
+    }
   }
   for (const ParameterInterval& iv : out.intervals)
     spdlog::info("{} = {:.6g}: {} ({})", iv.name, iv.value, to_string(iv.verdict), iv.reason);
@@ -438,6 +451,40 @@ void run_simplex(Objective& obj, const CalibrationSpec& spec, std::vector<double
   }
 }
 
+// The objective as a method of optimizer.hpp sees it.
+struct ObjectiveSearch final : SearchObjective {
+  Objective& obj;
+  explicit ObjectiveSearch(Objective& o) : obj(o) {}
+  double cost(const std::vector<double>& x) override { return obj(x); }
+  void ahead(const std::vector<std::vector<double>>& xs) override { obj.prefetch(xs); }
+  int evaluations() const override { return obj.evaluations; }
+};
+
+// Step 2 from x by a method other than Nelder-Mead. x ends at the best point.
+void run_search(Objective& obj, const CalibrationSpec& spec, std::vector<double>& x, CalibrationResult& out) {
+  SearchSpec s;
+  s.method = spec.method;
+  s.lower = spec.lower, s.upper = spec.upper;
+  s.max_evaluations = obj.max_evaluations;
+  s.ftol_rel = spec.ftol_rel, s.xtol = spec.xtol_rel;
+  if (out.start_noise) s.ftol_abs = out.start_noise->threshold();
+  s.initial_step = spec.initial_step, s.population = spec.population, s.sigma0 = spec.sigma0;
+  s.seed = spec.global_seed;
+  ObjectiveSearch objective(obj);
+  const SearchResult r = search(objective, x, s);
+  out.stop_reason = r.generations > 0 ? fmt::format("{} after {} generations", r.stop_reason, r.generations)
+                                      : r.stop_reason;
+  x = obj.best_x;
+}
+
+// Step 2 from x by the configured method.
+void run_step2(Objective& obj, const CalibrationSpec& spec, std::vector<double>& x, CalibrationResult& out) {
+  if (spec.method == SearchMethod::nelder_mead)
+    run_simplex(obj, spec, x, out);
+  else
+    run_search(obj, spec, x, out);
+}
+
 // The check of step 1: the fitted law's own modulus in the window (its bonds may yield there; step 1's are
 // elastic). When it misses the measured one by more than modulus_tolerance, E_b is rescaled (the modulus is
 // proportional to E_b for a law of strains) and step 2 runs again from the fitted point, until the two agree.
@@ -472,7 +519,7 @@ void make_modulus_consistent(const CalibrationProblem& p, const CalibrationSpec&
     obj.model.bond_youngs *= target / e_law;
     ++out.consistency_rounds;
     spdlog::info("step 1: E_b rescaled to {:.6g} MPa; step 2 again from the fitted point", obj.model.bond_youngs * 1e-6);
-    run_simplex(obj, spec, x, out);
+    run_step2(obj, spec, x, out);
     if (obj.best < before.cost) continue;
     spdlog::warn("step 1: with E_b rescaled to {:.6g} MPa step 2 fits the curve worse ({:.5g} MPa against {:.5g} MPa "
                  "at E_b = {:.6g} MPa): that round is undone, and the fitted law's modulus misses the measured one "
@@ -522,8 +569,11 @@ void run_starts(Objective& obj, const CalibrationSpec& spec, const std::vector<s
   std::string best_reason;
   // Every start's first simplex at once: they are independent of each other.
   std::vector<std::vector<double>> batch;
-  for (const auto& x : starts)
-    for (auto& v : obj.simplex_guesses(x, simplex_step(x, spec.initial_step))) batch.push_back(v);
+  for (const auto& x : starts) {
+    if (spec.method != SearchMethod::nelder_mead) batch.push_back(x);
+    else
+      for (auto& v : obj.simplex_guesses(x, simplex_step(x, spec.initial_step))) batch.push_back(v);
+  }
   obj.prefetch(batch);
   for (std::size_t s = 0; s < starts.size(); ++s) {
     if (starts.size() > 1)
@@ -533,7 +583,7 @@ void run_starts(Objective& obj, const CalibrationSpec& spec, const std::vector<s
     const int before = obj.evaluations;
     obj.max_evaluations = before + per_start;
     std::vector<double> x = starts[s];
-    run_simplex(obj, spec, x, out);
+    run_step2(obj, spec, x, out);
     r.fitted = obj.best_x, r.cost = obj.best, r.stop_reason = out.stop_reason;
     r.evaluations = obj.evaluations - before;
     // Its first evaluation logged it (none when no budget was left for this start).
@@ -550,17 +600,20 @@ void run_starts(Objective& obj, const CalibrationSpec& spec, const std::vector<s
 }
 
 // Whether each start's optimum lies within the intervals of the best (within 5 % of it, parameter by parameter,
-// where no interval was assessed). A parameter on which any start ends outside the best's interval is not
-// determined whatever that interval says: the calibration found more than one answer for it, and the best may
-// itself lie in a false valley, its interval then describing that valley only (the recovery sweep's point 3:
-// intervals of +-1.4 to 11.5 %, none holding the truth). The other start's cost is no guide: the sweep's point 5
-// had the other start at 5.5 times the best cost, and the best's "determined" eps_y and beta were 5.4 % and
-// 14.3 % off (docs/calibration.md).
+// where no interval was assessed). A start that ended as low as the best (its cost within the intervals'
+// threshold of it) but outside the best's interval of a parameter makes that parameter not determined, whatever
+// its interval says: the curve then fits as well at two places along it. A start that ended clearly higher (by
+// more than the threshold) found another valley, not another answer: it is reported, and it leaves the verdicts
+// as they are.
 void judge_starts(const std::vector<double>& best, CalibrationResult& out) {
   out.starts_agree = true;
   std::vector<std::string> elsewhere(best.size());  // per parameter: the other starts' values outside its interval
+  const double best_cost = std::min_element(out.starts.begin(), out.starts.end(), [](const auto& a, const auto& b) {
+                             return a.cost < b.cost;
+                           })->cost;
   for (StartResult& s : out.starts) {
     s.agrees = true;
+    s.costlier = s.cost > best_cost + out.interval_threshold;
     for (std::size_t k = 0; k < best.size(); ++k) {
       const double v = s.fitted[k];
       bool inside;
@@ -570,22 +623,22 @@ void judge_starts(const std::vector<double>& best, CalibrationResult& out) {
       else
         inside = std::abs(v / best[k] - 1.0) <= 0.05;
       s.agrees = s.agrees && inside;
-      if (!inside) elsewhere[k] += fmt::format("{}{:.4g}", elsewhere[k].empty() ? "" : ", ", v);
+      if (!inside && !s.costlier) elsewhere[k] += fmt::format("{}{:.4g}", elsewhere[k].empty() ? "" : ", ", v);
     }
-    out.starts_agree = out.starts_agree && s.agrees;
+    out.starts_agree = out.starts_agree && (s.agrees || s.costlier);
   }
   for (std::size_t k = 0; k < out.intervals.size() && k < best.size(); ++k) {
     if (elsewhere[k].empty()) continue;
     ParameterInterval& iv = out.intervals[k];
-    iv.reason = fmt::format("another start ended at {} (this one at {:.4g}): the cost has more than one valley "
-                            "along it; by its interval alone {} ({})",
+    iv.reason = fmt::format("another start ended as low at {} (this one at {:.4g}): the curve fits as well at "
+                            "more than one place along it; by its interval alone {} ({})",
                             elsewhere[k], iv.value, to_string(iv.verdict), iv.reason);
     iv.verdict = Determination::not_determined;
     spdlog::info("{} = {:.6g}: {} ({})", iv.name, iv.value, to_string(iv.verdict), iv.reason);
   }
   if (out.starts.size() > 1 && !out.starts_agree)
-    spdlog::warn("the {} starts of step 2 do not agree: some ended outside the best optimum's intervals (report.md, "
-                 "\"Starts\"); the cost has more than one valley within the bounds", out.starts.size());
+    spdlog::warn("the {} starts of step 2 do not agree: one ended as low as the best outside its intervals "
+                 "(report.md, \"Starts\"): the curve fits as well at more than one place", out.starts.size());
 }
 }  // namespace
 
@@ -675,6 +728,7 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
   for (std::size_t k = 0; k < n; ++k) x[k] = parameter(out.model.bond_law, obj.fit[k]);
   out.names = obj.names;
   out.start = x;
+  out.method = spec.method;
   // What is known before any cost: the noise points at the start, the global design and the first simplex from
   // the start, as one batch.
   std::vector<std::vector<double>> batch;
@@ -683,7 +737,8 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
     batch.insert(batch.begin(), x);
   }
   for (auto& v : global_design_points(spec, n)) batch.push_back(std::move(v));
-  for (auto& v : obj.simplex_guesses(x, simplex_step(x, spec.initial_step))) batch.push_back(v);
+  if (spec.method == SearchMethod::nelder_mead)
+    for (auto& v : obj.simplex_guesses(x, simplex_step(x, spec.initial_step))) batch.push_back(v);
   obj.prefetch(batch);
   if (spec.noise_samples > 0) {
     out.start_noise = measure_noise(obj, x, obj.extra_cost(x, "noise", 0, spec.noise_samples), spec.noise_samples);

@@ -20,6 +20,7 @@
 #include "calibrate/evaluation_log.hpp"
 #include "calibrate/measured_curve.hpp"
 #include "calibrate/modulus.hpp"
+#include "calibrate/optimizer.hpp"
 #include "calibrate/uncertainty.hpp"
 #include "experiments/compression.hpp"
 
@@ -48,6 +49,12 @@ struct CalibrationSpec {
   // lies within the best one's intervals (or, without the assessment, within 5 % of it). 0 points and 1 start:
   // the simplex from the user's start only, as in the paper.
   int global_points = 12;
+  // The search of step 2 from each start (optimizer.hpp): Nelder-Mead with its restarts, or a method of pagmo2 or
+  // NLopt on the unit cube of the box; population methods evaluate `population` points a generation, CMA-ES and
+  // xNES with a first spread of sigma0 (a fraction of the cube's side).
+  SearchMethod method = SearchMethod::nelder_mead;
+  int population = 8;  // two cores: a generation is four rounds of two runs
+  double sigma0 = 0.3;
   int starts = 2;
   std::uint64_t global_seed = 1;
   double initial_step = 0.05;        // the simplex: each coordinate x (1 + initial_step)
@@ -88,7 +95,8 @@ struct StartResult {
   double from_cost = 0.0, cost = 0.0;
   int evaluations = 0;
   std::string stop_reason;
-  bool agrees = true;  // its optimum lies within the best one's intervals
+  bool agrees = true;     // its optimum lies within the best one's intervals
+  bool costlier = false;  // it ended higher than the best by more than the intervals' threshold
 };
 
 struct CalibrationResult {
@@ -106,6 +114,7 @@ struct CalibrationResult {
   std::vector<double> start, fitted;
   CostTerms start_cost, best_cost;
   double measured_area = 0.0;       // area under the measured curve (scale of the cost)
+  SearchMethod method = SearchMethod::nelder_mead;
   int evaluations = 0, replayed = 0;
   std::string stop_reason;
   int global_evaluations = 0;       // the space-filling design's

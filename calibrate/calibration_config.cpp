@@ -11,12 +11,16 @@
 namespace aerobpm {
 
 namespace {
-constexpr std::array<Field<CalibrationSpec>, 18> kCalibration{{
+constexpr std::array<Field<CalibrationSpec>, 20> kCalibration{{
     {{"global_points", 1.0, 0, 10000, "the global phase: this many costs on a Latin hypercube over the bounds"},
      &CalibrationSpec::global_points},
     {{"starts", 1.0, 1, 100, "a simplex from the start and from the best (starts - 1) points of the global phase"},
      &CalibrationSpec::starts},
     {{"global_seed", 1.0, 0, 1e15, "the seed of the global phase's Latin hypercube"}, &CalibrationSpec::global_seed},
+    {{"population", 1.0, 5, 1000, "cmaes, xnes, sade, pso: points per generation (one batch)"},
+     &CalibrationSpec::population},
+    {{"sigma0", 1.0, 1e-3, 1.0, "cmaes, xnes: the first generation's spread, a fraction of the box (log scale)"},
+     &CalibrationSpec::sigma0},
     {{"initial_step", 1.0, 1e-6, 10.0, "initial simplex: each coordinate x (1 + initial_step) (fminsearch)"},
      &CalibrationSpec::initial_step},
     {{"xtol_rel", 1.0, 0.0, 1.0, "stop when the simplex moves the parameters less than this (relative)"},
@@ -58,6 +62,7 @@ constexpr KeyDoc kMeasuredCurve{"measured_curve", "path", "the curve to fit (CSV
 constexpr KeyDoc kFit{"fit", "keys", "which bond law parameters the simplex varies"};
 constexpr KeyDoc kLower{"lower", "one per fitted parameter", "lower bounds of the simplex"};
 constexpr KeyDoc kUpper{"upper", "one per fitted parameter", "upper bounds of the simplex"};
+constexpr KeyDoc kMethod{"method", "name", "the search of step 2 (calibrate/optimizer.hpp)"};
 constexpr KeyDoc kModulusWindow{"modulus_window", "strains", "where the modulus is the least-squares slope"};
 
 KeyRow row(const KeyDoc& d, std::string default_text) {
@@ -133,6 +138,14 @@ void check_start_inside(const ConfigTable& t, const BondLaw& law, const Calibrat
   }
 }
 
+void read_method(const ConfigTable& t, SearchMethod& method) {
+  if (!t.has(kMethod.key)) return;
+  const std::string name = t.string(kMethod.key);
+  const auto m = method_from_name(name);
+  if (!m) t.fail(kMethod.key, fmt::format("'{}' is not a method; the methods: {}", name, method_names()));
+  method = *m;
+}
+
 void read_modulus_window(const ConfigTable& t, ModulusWindow& window) {
   if (!t.has(kModulusWindow.key)) return;
   const auto w = t.numbers(kModulusWindow.key);
@@ -161,6 +174,7 @@ CalibrationConfig read_calibration_config(const ConfigTable& root, const BondLaw
   check_start_inside(t, law, s);
   t.read(kCalibration, s);
   read_modulus_window(t, s.window);
+  read_method(t, s.method);
   if (s.global_points > 0 && s.starts < 2)
     t.fail("global_points", fmt::format("{} design points would not be used with starts = 1: the design only "
                                         "supplies the further starts (give starts >= 2, or global_points = 0)",
@@ -178,6 +192,7 @@ std::string describe_calibration_keys() {
   rows.push_back(row(kFit, "all law parameters"));
   rows.push_back(row(kLower, "the declared minima"));
   rows.push_back(row(kUpper, "the declared maxima"));
+  rows.push_back(row(kMethod, std::string(method_name(defaults.method))));
   rows.push_back(row(kModulusWindow, fmt::format("[{}, {}]", defaults.window.from, defaults.window.to)));
   return "[calibration]\n" + key_table(rows);
 }

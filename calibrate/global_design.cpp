@@ -79,4 +79,17 @@ std::vector<double> map_to_box(const std::vector<double>& u, const std::vector<d
   return x;
 }
 
+std::vector<double> map_from_box(const std::vector<double>& x, const std::vector<double>& lower,
+                                 const std::vector<double>& upper) {
+  if (x.size() != lower.size() || x.size() != upper.size())
+    throw std::invalid_argument("map_from_box: the point and the bounds differ in dimension");
+  std::vector<double> u(x.size());
+  for (std::size_t d = 0; d < x.size(); ++d) {
+    const double a = lower[d], b = upper[d];
+    u[d] = log_scale(a, b) ? std::log(x[d] / a) / std::log(b / a) : (x[d] - a) / (b - a);
+    u[d] = std::clamp(u[d], 0.0, 1.0);
+  }
+  return u;
+}
+
 }  // namespace aerobpm

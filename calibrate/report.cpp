@@ -104,18 +104,19 @@ std::string step1_markdown(const CalibrationResult& r) {
 std::string starts_markdown(const CalibrationResult& r) {
   if (r.starts.size() < 2) return "";
   std::string md = fmt::format(
-      "## Starts\n\n{} simplexes: from the configured start and from the best points of a {}-point Latin hypercube "
+      "## Starts\n\n{} searches: from the configured start and from the best points of a {}-point Latin hypercube "
       "over the bounds. {}\n\n| start | from | cost there (MPa) | fitted | cost (MPa) | evaluations | stopped | "
       "within the best's intervals |\n|---|---|---|---|---|---|---|---|\n",
       r.starts.size(), r.global_evaluations,
-      r.starts_agree ? "**They agree**: every optimum lies within the intervals of the best."
-                     : "**They do not agree**: the cost has more than one valley within the bounds, or the "
-                       "simplexes stopped before their minimum; the result is the lowest optimum found.");
+      r.starts_agree ? "**They agree**: every optimum as low as the best lies within its intervals; a start that "
+                       "ended clearly higher found a costlier valley."
+                     : "**They do not agree**: another start fits the curve as well at a place outside the best's "
+                       "intervals; the parameters it moves are not determined.");
   for (std::size_t s = 0; s < r.starts.size(); ++s) {
     const StartResult& st = r.starts[s];
     md += fmt::format("| {} | {} | {:.5g} | {} | {:.5g} | {} | {} | {} |\n", s + 1, params_text(r.names, st.from),
                       st.from_cost * 1e-6, params_text(r.names, st.fitted), st.cost * 1e-6, st.evaluations,
-                      st.stop_reason, st.agrees ? "yes" : "**no**");
+                      st.stop_reason, st.agrees ? "yes" : st.costlier ? "no (a costlier valley)" : "**no**");
   }
   return md + "\n";
 }
@@ -139,9 +140,10 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
   fitted += model_toml(r.model);
   fitted += fmt::format(
       "\n[fit]\nmeasured_curve = \"{}\"\ncost_MPa = {:.10g}\nstart_cost_MPa = {:.10g}\nrelative_cost = {:.6g}\n"
-      "measured_modulus_MPa = {:.10g}\nsimulated_modulus_MPa = {:.10g}\nevaluations = {}\nstop_reason = \"{}\"\n",
+      "measured_modulus_MPa = {:.10g}\nsimulated_modulus_MPa = {:.10g}\nmethod = \"{}\"\nevaluations = {}\n"
+      "stop_reason = \"{}\"\n",
       p.measured.path, r.best_cost.total() * 1e-6, r.start_cost.total() * 1e-6, r.best_cost.total() / r.measured_area,
-      r.measured_modulus * 1e-6, r.simulated_modulus * 1e-6, r.evaluations, r.stop_reason);
+      r.measured_modulus * 1e-6, r.simulated_modulus * 1e-6, method_name(r.method), r.evaluations, r.stop_reason);
   fitted += step1_and_starts_toml(r);
   fitted += uncertainty_toml(r);
   write_file_atomically(o.fitted_toml, fitted);
@@ -159,8 +161,7 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
   for (auto s : seeds) md += fmt::format(" {}", s);
   md += fmt::format("), aerobpm {}.\n\n", AEROBPM_VERSION);
   md += step1_markdown(r);
-  md += fmt::format(
-      "## Step 2: Nelder-Mead simplex\n| | start | fitted |\n|---|---|---|\n");
+  md += fmt::format("## Step 2: {}\n| | start | fitted |\n|---|---|---|\n", method_title(r.method));
   for (std::size_t k = 0; k < r.names.size(); ++k)
     md += fmt::format("| {} | {:.6g} | **{:.6g}** |\n", r.names[k], r.start[k], r.fitted[k]);
   md += fmt::format(

@@ -9,7 +9,7 @@ targets=("$@")
 
 packages=(
   build-essential cmake pkg-config
-  libeigen3-dev libnlopt-dev libnlopt-cxx-dev libhdf5-dev hdf5-tools catch2 libopenmpi-dev openmpi-bin
+  libeigen3-dev libnlopt-dev libnlopt-cxx-dev libpagmo-dev libhdf5-dev hdf5-tools catch2 libopenmpi-dev openmpi-bin
   libtomlplusplus-dev libcli11-dev libspdlog-dev libfmt-dev libbenchmark-dev
   python3-matplotlib python3-numpy python3-h5py
 )

@@ -43,6 +43,7 @@ aerobpm_test_program(calibrate_tests
   calibrate/test_jobs.cpp
   calibrate/test_measured_curve.cpp
   calibrate/test_modulus_step.cpp
+  calibrate/test_optimizer.cpp
   calibrate/test_prediction.cpp
   calibrate/test_report.cpp
   calibrate/test_uncertainty.cpp

@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -22,7 +23,10 @@
 #include <filesystem>
 #include <fstream>
 
+#include "calibrate/cost.hpp"
 #include "calibrate/global_design.hpp"
+#include "calibrate/measured_curve.hpp"
+#include "calibrate/uncertainty.hpp"
 #include "experiments/subprocess.hpp"
 #include "io/config.hpp"
 
@@ -34,8 +38,11 @@ const std::vector<double> kLower = {0.015, -1.0, 5.0}, kUpper = {0.06, -0.1, 80.
 const std::vector<double> kTolerance = {0.02, 0.05, 0.05};
 const char* const kNames[] = {"yield_strain", "softening_ratio", "interlocking_ratio"};
 
-std::vector<double> truth(std::size_t k) {
-  return map_to_box(latin_hypercube(kPoints, 3, 2026)[k], kLower, kUpper);
+// The first sweep's points (seed 2026) and a second set drawn by the same rule (seed 2027), which no choice of
+// method or setting looked at before it was run.
+constexpr std::uint64_t kFirstSweep = 2026, kSecondSweep = 2027;
+std::vector<double> truth(std::size_t k, std::uint64_t seed = kFirstSweep) {
+  return map_to_box(latin_hypercube(kPoints, 3, seed)[k], kLower, kUpper);
 }
 
 std::string model_toml(double youngs_mpa, const std::vector<double>& law) {
@@ -61,17 +68,57 @@ std::string extra_calibration_keys() {
   return keys ? std::string(keys) + "\n" : "";
 }
 
-void run_point(std::size_t k) {
-  const std::vector<double> x = truth(k), start = {0.0352, -0.3, 30.0};
-  const std::filesystem::path dir = std::filesystem::absolute(fmt::format("recovery_sweep/point{}", k + 1));
+// The curve of the model with law parameters x (E_b = 20 MPa), by `aerobpm compress` into dir/name.
+Curve synthetic_curve(const std::filesystem::path& dir, const std::string& name, const std::vector<double>& x) {
+  write(dir / (name + ".toml"), kScene + model_toml(20.0, x) + fmt::format("[output]\ndirectory = \"{}\"\n", name));
+  REQUIRE(run_process({AEROBPM_EXECUTABLE, "compress", (dir / (name + ".toml")).string(), "-o", (dir / name).string()},
+                      (dir / (name + ".log")).string()).ok());
+  return read_measured_curve((dir / name / "compression.csv").string()).curve;
+}
+
+// The truth's own profile: the cost of the truth moved by +-its tolerance in one parameter at a time, against the
+// cost's noise there (the truth perturbed by 1e-9, kNoiseSamples realisations). A parameter is determinable by
+// this curve when both moves raise the cost above the noise's mean + 2 sd: a calibration cannot be asked to
+// place it closer than its tolerance otherwise.
+constexpr std::size_t kNoiseSamples = 4;
+struct TruthProfile {
+  double noise_level = 0.0;     // mean + 2 sd of the realisations' costs
+  std::array<double, 3> rise{};  // the smaller cost of the two moves, over noise_level
+  std::array<bool, 3> determinable{};
+};
+TruthProfile truth_profile(const std::filesystem::path& dir, const std::vector<double>& x, const Curve& target) {
+  std::filesystem::create_directories(dir);
+  std::vector<double> noise;
+  const auto points = noise_points(x, kNoiseSamples);
+  for (std::size_t j = 0; j < points.size(); ++j)
+    noise.push_back(curve_distance(target, synthetic_curve(dir, fmt::format("noise{}", j + 1), points[j])).total());
+  const CostNoise n = cost_noise(noise);
+  TruthProfile p;
+  p.noise_level = n.cost + n.threshold();
+  for (std::size_t j = 0; j < 3; ++j) {
+    double smaller = HUGE_VAL;
+    for (int side : {-1, 1}) {
+      std::vector<double> moved = x;
+      moved[j] *= 1.0 + side * kTolerance[j];
+      const std::string name = fmt::format("{}{}", kNames[j], side > 0 ? "_plus" : "_minus");
+      smaller = std::min(smaller, curve_distance(target, synthetic_curve(dir, name, moved)).total());
+    }
+    p.rise[j] = smaller / p.noise_level;
+    p.determinable[j] = p.rise[j] > 1.0;
+  }
+  return p;
+}
+
+void run_point(std::size_t k, std::uint64_t seed = kFirstSweep) {
+  const std::vector<double> x = truth(k, seed), start = {0.0352, -0.3, 30.0};
+  const std::string set = seed == kFirstSweep ? "" : fmt::format("_{}", seed);
+  const std::filesystem::path dir = std::filesystem::absolute(fmt::format("recovery_sweep{}/point{}", set, k + 1));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const std::string aerobpm = AEROBPM_EXECUTABLE;
+  const Curve target = synthetic_curve(dir, "truth", x);
+  const TruthProfile profile = truth_profile(dir / "profile", x, target);
   const auto t0 = std::chrono::steady_clock::now();
-
-  write(dir / "truth.toml", kScene + model_toml(20.0, x) + "[output]\ndirectory = \"truth\"\n");
-  REQUIRE(run_process({aerobpm, "compress", (dir / "truth.toml").string(), "-o", (dir / "truth").string()},
-                      (dir / "truth.log").string()).ok());
   // The defaults of [calibration] (global phase, two starts, step 1 and its check, the assessment, the budget of
   // 200 evaluations per parameter and start) but the box and the tolerances: the main job's bounds, the recovery
   // tests' tolerances.
@@ -89,24 +136,30 @@ void run_point(std::size_t k) {
   const ConfigTable law = fitted.table("model").table("aerogel"), f = fitted.table("fit");
   const double youngs = fitted.table("model").number("bond_youngs_modulus_MPa");
   std::string row = fmt::format("| {} | {:.4g} %, {:.3g}, {:.3g} |", k + 1, 100 * x[0], x[1], x[2]);
-  std::string errors, verdicts;
+  std::string errors, verdicts, profiles;
   bool pass = true;
+  int recovered = 0;
   for (std::size_t j = 0; j < 3; ++j) {
     const double v = law.number(kNames[j]), err = v / x[j] - 1.0;
     const std::string verdict = f.table("interval").table(kNames[j]).string("verdict");
-    const bool ok = std::abs(err) <= kTolerance[j] || verdict == "not determined";
+    const bool within = std::abs(err) <= kTolerance[j];
+    // Within its tolerance, or not called determined where the truth's profile shows the curve cannot place it.
+    const bool ok = within || (verdict != "determined" && !profile.determinable[j]);
+    recovered += within;
     pass = pass && ok;
     row += fmt::format(" {:.4g} |", j == 0 ? 100 * v : v);
     errors += fmt::format("{}{:+.1f} %{}", j ? ", " : "", 100 * err, ok ? "" : " **x**");
-    verdicts += fmt::format("{}{}", j ? ", " : "", verdict);
+    verdicts += fmt::format("{}{}", j ? ", " : "", verdict == "determined" ? "D" : verdict == "weakly determined" ? "w" : "n");
+    profiles += fmt::format("{}{:.3g}{}", j ? ", " : "", profile.rise[j], profile.determinable[j] ? "" : " (flat)");
     INFO(kNames[j] << ": truth " << x[j] << ", fitted " << v << " (" << verdict << ")");
     CHECK(ok);
   }
-  row += fmt::format(" {:+.2f} % | {} | {:.5f} | {} | {} | {} | {:.1f} | {} |\n", 100 * (youngs / 20.0 - 1.0), errors,
-                     f.number("cost_MPa"), verdicts, f.string("stop_reason"), f.number("evaluations"), minutes,
-                     pass ? "pass" : "**fail**");
+  row += fmt::format(" {:+.2f} % | {} | {:.5f} | {:.5f} | {} | {} | {} | {} | {:.1f} | {} |\n", 100 * (youngs / 20.0 - 1.0),
+                     errors, f.number("cost_MPa"), 1e-6 * profile.noise_level, verdicts, profiles,
+                     f.string("stop_reason"), f.number("evaluations"), minutes,
+                     recovered == 3 ? "recovered" : pass ? "pass" : "**fail**");
   std::printf("%s", row.c_str());
-  std::ofstream("recovery_sweep.md", std::ios::app) << row;
+  std::ofstream(fmt::format("recovery_sweep{}.md", set), std::ios::app) << row;
 }
 }  // namespace
 
@@ -149,6 +202,20 @@ SWEEP_POINT(5)
 SWEEP_POINT(6)
 SWEEP_POINT(7)
 SWEEP_POINT(8)
+
+#define SECOND_SWEEP_POINT(k)                                                                                      \
+  TEST_CASE("recovery sweep, second set: point " #k " of 8 (Latin hypercube seed 2027, CLI route, default start)", \
+            "[slow][sweep]") {                                                                                     \
+    run_point(k - 1, kSecondSweep);                                                                                \
+  }
+SECOND_SWEEP_POINT(1)
+SECOND_SWEEP_POINT(2)
+SECOND_SWEEP_POINT(3)
+SECOND_SWEEP_POINT(4)
+SECOND_SWEEP_POINT(5)
+SECOND_SWEEP_POINT(6)
+SECOND_SWEEP_POINT(7)
+SECOND_SWEEP_POINT(8)
 
 TEST_CASE("recovery sweep: its eight points cover each range's strata once", "[sweep]") {
   for (std::size_t j = 0; j < 3; ++j) {
