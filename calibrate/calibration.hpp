@@ -8,9 +8,12 @@
 //           proportional to E_b, so one run and one check usually suffice. After step 2 the fitted law's own
 //           modulus is checked the same way, and step 2 repeated with E_b rescaled until the two agree: bonds
 //           that yield inside the window bias an elastic step 1, not this check.
-//   Step 2: NLopt's Nelder-Mead simplex (LN_NELDERMEAD) over the bond law parameters (eps_y, beta, alpha) with
-//           bounds, minimising the Eq. 3 cost of the full load/unload curve averaged over K specimens with fixed
-//           seeds. The initial simplex is fminsearch's: x0 and x0 with one coordinate multiplied by 1.05.
+//   Step 2: the search over the bond law parameters (eps_y, beta, alpha) within bounds, minimising the Eq. 3 cost
+//           of the full load/unload curve averaged over K specimens with fixed seeds: first a global design (a
+//           Latin hypercube over the box), then a search from the configured start and from the best design
+//           points, each by the configured method (optimizer.hpp: Nelder-Mead with restarts as in the paper, or a
+//           method of pagmo2 or NLopt); the lowest optimum is the result. Then the fitted law's own modulus is
+//           checked (step 1 again), and an interval and a verdict are assessed for each parameter.
 // Every evaluation is logged as it finishes (evaluation_log.hpp); a restarted calibration replays the log.
 #include <optional>
 #include <string>

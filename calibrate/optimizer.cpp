@@ -10,6 +10,7 @@
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
 
+#include <algorithm>
 #include <array>
 #include <exception>
 #include <limits>
@@ -80,15 +81,20 @@ std::vector<std::vector<double>> next_generation(const Method& method, const pag
   return xs;
 }
 
-// The first generation. CMA-ES and xNES centre their distribution on the best point of it: x0 alone, repeated
-// (its cost computed once). SADE and PSO need points that differ: x0 and a Latin hypercube over the box.
-std::vector<std::vector<double>> first_generation(const std::vector<double>& x0, const SearchSpec& spec) {
+// The first generation: x0 and a Latin hypercube, over the box for SADE and PSO, within sigma0 of x0 (in the
+// cube) for CMA-ES and xNES, which centre their distribution on its best point. Its points must differ: pagmo's
+// methods stop at once on a generation whose costs are all the same.
+std::vector<std::vector<double>> first_generation(const std::vector<double>& x0, const UnitCube& cube,
+                                                  const SearchSpec& spec) {
   const std::size_t size = std::size_t(spec.population);
-  if (spec.method == SearchMethod::cmaes || spec.method == SearchMethod::xnes)
-    return std::vector<std::vector<double>>(size, x0);
-  std::vector<std::vector<double>> points = {x0};
-  for (const auto& u : latin_hypercube(size - 1, x0.size(), spec.seed))
-    points.push_back(map_to_box(u, spec.lower, spec.upper));
+  const bool around = spec.method == SearchMethod::cmaes || spec.method == SearchMethod::xnes;
+  const std::vector<double> u0 = cube.to_unit(x0);
+  std::vector<std::vector<double>> points = {u0};
+  for (auto u : latin_hypercube(size - 1, x0.size(), spec.seed)) {
+    if (around)
+      for (std::size_t k = 0; k < u.size(); ++k) u[k] = std::clamp(u0[k] + spec.sigma0 * (2.0 * u[k] - 1.0), 0.0, 1.0);
+    points.push_back(std::move(u));
+  }
   return points;
 }
 
@@ -100,8 +106,8 @@ SearchResult evolve_population(SearchObjective& objective, Method method, const 
   const std::size_t n = cube.lower.size();
   pagmo::population pop(pagmo::problem(CostProblem{&objective, &cube, nullptr, n}), 0u, 0u);
   // Announced as the method will ask for them: mapped from the cube (the round trip may move a point by an ulp).
-  std::vector<std::vector<double>> first, first_u;
-  for (const auto& x : first_generation(x0, spec)) first_u.push_back(cube.to_unit(x));
+  const std::vector<std::vector<double>> first_u = first_generation(x0, cube, spec);
+  std::vector<std::vector<double>> first;
   for (const auto& u : first_u) first.push_back(cube.to_box(u));
   objective.ahead(first);
   for (const auto& u : first_u) pop.push_back(u);

@@ -44,9 +44,9 @@ struct SearchSpec {
   // for compass search).
   double ftol_rel = 1e-4, ftol_abs = 0.0, xtol = 1e-4;
   double initial_step = 0.05;  // the unit cube's step for the local methods
-  // Population methods: the generation's size (at least 5). CMA-ES and xNES draw their first generation around
-  // x0 with a spread of sigma0 (a fraction of the unit cube's side); SADE and PSO start from x0 and a Latin
-  // hypercube over the box (seed).
+  // Population methods: the generation's size (at least 5). The first generation is x0 and a Latin hypercube
+  // (seed): within sigma0 of x0 (a fraction of the unit cube's side) for CMA-ES and xNES, whose first spread is
+  // sigma0 too; over the whole box for SADE and PSO.
   int population = 8;
   double sigma0 = 0.3;
   std::uint64_t seed = 1;

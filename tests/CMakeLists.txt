@@ -68,6 +68,11 @@ add_test(NAME "calibration: killed and restarted, it resumes and ends like an un
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/calibrate_resume.toml)
 set_tests_properties("calibration: killed and restarted, it resumes and ends like an uninterrupted run"
                      PROPERTIES TIMEOUT 600)
+add_test(NAME "calibration with CMA-ES: killed inside a generation and restarted, it ends like an uninterrupted run"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibrate/resume_test.sh $<TARGET_FILE:aerobpm>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/calibrate_resume_cmaes.toml)
+set_tests_properties("calibration with CMA-ES: killed inside a generation and restarted, it ends like an uninterrupted run"
+                     PROPERTIES TIMEOUT 600)
 
 add_test(NAME "study: a row per setting, errors against the reference, resumes without rerunning, partial report"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibrate/study_test.sh $<TARGET_FILE:aerobpm>

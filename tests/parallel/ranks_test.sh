@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The commands that spread their work over MPI ranks give bitwise the same results for R = 1, 2 and 3 ranks as
 # the same executable without mpirun (and, given a third argument, as the executable of a build without MPI):
-# a compression of three specimens, a bending of three beams, a profile, a fidelity study and a calibration with a global phase, all on
+# a compression of three specimens, a bending of three beams, a profile, a fidelity study and two calibrations with a global phase
+# (Nelder-Mead and CMA-ES), all on
 # tiny specimens. Wall times and peak memory are measured, not computed, and are left out of the comparison;
 # everything else is compared byte for byte (CSV and TOML files) or value for value at 17 digits (HDF5).
 #   ranks_test.sh AEROBPM SOURCE_DIR [COMMANDS] [SERIAL_AEROBPM]
@@ -80,4 +81,12 @@ if wanted calibrate; then
   grep -q "computed ahead" "$work/calibrate_2.log" || fail "calibrate R=2 computed nothing ahead"
   echo "calibrate: identical ($(grep -c '' "$work/calibrate_0/log.csv") log lines)"
 fi
+# calibrate with CMA-ES: each generation one batch of (point, specimen) items over the ranks.
+wanted calibrate && for r in "${references[@]}" "${ranks[@]}"; do
+  run "$r" calibrate_cmaes calibrate "$data/ranks_calibrate_cmaes.toml"
+done
+wanted calibrate && for r in "${references[@]:1}" "${ranks[@]}"; do
+  same_calibration "$work/calibrate_cmaes_0" "$work/calibrate_cmaes_$r" || fail "calibrate with CMA-ES R=$r"
+done
+wanted calibrate && echo "calibrate with CMA-ES: identical ($(grep -c '' "$work/calibrate_cmaes_0/log.csv") log lines)"
 echo "$commands: identical for R = ${ranks[*]} and without mpirun${serial:+, and with the build without MPI}"
