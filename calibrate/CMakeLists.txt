@@ -14,12 +14,14 @@ set_target_properties(aerobpm_search PROPERTIES AEROBPM_BASELINE_ISA ON CXX_VISI
 target_link_libraries(aerobpm_search PUBLIC aerobpm_flags PRIVATE NLopt::nlopt Pagmo::pagmo fmt::fmt)
 
 add_library(aerobpm_calibrate
+  assessment.cpp
   calibration.cpp
   cost.cpp
   evaluation_log.cpp
   fidelity_study.cpp
   measured_curve.cpp
   modulus.cpp
+  objective.cpp
   report.cpp
   calibration_config.cpp
   calibration_job.cpp

@@ -28,7 +28,7 @@ def batch(items, ranks, seconds):
 
 
 def speculates(ranks, k, n):
-    """Whether the calibration evaluates every candidate vertex of a first simplex ahead (calibration.cpp)."""
+    """Whether the calibration evaluates every candidate vertex of a first simplex ahead (objective.cpp)."""
     return ranks > 1 and math.ceil(2 ** n * k / ranks) <= (n + 1) * math.ceil(k / ranks)
 
 

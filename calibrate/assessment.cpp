@@ -1,0 +1,160 @@
+#include "calibrate/assessment.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace aerobpm {
+
+namespace {
+// The points of the local design around x (without x itself), clamped into the bounds.
+std::vector<std::vector<double>> local_design_points(const std::vector<double>& x, const CalibrationSpec& spec) {
+  const std::size_t n = x.size();
+  const auto design = local_design(n, spec.uncertainty.design_step);
+  std::vector<std::vector<double>> points;
+  for (std::size_t d = 1; d < design.size(); ++d) {  // design[0] is the optimum itself
+    std::vector<double> point(n);
+    for (std::size_t k = 0; k < n; ++k)
+      point[k] = std::clamp(x[k] * (1.0 + design[d][k]), std::min(spec.lower[k], spec.upper[k]),
+                            std::max(spec.lower[k], spec.upper[k]));
+    points.push_back(std::move(point));
+  }
+  return points;
+}
+
+// What the local model is fitted to: points relative to the optimum x (u = point / x - 1), and their costs.
+struct LocalSamples {
+  const std::vector<double>& x;
+  std::vector<std::vector<double>> u;
+  std::vector<double> costs;
+
+  void add(const std::vector<double>& point, double cost) {
+    std::vector<double> rel(x.size());
+    for (std::size_t k = 0; k < x.size(); ++k) rel[k] = point[k] / x[k] - 1.0;
+    u.push_back(std::move(rel));
+    costs.push_back(cost);
+  }
+};
+
+// The optimum, its noise points (out.optimum_noise) and the design points around it; the last two computed ahead
+// as one batch.
+void sample_around(Objective& obj, const CalibrationSpec& spec, LocalSamples& s, CalibrationResult& out) {
+  const std::vector<double>& x = s.x;
+  const int noise_count = std::max(spec.noise_samples, 3);
+  const auto design = local_design_points(x, spec);
+  std::vector<std::vector<double>> batch = noise_points(x, std::size_t(noise_count));
+  batch.insert(batch.end(), design.begin(), design.end());
+  obj.prefetch(batch);
+  out.optimum_noise = obj.measure_noise(x, obj.best_cost(), noise_count);
+  const auto noise = noise_points(x, out.optimum_noise->samples.size() - 1);
+  s.add(x, obj.best_cost());
+  for (std::size_t j = 0; j < noise.size(); ++j) s.add(noise[j], out.optimum_noise->samples[j + 1]);
+  for (std::size_t d = 0; d < design.size(); ++d)
+    s.add(design[d], obj.extra_cost(design[d], "uncertainty", int(d) + 1, int(design.size())));
+}
+
+// Reused: the simplex's own evaluations within twice the design step h (same E_b and held parameters).
+void add_logged_neighbours(const Objective& obj, double h, LocalSamples& s) {
+  const std::vector<double>& x = s.x;
+  const std::size_t n = x.size();
+  const std::vector<double> key = log_key(obj.model());
+  for (const Evaluation& e : obj.log().entries()) {
+    if (e.stage != "simplex" || e.params[0] != key[0]) continue;
+    std::vector<double> point(n);
+    bool near = true;
+    for (std::size_t k = 0; k < n; ++k) {
+      point[k] = e.params[obj.fit()[k] + 1];
+      near = near && std::abs(point[k] / x[k] - 1.0) <= 2.0 * h;
+    }
+    if (near && point != x) s.add(point, e.cost);
+  }
+}
+
+// A point clearly below the optimum (by more than the search was asked to resolve): the search stopped before
+// the minimum, and the intervals describe a slope, not a minimum. Every parameter such a point moves is not
+// determined: the cost still falls along it.
+void mark_slopes(const Objective& obj, const LocalSamples& s, CalibrationResult& out) {
+  const double best = obj.best_cost();
+  const std::vector<std::string>& names = obj.names();
+  const std::size_t n = s.x.size();
+  const auto lowest = std::min_element(s.costs.begin(), s.costs.end());
+  if (!(*lowest < best - out.interval_threshold)) return;
+  std::string where;
+  for (std::size_t k = 0; k < n; ++k)
+    where += fmt::format(" {} {:+.3g} %", names[k], 100.0 * s.u[lowest - s.costs.begin()][k]);
+  spdlog::warn("the fitted point is not a minimum: {:.3g} % lower cost at{} from it; the search stopped before the "
+               "minimum (raise max_evaluations, or restart from the lower point with --start)",
+               100.0 * (1.0 - *lowest / best), where);
+  for (std::size_t j = 0; j < s.costs.size(); ++j) {
+    if (!(s.costs[j] < best - out.interval_threshold)) continue;
+    for (std::size_t k = 0; k < n; ++k) {
+      ParameterInterval& iv = out.intervals[k];
+      if (std::abs(s.u[j][k]) < 1e-6 || iv.verdict == Determination::not_determined) continue;
+      iv.reason = fmt::format("the cost still falls along it ({:.3g} % lower at {} {:+.3g} %): the search stopped "
+                              "on a slope; by its interval alone {} ({})",
+                              100.0 * (1.0 - s.costs[j] / best), iv.name, 100.0 * s.u[j][k], to_string(iv.verdict),
+                              iv.reason);
+      iv.verdict = Determination::not_determined;
+    }
+  }
+}
+}  // namespace
+
+void assess_uncertainty(Objective& obj, const CalibrationSpec& spec, CalibrationResult& out) {
+  const std::vector<double>& x = obj.best_x();
+  const double h = spec.uncertainty.design_step;
+  LocalSamples s{x, {}, {}};
+  sample_around(obj, spec, s, out);
+  add_logged_neighbours(obj, h, s);
+  out.interval_threshold = std::max(out.optimum_noise->threshold(), spec.ftol_rel * obj.best_cost());
+  spdlog::info("the intervals bound a cost rise of {:.3g} MPa ({}: the noise threshold is {:.3g} MPa, ftol_rel x the "
+               "cost {:.3g} MPa)", out.interval_threshold * 1e-6,
+               out.interval_threshold > out.optimum_noise->threshold() ? "the simplex's tolerance" : "the noise",
+               out.optimum_noise->threshold() * 1e-6, spec.ftol_rel * obj.best_cost() * 1e-6);
+  out.intervals = parameter_intervals(obj.names(), x, s.u, s.costs, out.interval_threshold, spec.uncertainty);
+  out.design_step = h;
+  mark_slopes(obj, s, out);
+  for (const ParameterInterval& iv : out.intervals)
+    spdlog::info("{} = {:.6g}: {} ({})", iv.name, iv.value, to_string(iv.verdict), iv.reason);
+}
+
+void judge_starts(const std::vector<double>& best, CalibrationResult& out) {
+  out.starts_agree = true;
+  std::vector<std::string> elsewhere(best.size());  // per parameter: the other starts' values outside its interval
+  const double best_cost = std::min_element(out.starts.begin(), out.starts.end(), [](const auto& a, const auto& b) {
+                             return a.cost < b.cost;
+                           })->cost;
+  for (StartResult& s : out.starts) {
+    s.agrees = true;
+    s.costlier = s.cost > best_cost + out.interval_threshold;
+    for (std::size_t k = 0; k < best.size(); ++k) {
+      const double v = s.fitted[k];
+      bool inside;
+      if (k < out.intervals.size())
+        inside = (!out.intervals[k].lower || v >= *out.intervals[k].lower) &&
+                 (!out.intervals[k].upper || v <= *out.intervals[k].upper);
+      else
+        inside = std::abs(v / best[k] - 1.0) <= 0.05;
+      s.agrees = s.agrees && inside;
+      if (!inside && !s.costlier) elsewhere[k] += fmt::format("{}{:.4g}", elsewhere[k].empty() ? "" : ", ", v);
+    }
+    out.starts_agree = out.starts_agree && (s.agrees || s.costlier);
+  }
+  for (std::size_t k = 0; k < out.intervals.size() && k < best.size(); ++k) {
+    if (elsewhere[k].empty()) continue;
+    ParameterInterval& iv = out.intervals[k];
+    iv.reason = fmt::format("another start ended as low at {} (this one at {:.4g}): the curve fits as well at "
+                            "more than one place along it; by its interval alone {} ({})",
+                            elsewhere[k], iv.value, to_string(iv.verdict), iv.reason);
+    iv.verdict = Determination::not_determined;
+    spdlog::info("{} = {:.6g}: {} ({})", iv.name, iv.value, to_string(iv.verdict), iv.reason);
+  }
+  if (out.starts.size() > 1 && !out.starts_agree)
+    spdlog::warn("the {} starts of step 2 do not agree: one ended as low as the best outside its intervals "
+                 "(report.md, \"Starts\"): the curve fits as well at more than one place", out.starts.size());
+}
+
+}  // namespace aerobpm
