@@ -8,6 +8,7 @@ Run with /usr/bin/python3 (Debian's matplotlib).
 """
 import csv
 import sys
+import textwrap
 
 import matplotlib
 
@@ -63,7 +64,9 @@ def main(argv):
     strain_axis = header is not None and header[0] == "strain"
     ax.set_xlabel(opts["--xlabel"] or ("strain [%]" if strain_axis else header[0]))
     ax.set_ylabel(opts["--ylabel"] or ("stress [MPa]" if strain_axis else header[1]))
-    ax.set_title(opts["--title"], fontsize=10)
+    # Wrapped to the figure's width: a calibration's title names every parameter and its verdict.
+    lines = [w for line in opts["--title"].split("\n") for w in textwrap.wrap(line, width=84)]
+    ax.set_title("\n".join(lines), fontsize=9)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
