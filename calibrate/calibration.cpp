@@ -102,18 +102,6 @@ std::string format_vector(const std::vector<double>& v) {
   return out;
 }
 
-const char* result_name(nlopt::result r) {
-  switch (r) {
-    case nlopt::SUCCESS: return "success";
-    case nlopt::STOPVAL_REACHED: return "stopval reached";
-    case nlopt::FTOL_REACHED: return "ftol reached";
-    case nlopt::XTOL_REACHED: return "xtol reached";
-    case nlopt::MAXEVAL_REACHED: return "maximum number of evaluations reached";
-    case nlopt::MAXTIME_REACHED: return "maximum time reached";
-    default: return "stopped";
-  }
-}
-
 // Each coordinate's initial step: rel x, signed, like fminsearch.
 std::vector<double> simplex_step(const std::vector<double>& x, double rel) {
   std::vector<double> step(x.size());
@@ -151,7 +139,7 @@ void run_simplex(Objective& obj, const CalibrationSpec& spec, std::vector<double
     opt.set_min_objective(nlopt_objective, &call);
     double best = 0.0;
     try {
-      out.stop_reason = result_name(opt.optimize(x, best));
+      out.stop_reason = nlopt_stop_reason(int(opt.optimize(x, best)));
     } catch (const nlopt::roundoff_limited&) {
       out.stop_reason = "round-off limited";
     } catch (const nlopt::forced_stop&) {

@@ -169,15 +169,6 @@ double nlopt_cost(const std::vector<double>& u, std::vector<double>&, void* data
   }
 }
 
-const char* nlopt_result_name(nlopt::result r) {
-  switch (r) {
-    case nlopt::FTOL_REACHED: return "ftol reached";
-    case nlopt::XTOL_REACHED: return "xtol reached";
-    case nlopt::MAXEVAL_REACHED: return "maximum number of evaluations reached";
-    default: return "stopped";
-  }
-}
-
 SearchResult nlopt_search(SearchObjective& objective, const UnitCube& cube, const std::vector<double>& x0,
                           const SearchSpec& spec) {
   const unsigned n = unsigned(cube.lower.size());
@@ -211,7 +202,7 @@ SearchResult nlopt_search(SearchObjective& objective, const UnitCube& cube, cons
   double best = 0.0;
   SearchResult r;
   try {
-    r.stop_reason = nlopt_result_name(opt.optimize(u, best));
+    r.stop_reason = nlopt_stop_reason(int(opt.optimize(u, best)));
   } catch (const nlopt::roundoff_limited&) {
     r.stop_reason = "round-off limited";
   } catch (const nlopt::forced_stop&) {
@@ -228,6 +219,18 @@ std::string_view method_name(SearchMethod m) {
   for (const auto& e : kMethods)
     if (e.method == m) return e.name;
   return "?";
+}
+
+std::string_view nlopt_stop_reason(int result) {
+  switch (nlopt::result(result)) {
+    case nlopt::SUCCESS: return "success";
+    case nlopt::STOPVAL_REACHED: return "stopval reached";
+    case nlopt::FTOL_REACHED: return "ftol reached";
+    case nlopt::XTOL_REACHED: return "xtol reached";
+    case nlopt::MAXEVAL_REACHED: return "maximum number of evaluations reached";
+    case nlopt::MAXTIME_REACHED: return "maximum time reached";
+    default: return "stopped";
+  }
 }
 
 std::string_view method_title(SearchMethod m) {

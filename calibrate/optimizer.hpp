@@ -25,6 +25,9 @@ AEROBPM_SEARCH_API std::string method_names();  // every name, for messages and 
 // Methods that evaluate a population per generation, computed as one batch.
 AEROBPM_SEARCH_API bool population_method(SearchMethod m);
 
+// An NLopt result code (nlopt::result) in words, the stop reason of a report.
+AEROBPM_SEARCH_API std::string_view nlopt_stop_reason(int result);
+
 // What a method sees of the calibration.
 class AEROBPM_SEARCH_API SearchObjective {
  public:

@@ -204,7 +204,7 @@ SWEEP_POINT(7)
 SWEEP_POINT(8)
 
 #define SECOND_SWEEP_POINT(k)                                                                                      \
-  TEST_CASE("recovery sweep, second set: point " #k " of 8 (Latin hypercube seed 2027, CLI route, default start)", \
+  TEST_CASE("recovery sweep (second set): point " #k " of 8 (Latin hypercube seed 2027, CLI route, default start)", \
             "[slow][sweep]") {                                                                                     \
     run_point(k - 1, kSecondSweep);                                                                                \
   }
