@@ -124,12 +124,8 @@ void assess_uncertainty(Objective& obj, const CalibrationSpec& spec, Calibration
 void judge_starts(const std::vector<double>& best, CalibrationResult& out) {
   out.starts_agree = true;
   std::vector<std::string> elsewhere(best.size());  // per parameter: the other starts' values outside its interval
-  const double best_cost = std::min_element(out.starts.begin(), out.starts.end(), [](const auto& a, const auto& b) {
-                             return a.cost < b.cost;
-                           })->cost;
   for (StartResult& s : out.starts) {
     s.agrees = true;
-    s.costlier = s.cost > best_cost + out.interval_threshold;
     for (std::size_t k = 0; k < best.size(); ++k) {
       const double v = s.fitted[k];
       bool inside;
@@ -139,22 +135,22 @@ void judge_starts(const std::vector<double>& best, CalibrationResult& out) {
       else
         inside = std::abs(v / best[k] - 1.0) <= 0.05;
       s.agrees = s.agrees && inside;
-      if (!inside && !s.costlier) elsewhere[k] += fmt::format("{}{:.4g}", elsewhere[k].empty() ? "" : ", ", v);
+      if (!inside) elsewhere[k] += fmt::format("{}{:.4g}", elsewhere[k].empty() ? "" : ", ", v);
     }
-    out.starts_agree = out.starts_agree && (s.agrees || s.costlier);
+    out.starts_agree = out.starts_agree && s.agrees;
   }
   for (std::size_t k = 0; k < out.intervals.size() && k < best.size(); ++k) {
     if (elsewhere[k].empty()) continue;
     ParameterInterval& iv = out.intervals[k];
-    iv.reason = fmt::format("another start ended as low at {} (this one at {:.4g}): the curve fits as well at "
-                            "more than one place along it; by its interval alone {} ({})",
+    iv.reason = fmt::format("another start ended at {} (this one at {:.4g}): the cost has more than one valley "
+                            "along it; by its interval alone {} ({})",
                             elsewhere[k], iv.value, to_string(iv.verdict), iv.reason);
     iv.verdict = Determination::not_determined;
     spdlog::info("{} = {:.6g}: {} ({})", iv.name, iv.value, to_string(iv.verdict), iv.reason);
   }
   if (out.starts.size() > 1 && !out.starts_agree)
-    spdlog::warn("the {} starts of step 2 do not agree: one ended as low as the best outside its intervals "
-                 "(report.md, \"Starts\"): the curve fits as well at more than one place", out.starts.size());
+    spdlog::warn("the {} starts of step 2 do not agree: some ended outside the best optimum's intervals (report.md, "
+                 "\"Starts\"); the cost has more than one valley within the bounds", out.starts.size());
 }
 
 }  // namespace aerobpm

@@ -14,11 +14,11 @@ namespace aerobpm {
 void assess_uncertainty(Objective& obj, const CalibrationSpec& spec, CalibrationResult& out);
 
 // Whether each start's optimum lies within the intervals of the best (within 5 % of it, parameter by parameter,
-// where no interval was assessed). A start that ended as low as the best (its cost within the intervals'
-// threshold of it) but outside the best's interval of a parameter makes that parameter not determined, whatever
-// its interval says: the curve then fits as well at two places along it. A start that ended clearly higher (by
-// more than the threshold) found another valley, not another answer: it is reported, and it leaves the verdicts
-// as they are.
+// where no interval was assessed). A parameter on which any start ends outside the best's interval is not
+// determined whatever that interval says, however much costlier that start is: the best may itself lie in a false
+// valley, its interval then describing that valley only. (Dismissing starts clearly costlier than the best was
+// measured on the recovery sweep's second set: 3 of 6 "determined" verdicts then missed the truth,
+// docs/calibration.md.)
 void judge_starts(const std::vector<double>& best, CalibrationResult& out);
 
 }  // namespace aerobpm

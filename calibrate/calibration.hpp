@@ -98,8 +98,7 @@ struct StartResult {
   double from_cost = 0.0, cost = 0.0;
   int evaluations = 0;
   std::string stop_reason;
-  bool agrees = true;     // its optimum lies within the best one's intervals
-  bool costlier = false;  // it ended higher than the best by more than the intervals' threshold
+  bool agrees = true;  // its optimum lies within the best one's intervals
 };
 
 struct CalibrationResult {

@@ -108,15 +108,14 @@ std::string starts_markdown(const CalibrationResult& r) {
       "over the bounds. {}\n\n| start | from | cost there (MPa) | fitted | cost (MPa) | evaluations | stopped | "
       "within the best's intervals |\n|---|---|---|---|---|---|---|---|\n",
       r.starts.size(), r.global_evaluations,
-      r.starts_agree ? "**They agree**: every optimum as low as the best lies within its intervals; a start that "
-                       "ended clearly higher found a costlier valley."
-                     : "**They do not agree**: another start fits the curve as well at a place outside the best's "
-                       "intervals; the parameters it moves are not determined.");
+      r.starts_agree ? "**They agree**: every optimum lies within the intervals of the best."
+                     : "**They do not agree**: the cost has more than one valley within the bounds, or the "
+                       "searches stopped before their minimum; the result is the lowest optimum found.");
   for (std::size_t s = 0; s < r.starts.size(); ++s) {
     const StartResult& st = r.starts[s];
     md += fmt::format("| {} | {} | {:.5g} | {} | {:.5g} | {} | {} | {} |\n", s + 1, params_text(r.names, st.from),
                       st.from_cost * 1e-6, params_text(r.names, st.fitted), st.cost * 1e-6, st.evaluations,
-                      st.stop_reason, st.agrees ? "yes" : st.costlier ? "no (a costlier valley)" : "**no**");
+                      st.stop_reason, st.agrees ? "yes" : "**no**");
   }
   return md + "\n";
 }
