@@ -17,7 +17,7 @@ void assess_uncertainty(Objective& obj, const CalibrationSpec& spec, Calibration
 // where no interval was assessed). A parameter on which any start ends outside the best's interval is not
 // determined whatever that interval says, however much costlier that start is: the best may itself lie in a false
 // valley, its interval then describing that valley only. (Dismissing starts clearly costlier than the best was
-// measured on the recovery sweep's second set: 3 of 6 "determined" verdicts then missed the truth,
+// measured on the recovery sweep's second set: 6 of 14 "determined" verdicts then missed the truth,
 // docs/calibration.md.)
 void judge_starts(const std::vector<double>& best, CalibrationResult& out);
 
