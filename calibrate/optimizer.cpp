@@ -98,8 +98,8 @@ std::vector<std::vector<double>> first_generation(const std::vector<double>& x0,
   return points;
 }
 
-// pagmo's algorithms stop on their own when their population is flat (its costs within ftol, or its last step
-// below xtol): an evolve() that evaluated nothing. The budget is checked before each generation.
+// pagmo's algorithms stop on their own when their population's costs lie within ftol (the noise threshold): an
+// evolve() that evaluated nothing. The budget is checked before each generation.
 template <class Method>
 SearchResult evolve_population(SearchObjective& objective, Method method, const UnitCube& cube,
                                const std::vector<double>& x0, const SearchSpec& spec) {
