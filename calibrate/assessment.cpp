@@ -62,7 +62,8 @@ void add_logged_neighbours(const Objective& obj, double h, LocalSamples& s) {
   const std::size_t n = x.size();
   const std::vector<double> key = log_key(obj.model());
   for (const Evaluation& e : obj.log().entries()) {
-    if (e.stage != "simplex" || e.params[0] != key[0]) continue;
+    // A tied E_b differs from law to law; a fixed one must be the optimum's (not a check round's before).
+    if (e.stage != "simplex" || (!obj.tied() && e.params[0] != key[0])) continue;
     std::vector<double> point(n);
     bool near = true;
     for (std::size_t k = 0; k < n; ++k) {

@@ -31,13 +31,11 @@ struct ModulusScene {
 };
 ModulusScene modulus_scene(const CalibrationProblem& p, const CalibrationSpec& spec, const ModelSpec& model,
                            const ModulusWindow& window, bool elastic) {
-  ModulusScene s{model, p.compression};
+  ModulusScene s{model, window_compression(p.compression, window)};
   if (elastic) {
     s.model.bond_law = LinearElasticLaw{};
     s.model.effects.particle_contacts = s.model.effects.rolling_resistance = s.model.effects.tensile_breakage = false;
   }
-  s.compression.max_strain = window.to + 2.0 * s.compression.strain_spacing;
-  s.compression.unload = false;
   s.compression.punch_speed *= spec.modulus_speed_ratio;
   // The slow start at its ratio alone, below the floor too: these runs are short, and the slope is what they are
   // for (the floor trades a little of it for the steps of whole runs).
@@ -355,7 +353,7 @@ void measure_start_noise(Objective& obj, const CalibrationSpec& spec, const std:
 // The fitted model, its costs and counts into the result, with the curve and the runs at the optimum.
 void record_fit(const CalibrationProblem& p, Objective& obj, const Ranks& ranks, CalibrationResult& out) {
   out.fitted = obj.best_x();
-  out.model.bond_youngs = obj.model().bond_youngs;  // step 1's, or its check's when that rescaled it
+  out.model.bond_youngs = obj.youngs_at(obj.best_x());  // tied to the law, or step 1's (or its check's)
   for (std::size_t k = 0; k < obj.fit().size(); ++k)
     set_parameter(out.model.bond_law, obj.fit()[k], obj.best_x()[k]);
   out.start_cost = obj.first_terms();
@@ -437,6 +435,8 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
   out.elastic_bond_youngs = out.model.bond_youngs;
 
   Objective obj(p, spec, log, ranks, out.model);
+  if (spec.fit_modulus && spec.modulus_per_law) obj.tie_modulus(out.measured_modulus, out.modulus_window);
+  out.modulus_per_law = obj.tied();
   const std::size_t n = obj.fit().size();
   obj.set_max_evaluations(evaluation_budget(spec, n));
   std::vector<double> x(n);
@@ -449,7 +449,7 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
   const int per_start = obj.max_evaluations();
   run_starts(obj, spec, global_starts(obj, spec, x, out), per_start, out);
   x = obj.best_x();
-  if (spec.fit_modulus && spec.max_consistency_rounds > 0)
+  if (spec.fit_modulus && !obj.tied() && spec.max_consistency_rounds > 0)
     make_modulus_consistent(p, spec, log, obj, x, per_start, ranks, out);
   if (spec.assess_uncertainty) assess_uncertainty(obj, spec, out);
   judge_starts(obj.best_x(), out);

@@ -41,6 +41,11 @@ struct CalibrationSpec {
   // differ by more than modulus_tolerance, E_b is rescaled and step 2 runs again from the fitted point, at most
   // this many times (0: no check).
   int max_consistency_rounds = 2;
+  // Step 2 ties E_b to each law it evaluates: the law is loaded through the window as the full runs load it, and
+  // E_b is scaled so that its own modulus matches the measured one (objective.hpp). Step 1's E_b is then only
+  // the reference, and the check above is not needed. false: every law has step 1's E_b (the paper's procedure).
+  // Only with fit_modulus: a given E_b stays given.
+  bool modulus_per_law = true;
   // The elastic runs go this much slower than the punch speed of the full runs: the initial slope needs more
   // quasi-static loading than the whole curve does (docs/calibration.md), and these runs are short anyway.
   double modulus_speed_ratio = 0.25;
@@ -112,6 +117,7 @@ struct CalibrationResult {
   double elastic_bond_youngs = 0.0;  // E_b as step 1's elastic runs left it, before the check rescaled it
   int modulus_runs = 0, consistency_rounds = 0;
   bool consistency_undone = false;  // the last round fitted the curve worse and was undone
+  bool modulus_per_law = false;     // step 2 tied E_b to each law (elastic_bond_youngs its reference)
   std::vector<std::string> names;   // fitted parameter keys
   std::vector<double> start, fitted;
   CostTerms start_cost, best_cost;

@@ -11,7 +11,7 @@
 namespace aerobpm {
 
 namespace {
-constexpr std::array<Field<CalibrationSpec>, 20> kCalibration{{
+constexpr std::array<Field<CalibrationSpec>, 21> kCalibration{{
     {{"global_points", 1.0, 0, 10000, "the global phase: this many costs on a Latin hypercube over the bounds"},
      &CalibrationSpec::global_points},
     {{"starts", 1.0, 1, 100, "a simplex from the start and from the best (starts - 1) points of the global phase"},
@@ -52,6 +52,9 @@ constexpr std::array<Field<CalibrationSpec>, 20> kCalibration{{
      &CalibrationSpec::max_consistency_rounds},
     {{"modulus_speed_ratio", 1.0, 1e-3, 1.0, "step-1 elastic runs at this fraction of the punch speed"},
      &CalibrationSpec::modulus_speed_ratio},
+    {flag("modulus_per_law",
+          "with fit_modulus, step 2 gives each law the E_b of the measured modulus (a short run); false: step 1's"),
+     &CalibrationSpec::modulus_per_law},
 }};
 
 // The keys that are not single numbers, each read by its own function below.

@@ -15,10 +15,10 @@
 
 namespace aerobpm {
 
-// The stages of a calibration, as logged. Two hold a modulus (Pa) in `cost`: step 1's elastic runs and the check
-// of the fitted law. The others hold an Eq. 3 cost: the global phase's space-filling design, the simplex, and the
+// The stages of a calibration, as logged. Three hold a modulus (Pa) in `cost`: step 1's elastic runs, the check
+// of the fitted law, and the window run of each law whose E_b is tied to it (at the reference E_b). The others hold an Eq. 3 cost: the global phase's space-filling design, the simplex, and the
 // noise and design points around the start and the optimum.
-inline constexpr std::array<std::string_view, 2> kModulusStages = {"modulus", "modulus_check"};
+inline constexpr std::array<std::string_view, 3> kModulusStages = {"modulus", "modulus_check", "modulus_law"};
 inline constexpr std::array<std::string_view, 4> kCurveStages = {"global", "simplex", "noise", "uncertainty"};
 bool is_curve_stage(std::string_view stage);
 

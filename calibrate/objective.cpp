@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "calibrate/modulus.hpp"
 #include "experiments/progress.hpp"
 
 namespace aerobpm {
@@ -16,6 +17,13 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 }  // namespace
+
+CompressionSpec window_compression(const CompressionSpec& full, const ModulusWindow& window) {
+  CompressionSpec c = full;
+  c.max_strain = window.to + 2.0 * c.strain_spacing;
+  c.unload = false;
+  return c;
+}
 
 std::vector<double> log_key(const ModelSpec& model) {
   std::vector<double> key = {model.bond_youngs};
@@ -60,10 +68,91 @@ void Objective::forget_best() {
   best_curve_ = {}, best_runs_.clear();
 }
 
-ModelSpec Objective::model_at(const std::vector<double>& x) const {
+ModelSpec Objective::law_at(const std::vector<double>& x) const {
   ModelSpec m = model_;
   for (std::size_t k = 0; k < fit_.size(); ++k) set_parameter(m.bond_law, fit_[k], x[k]);
   return m;
+}
+
+ModelSpec Objective::model_at(const std::vector<double>& x) {
+  ModelSpec m = law_at(x);
+  m.bond_youngs = youngs_at(x);
+  return m;
+}
+
+void Objective::tie_modulus(double measured_modulus, const ModulusWindow& window) {
+  tie_ = Tie{measured_modulus, window, window_compression(compression_, window)};
+  // A resumed run numbers its new window runs after the logged ones.
+  window_index_ = int(std::count_if(log_->entries().begin(), log_->entries().end(),
+                                    [](const Evaluation& e) { return e.stage == "modulus_law"; }));
+  // The reference becomes the start law's own E_b, so that the laws near it need one window run each.
+  model_.bond_youngs = youngs_at(fitted_values(model_));
+}
+
+std::optional<double> Objective::window_modulus(const ModelSpec& m, bool may_run) {
+  const std::vector<double> key = log_key(m);
+  if (auto logged = log_->find("modulus_law", key)) return logged->cost;
+  double modulus, secs;
+  if (auto a = windows_ahead_.find(key); a != windows_ahead_.end()) {
+    if (!may_run) return a->second.modulus;
+    modulus = a->second.modulus, secs = a->second.seconds;
+    windows_ahead_.erase(a);
+  } else {
+    if (!may_run) return std::nullopt;
+    const auto t0 = Clock::now();
+    try {
+      modulus = youngs_modulus(
+          run_compression_ensemble(problem_->specimens, m, tie_->compression, Progress::silent(), *ranks_).mean,
+          tie_->window);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(fmt::format("calibrate: the window run of {} (E_b = {:.6g} MPa, to tie E_b to the "
+                                           "law) failed: {}", params_text(fitted_values(m)), m.bond_youngs * 1e-6,
+                                           e.what()));
+    }
+    secs = seconds_since(t0);
+  }
+  log_->append({"modulus_law", ++window_index_, key, modulus, 0.0, 0.0, secs});
+  return modulus;
+}
+
+// The modulus is nearly, not exactly, proportional to E_b (at a fixed punch speed the dynamics change with the
+// stiffness: 1 % off gave 0.16 % off on the 300-particle specimen), so a correction larger than kTieTolerance is
+// refined by the secant through the two runs. Further runs do not pay: between nearby E_b the window modulus of
+// a fast or yielding run scatters by 0.1-10 % (measured), and more secant steps chase that scatter. E_b stays within a factor
+// kTieRange of the reference: a law that softens inside the window (a modulus near zero or negative there) cannot
+// match the measured one with any E_b, and its cost says so.
+std::optional<double> Objective::tied_youngs(const std::vector<double>& x, bool may_run, ModelSpec* missing) {
+  constexpr double kTieTolerance = 1e-3, kTieRange = 2.0;
+  if (!tie_) return model_.bond_youngs;
+  ModelSpec m = law_at(x);
+  const double target = tie_->measured, lo = m.bond_youngs / kTieRange, hi = m.bond_youngs * kTieRange;
+  const auto known = [&](const ModelSpec& at) {
+    std::optional<double> s = window_modulus(at, may_run);
+    if (!s && missing) *missing = at;
+    return s;
+  };
+  const auto proportional = [&](double e, double s) { return s > 0.0 ? std::clamp(e * target / s, lo, hi) : hi; };
+  double e0 = m.bond_youngs;
+  std::optional<double> s0 = known(m);
+  if (!s0) return std::nullopt;
+  double e1 = proportional(e0, *s0);
+  for (int run = 2; run <= kTieRuns && std::abs(e1 / e0 - 1.0) > kTieTolerance; ++run) {
+    m.bond_youngs = e1;
+    const std::optional<double> s1 = known(m);
+    if (!s1) return std::nullopt;
+    const double slope = (*s1 - *s0) / (e1 - e0);
+    const double next = slope > 0.0 ? std::clamp(e1 + (target - *s1) / slope, lo, hi) : proportional(e1, *s1);
+    e0 = e1, s0 = s1, e1 = next;
+  }
+  return e1;
+}
+
+double Objective::youngs_at(const std::vector<double>& x) { return *tied_youngs(x, true); }
+
+std::vector<double> Objective::fitted_values(const ModelSpec& m) const {
+  std::vector<double> x(fit_.size());
+  for (std::size_t k = 0; k < fit_.size(); ++k) x[k] = parameter(m.bond_law, fit_[k]);
+  return x;
 }
 
 bool Objective::logged(const std::vector<double>& key) const {
@@ -72,11 +161,43 @@ bool Objective::logged(const std::vector<double>& key) const {
   return false;
 }
 
+void Objective::prefetch_windows(const std::vector<std::vector<double>>& xs) {
+  // Round by round: the first window run of every law, then the refining ones that those call for.
+  for (int round = 1; round <= kTieRuns; ++round) {
+    std::vector<ModelSpec> models;
+    std::vector<std::vector<double>> keys;
+    for (const auto& x : xs) {
+      ModelSpec missing;
+      if (tied_youngs(x, false, &missing)) continue;
+      std::vector<double> key = log_key(missing);
+      if (std::find(keys.begin(), keys.end(), key) != keys.end()) continue;
+      models.push_back(std::move(missing)), keys.push_back(std::move(key));
+    }
+    if (models.empty()) return;
+    const auto t0 = Clock::now();
+    std::vector<EnsembleRun> runs;
+    try {
+      runs = run_compression_ensembles(problem_->specimens, models, tie_->compression, *ranks_);
+    } catch (const std::exception& e) {
+      spdlog::warn("a batch of {} window run(s) computed ahead failed ({}); running them one by one", models.size(),
+                   e.what());
+      return;
+    }
+    const double per_point = seconds_since(t0) / double(models.size());
+    for (std::size_t j = 0; j < models.size(); ++j)
+      windows_ahead_[keys[j]] = {youngs_modulus(runs[j].mean, tie_->window), per_point};
+  }
+}
+
 void Objective::prefetch(const std::vector<std::vector<double>>& xs) {
+  if (tie_ && (xs.size() > 1 || ranks_->size() > 1)) prefetch_windows(xs);
   std::vector<ModelSpec> models;
   std::vector<std::vector<double>> keys;
   for (const auto& x : xs) {
-    ModelSpec m = model_at(x);
+    ModelSpec m = law_at(x);
+    const std::optional<double> youngs = tied_youngs(x, false);
+    if (!youngs) continue;  // its window run failed in the batch: it runs on request
+    m.bond_youngs = *youngs;
     std::vector<double> key = log_key(m);
     if (logged(key) || ahead_.count(key) || std::find(keys.begin(), keys.end(), key) != keys.end()) continue;
     models.push_back(std::move(m)), keys.push_back(std::move(key));

@@ -4,12 +4,18 @@
 // logged; the best point of the search so far, and the search's budget of evaluations.
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "calibrate/calibration.hpp"
 
 namespace aerobpm {
+
+// The scene in which a law's own modulus is measured when E_b is tied to it (CalibrationSpec::modulus_per_law):
+// the full runs' loading, cut just past the window (two strain steps), without the unloading. It is the start of
+// the full run itself, so at the parameters that made a synthetic curve it reproduces that curve's window.
+CompressionSpec window_compression(const CompressionSpec& full, const ModulusWindow& window);
 
 // A log row's key: E_b and every law parameter, the fitted ones and those held at the model's value, in the
 // law's order (the columns of log_columns()).
@@ -64,7 +70,17 @@ class Objective {
   std::vector<std::vector<double>> simplex_guesses(const std::vector<double>& x,
                                                    const std::vector<double>& step) const;
 
-  ModelSpec model_at(const std::vector<double>& x) const;
+  // E_b tied to each law (CalibrationSpec::modulus_per_law): the law x is loaded through the window at the
+  // reference E_b (model().bond_youngs: the start law's own, found from step 1's), and its E_b is that one times
+  // measured / simulated modulus (the modulus is nearly proportional to E_b for a law of strains; a correction
+  // above 0.1 % is refined by a secant step through a second run), so that its own modulus matches the measured
+  // one. Without it every law has the reference E_b.
+  void tie_modulus(double measured_modulus, const ModulusWindow& window);
+  bool tied() const { return tie_.has_value(); }
+  double youngs_at(const std::vector<double>& x);  // the window run from the log, computed ahead, or simulated
+  // The model of law x: at its tied E_b (computed if need be), or at the reference E_b.
+  ModelSpec model_at(const std::vector<double>& x);
+  ModelSpec law_at(const std::vector<double>& x) const;  // at the reference E_b
   std::string params_text(const std::vector<double>& x) const;  // " name=value" for each fitted parameter
 
   Best take_best();
@@ -90,6 +106,27 @@ class Objective {
 
  private:
   bool logged(const std::vector<double>& key) const;
+  // The modulus of m in the window: from the log, computed ahead, or (may_run) simulated; logged when it is not
+  // from the log. Without may_run nothing runs or is logged, and nullopt says it is not known yet.
+  std::optional<double> window_modulus(const ModelSpec& m, bool may_run);
+  // The tied E_b of law x (kTieRuns window runs at most); without may_run, nullopt unless all are known, and the
+  // model of the first one missing into *missing.
+  static constexpr int kTieRuns = 2;
+  std::optional<double> tied_youngs(const std::vector<double>& x, bool may_run, ModelSpec* missing = nullptr);
+  std::vector<double> fitted_values(const ModelSpec& m) const;
+  void prefetch_windows(const std::vector<std::vector<double>>& xs);
+
+  struct Tie {
+    double measured = 0.0;
+    ModulusWindow window;
+    CompressionSpec compression;  // window_compression() of the full runs'
+  };
+  std::optional<Tie> tie_;
+  struct WindowAhead {
+    double modulus = 0.0, seconds = 0.0;
+  };
+  std::map<std::vector<double>, WindowAhead> windows_ahead_;  // by log key at the reference E_b
+  int window_index_ = 0;                                      // window runs logged so far
 
   // Costs computed ahead of their request (prefetch()), by log key; cost_at() takes them from here.
   struct Ahead {

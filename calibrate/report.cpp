@@ -66,10 +66,12 @@ std::string history_csv(const EvaluationLog& log, const std::vector<std::string>
 }
 // Step 1's window and its check, and the global phase, as tables of fitted.toml.
 std::string step1_and_starts_toml(const CalibrationResult& r) {
-  std::string s = fmt::format("\n[fit.modulus]\nwindow = [{:.6g}, {:.6g}]\nwindow_linear = {}\nlaw_modulus_MPa = {:.10g}\n"
+  std::string s = fmt::format("\n[fit.modulus]\nwindow = [{:.6g}, {:.6g}]\nwindow_linear = {}\nper_law = {}\n"
+                              "reference_bond_youngs_modulus_MPa = {:.10g}\nlaw_modulus_MPa = {:.10g}\n"
                               "consistency_rounds = {}\nlast_round_undone = {}\n",
-                              r.modulus_window.from, r.modulus_window.to, r.window_linear, r.law_modulus * 1e-6,
-                              r.consistency_rounds, r.consistency_undone);
+                              r.modulus_window.from, r.modulus_window.to, r.window_linear, r.modulus_per_law,
+                              r.elastic_bond_youngs * 1e-6, r.law_modulus * 1e-6, r.consistency_rounds,
+                              r.consistency_undone);
   s += fmt::format("\n[fit.starts]\nglobal_points = {}\ncount = {}\nagree = {}\n", r.global_evaluations,
                    r.starts.size(), r.starts_agree);
   return s;
@@ -98,6 +100,11 @@ std::string step1_markdown(const CalibrationResult& r) {
                                                                "undone: E_b and the law are those of the round before)"
                                                              : "")
                                            : "");
+  if (r.modulus_per_law)
+    md += fmt::format(" Step 2 gave every law it evaluated its own E_b: the law loaded through that window as the full "
+                      "runs load it, and E_b scaled so that its modulus there is the measured one (at the optimum "
+                      "{:+.2f} % from the elastic runs' {:.6g} MPa).",
+                      100.0 * (r.model.bond_youngs / r.elastic_bond_youngs - 1.0), r.elastic_bond_youngs * 1e-6);
   return md + "\n\n";
 }
 

@@ -1,5 +1,6 @@
 // Step 1 of the calibration: the measured curve's linear window, and E_b without the bias of bonds that yield
-// inside it (the fitted law's own modulus checked after step 2, E_b rescaled until the two agree).
+// inside it: either E_b tied to each law of step 2 (its own modulus in the window), or, the paper's route, the
+// fitted law's own modulus checked after step 2 and E_b rescaled until the two agree.
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
 #include <unistd.h>
@@ -59,10 +60,11 @@ TEST_CASE("linear window: a curve bent from its start gets the fewest points, fl
 namespace {
 // A synthetic curve made with E_b = 20 MPa and a law that yields at `yield` (the 300-particle specimen yields
 // abruptly: the curve is linear to about the yield strain, then drops); the calibration starts at 30 MPa with the
-// true law and fits alpha only, with a budget of three evaluations a round: step 1, the check and the rescaling
-// carry E_b.
+// true law and fits alpha only, with a budget of three evaluations a round: step 1 and then either the tie of E_b
+// to each law (per_law) or the check and the rescaling carry E_b.
 // The runs load to 5 % at 0.5 m/s, slow enough for this specimen's elastic range not to ring.
-CalibrationResult step1_from_synthetic(const Specimen& specimen, double yield, double linearity_tolerance) {
+CalibrationResult step1_from_synthetic(const Specimen& specimen, double yield, double linearity_tolerance,
+                                       bool per_law = false) {
   CalibrationProblem p;
   p.specimens = {specimen};
   p.model.bond_youngs = 20e6;
@@ -78,13 +80,14 @@ CalibrationResult step1_from_synthetic(const Specimen& specimen, double yield, d
   CalibrationSpec spec;
   spec.linearity_tolerance = linearity_tolerance;
   spec.modulus_speed_ratio = 1.0;  // the synthetic curve is made at the full runs' speed
+  spec.modulus_per_law = per_law;
   spec.fit = {2};
   spec.lower = {1.0}, spec.upper = {300.0};
   spec.max_evaluations = 3;
   spec.max_consistency_rounds = 3;
   spec.global_points = 0, spec.starts = 1, spec.noise_samples = 0, spec.assess_uncertainty = false;
   const std::string log_path = (std::filesystem::temp_directory_path() /
-                                fmt::format("aerobpm_step1_{}_{}_{}.csv", yield, linearity_tolerance, ::getpid()))
+                                fmt::format("aerobpm_step1_{}_{}_{}_{}.csv", yield, linearity_tolerance, per_law, ::getpid()))
                                    .string();
   std::filesystem::remove(log_path);
   EvaluationLog log(log_path, "step1", log_columns(p.model.bond_law));
@@ -121,4 +124,22 @@ TEST_CASE("step 1: over the fixed window, the check of the fitted law removes th
   CHECK(std::abs(r.elastic_bond_youngs / 20e6 - 1.0) > 0.05);
   CHECK(r.consistency_rounds >= 1);
   CHECK(std::abs(r.model.bond_youngs / 20e6 - 1.0) <= 0.01);
+}
+
+// E_b tied to each law: the law is loaded through the window as the full runs load it, so at the true law the
+// window run is the synthetic curve's own start, and E_b comes back to within the window modulus's own scatter
+// between nearby E_b (0.1-0.2 % where bonds yield inside the window, at this speed), also over the fixed window
+// where the elastic step 1 is 29-51 % off and the paper's route needs check rounds.
+TEST_CASE("step 2 with E_b tied to each law: at the true law E_b comes back within 0.25 %, no check rounds",
+          "[modulus][calibration]") {
+  const Specimen specimen = small_specimen();
+  for (const double linearity : {CalibrationSpec{}.linearity_tolerance, 0.0})
+    for (const double yield : {0.02, 0.03}) {
+      const CalibrationResult r = step1_from_synthetic(specimen, yield, linearity, true);
+      INFO("yield strain " << yield << ", linearity tolerance " << linearity << ": E_b " << r.model.bond_youngs);
+      CHECK(r.modulus_per_law);
+      CHECK(r.consistency_rounds == 0);
+      CHECK(std::abs(r.model.bond_youngs / 20e6 - 1.0) <= 2.5e-3);
+      if (linearity == 0.0) CHECK(std::abs(r.elastic_bond_youngs / 20e6 - 1.0) > 0.2);
+    }
 }

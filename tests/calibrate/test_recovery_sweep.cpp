@@ -10,7 +10,8 @@
 //   AEROBPM_SWEEP_CALIBRATION="restarts = 8" ctest ...   (a setting of [calibration] measured on the same points)
 // Each point appends its row to recovery_sweep.md in the working folder (truth, fitted, E_b's error, the errors, the
 // cost in MPa, the verdicts, the stop, the evaluations, minutes).
-// One case on point 8 is in the default suite: step 1's check round that fits the curve worse is undone.
+// One case on point 8 is in the default suite: on the paper's route (E_b fixed by step 1, modulus_per_law =
+// false), step 1's check round that fits the curve worse is undone.
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
 #include <unistd.h>
@@ -179,7 +180,7 @@ TEST_CASE("recovery sweep point 8: a check round of step 1 that fits the curve w
   write(dir / "fit.toml",
         kScene + model_toml(30.0, {0.021372524132090898, -0.40029459099731113, 20.80837945522461}) +
             fmt::format("[calibration]\nmeasured_curve = \"{}\"\nlower = [0.005, -3.0, 1.0]\nupper = [0.2, -0.01, 300.0]\n"
-                        "xtol_rel = 1e-3\nftol_rel = 1e-3\nglobal_points = 0\nstarts = 1\nmax_evaluations = 20\n"
+                        "xtol_rel = 1e-3\nftol_rel = 1e-3\nmodulus_per_law = false\nglobal_points = 0\nstarts = 1\nmax_evaluations = 20\n"
                         "restarts = 0\nnoise_samples = 0\nassess_uncertainty = false\n\n[output]\ndirectory = \"fit\"\n",
                         (dir / "truth/compression.csv").string()));
   REQUIRE(run_process({aerobpm, "calibrate", (dir / "fit.toml").string(), "-o", (dir / "fit").string()},
