@@ -110,11 +110,20 @@ void assess_uncertainty(Objective& obj, const CalibrationSpec& spec, Calibration
   LocalSamples s{x, {}, {}};
   sample_around(obj, spec, s, out);
   add_logged_neighbours(obj, h, s);
-  out.interval_threshold = std::max(out.optimum_noise->threshold(), spec.ftol_rel * obj.best_cost());
+  out.replicate = obj.replicate_distances(int(out.optimum_noise->samples.size()) - 1);
+  const double level = out.replicate->cost + out.replicate->threshold();
+  out.within_replicate = obj.best_cost() <= level;
+  spdlog::info("replicate level at the optimum {:.3g} MPa (distances of its realisations {:.3g} +- {:.3g} MPa): the "
+               "best cost {:.3g} MPa is {}", level * 1e-6, out.replicate->cost * 1e-6, out.replicate->sd * 1e-6,
+               obj.best_cost() * 1e-6, out.within_replicate ? "within it" : "above it");
+  const double tolerance = spec.ftol_rel * obj.best_cost(), replicate = level - obj.best_cost();
+  out.interval_threshold = std::max({out.optimum_noise->threshold(), tolerance, replicate});
   spdlog::info("the intervals bound a cost rise of {:.3g} MPa ({}: the noise threshold is {:.3g} MPa, ftol_rel x the "
-               "cost {:.3g} MPa)", out.interval_threshold * 1e-6,
-               out.interval_threshold > out.optimum_noise->threshold() ? "the simplex's tolerance" : "the noise",
-               out.optimum_noise->threshold() * 1e-6, spec.ftol_rel * obj.best_cost() * 1e-6);
+               "cost {:.3g} MPa, the replicate level less the cost {:.3g} MPa)", out.interval_threshold * 1e-6,
+               out.interval_threshold == replicate   ? "the replicate level"
+               : out.interval_threshold == tolerance ? "the simplex's tolerance"
+                                                     : "the noise",
+               out.optimum_noise->threshold() * 1e-6, tolerance * 1e-6, replicate * 1e-6);
   out.intervals = parameter_intervals(obj.names(), x, s.u, s.costs, out.interval_threshold, spec.uncertainty);
   out.design_step = h;
   mark_slopes(obj, s, out);
@@ -122,23 +131,31 @@ void assess_uncertainty(Objective& obj, const CalibrationSpec& spec, Calibration
     spdlog::info("{} = {:.6g}: {} ({})", iv.name, iv.value, to_string(iv.verdict), iv.reason);
 }
 
-void judge_starts(const std::vector<double>& best, CalibrationResult& out) {
+namespace {
+// Whether value v of parameter k lies within the best's interval (within 5 % of the best where none was assessed).
+bool within_interval(const CalibrationResult& out, const std::vector<double>& best, std::size_t k, double v) {
+  if (k >= out.intervals.size()) return std::abs(v / best[k] - 1.0) <= 0.05;
+  const ParameterInterval& iv = out.intervals[k];
+  return (!iv.lower || v >= *iv.lower) && (!iv.upper || v <= *iv.upper);
+}
+}  // namespace
+
+void judge_starts(const std::vector<double>& best, double best_cost, CalibrationResult& out) {
   out.starts_agree = true;
   std::vector<std::string> elsewhere(best.size());  // per parameter: the other starts' values outside its interval
+  int dismissed = 0;
   for (StartResult& s : out.starts) {
     s.agrees = true;
-    for (std::size_t k = 0; k < best.size(); ++k) {
-      const double v = s.fitted[k];
-      bool inside;
-      if (k < out.intervals.size())
-        inside = (!out.intervals[k].lower || v >= *out.intervals[k].lower) &&
-                 (!out.intervals[k].upper || v <= *out.intervals[k].upper);
-      else
-        inside = std::abs(v / best[k] - 1.0) <= 0.05;
-      s.agrees = s.agrees && inside;
-      if (!inside) elsewhere[k] += fmt::format("{}{:.4g}", elsewhere[k].empty() ? "" : ", ", v);
-    }
+    for (std::size_t k = 0; k < best.size(); ++k) s.agrees = s.agrees && within_interval(out, best, k, s.fitted[k]);
     out.starts_agree = out.starts_agree && s.agrees;
+    // A best within the replicate level is as close to the curve as the model's own realisations: a start that
+    // ended clearly costlier found a false valley, which says nothing about the best's.
+    s.dismissed = !s.agrees && out.within_replicate && s.cost > best_cost + out.interval_threshold;
+    dismissed += s.dismissed;
+    if (s.agrees || s.dismissed) continue;
+    for (std::size_t k = 0; k < best.size(); ++k)
+      if (!within_interval(out, best, k, s.fitted[k]))
+        elsewhere[k] += fmt::format("{}{:.4g}", elsewhere[k].empty() ? "" : ", ", s.fitted[k]);
   }
   for (std::size_t k = 0; k < out.intervals.size() && k < best.size(); ++k) {
     if (elsewhere[k].empty()) continue;
@@ -151,7 +168,10 @@ void judge_starts(const std::vector<double>& best, CalibrationResult& out) {
   }
   if (out.starts.size() > 1 && !out.starts_agree)
     spdlog::warn("the {} starts of step 2 do not agree: some ended outside the best optimum's intervals (report.md, "
-                 "\"Starts\"); the cost has more than one valley within the bounds", out.starts.size());
+                 "\"Starts\"); the cost has more than one valley within the bounds{}", out.starts.size(),
+                 dismissed ? fmt::format("; {} of them clearly costlier than a best within the replicate level, a "
+                                         "false valley that leaves the verdicts alone", dismissed)
+                           : "");
 }
 
 }  // namespace aerobpm

@@ -14,11 +14,12 @@ namespace aerobpm {
 void assess_uncertainty(Objective& obj, const CalibrationSpec& spec, CalibrationResult& out);
 
 // Whether each start's optimum lies within the intervals of the best (within 5 % of it, parameter by parameter,
-// where no interval was assessed). A parameter on which any start ends outside the best's interval is not
-// determined whatever that interval says, however much costlier that start is: the best may itself lie in a false
-// valley, its interval then describing that valley only. (Dismissing starts clearly costlier than the best was
-// measured on the recovery sweep's second set: 6 of 14 "determined" verdicts then missed the truth,
-// docs/calibration.md.)
-void judge_starts(const std::vector<double>& best, CalibrationResult& out);
+// where no interval was assessed). A parameter on which a start ends outside the best's interval is not
+// determined whatever that interval says: the best may itself lie in a false valley, its interval then
+// describing that valley only. Unless the best fits within the replicate level and that start is costlier by
+// more than the intervals' threshold: the start then found the false valley (dismissed). Dismissing clearly
+// costlier starts whatever the best's cost was measured on the recovery sweep's second set: 6 of 14
+// "determined" verdicts then missed the truth (docs/calibration.md).
+void judge_starts(const std::vector<double>& best, double best_cost, CalibrationResult& out);
 
 }  // namespace aerobpm

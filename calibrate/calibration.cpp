@@ -452,7 +452,7 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
   if (spec.fit_modulus && !obj.tied() && spec.max_consistency_rounds > 0)
     make_modulus_consistent(p, spec, log, obj, x, per_start, ranks, out);
   if (spec.assess_uncertainty) assess_uncertainty(obj, spec, out);
-  judge_starts(obj.best_x(), out);
+  judge_starts(obj.best_x(), obj.best_cost(), out);
   record_fit(p, obj, ranks, out);
   out.wall_seconds = seconds_since(t0);
   return out;

@@ -104,6 +104,9 @@ struct StartResult {
   int evaluations = 0;
   std::string stop_reason;
   bool agrees = true;  // its optimum lies within the best one's intervals
+  // It does not, but it is costlier than the best by more than the intervals' threshold while the best fits
+  // within the replicate level: a false valley, which leaves the verdicts alone.
+  bool dismissed = false;
 };
 
 struct CalibrationResult {
@@ -129,10 +132,15 @@ struct CalibrationResult {
   std::vector<StartResult> starts;  // in the order they ran; the best one is the result
   bool starts_agree = true;
   std::optional<CostNoise> start_noise, optimum_noise;
+  // With assess_uncertainty: the distances between the optimum's curve and its noise realisations (mean, sd), and
+  // whether the best cost lies within their level (mean + 2 sd): the fit then reproduces the measured curve as
+  // well as the model reproduces itself.
+  std::optional<CostNoise> replicate;
+  bool within_replicate = false;
   std::vector<ParameterInterval> intervals;  // with assess_uncertainty ...
   double design_step = 0.0;                  // ... from a design of +-this (relative) around the optimum
-  // The cost rise that bounds the intervals: the larger of the noise threshold at the optimum and ftol_rel x its
-  // cost. The simplex stops once its vertices' costs agree within ftol_rel, so where along a flat valley it stops
+  // The cost rise that bounds the intervals: the largest of the noise threshold at the optimum, ftol_rel x its
+  // cost, and the replicate level less the best cost (a rise the truth's own realisations can show). The simplex stops once its vertices' costs agree within ftol_rel, so where along a flat valley it stops
   // is known no better than that: intervals drawn from the 1e-9 noise alone are narrower than the scatter of the
   // answer between two realisations of the same calibration.
   double interval_threshold = 0.0;

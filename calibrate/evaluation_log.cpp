@@ -41,11 +41,12 @@ std::vector<std::string> split(const std::string& line) {
 // simplex would follow costs that no run produced. The total of a simplex row is written as the sum of its two
 // parts and read back exactly, so the check is exact.
 void check_row(const Evaluation& e, const std::string& path, std::size_t line) {
-  const bool curve = is_curve_stage(e.stage);
+  const bool curve = is_curve_stage(e.stage) || e.stage == kReplicateStage;
   if (!curve && std::find(kModulusStages.begin(), kModulusStages.end(), e.stage) == kModulusStages.end()) {
     std::string known;
     for (auto s : kModulusStages) known += fmt::format(" {}", s);
     for (auto s : kCurveStages) known += fmt::format(" {}", s);
+    known += fmt::format(" {}", kReplicateStage);
     throw std::runtime_error(fmt::format("{}:{}: stage '{}' is none of{}", path, line, e.stage, known));
   }
   if (curve && e.cost != e.cost_load + e.cost_unload)

@@ -20,10 +20,13 @@ namespace aerobpm {
 // noise and design points around the start and the optimum.
 inline constexpr std::array<std::string_view, 3> kModulusStages = {"modulus", "modulus_check", "modulus_law"};
 inline constexpr std::array<std::string_view, 4> kCurveStages = {"global", "simplex", "noise", "uncertainty"};
+// One holds the Eq. 3 distance between two simulated curves: the optimum's and one of its noise realisations'
+// (the replicate level, objective.hpp). It is no cost of the measured curve, so no cost is looked up there.
+inline constexpr std::string_view kReplicateStage = "replicate";
 bool is_curve_stage(std::string_view stage);
 
 struct Evaluation {
-  std::string stage;            // one of kModulusStages or kCurveStages
+  std::string stage;            // one of kModulusStages, kCurveStages or kReplicateStage
   int index = 0;                // 1-based within its stage
   std::vector<double> params;   // E_b and every law parameter, in the log's column order
   double cost = 0.0;            // Eq. 3 cost (curve stages), or the simulated modulus in Pa (modulus stages)

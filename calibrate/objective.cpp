@@ -305,4 +305,35 @@ CostNoise Objective::measure_noise(const std::vector<double>& x, double cost_at_
   return cost_noise(std::move(samples));
 }
 
+CostNoise Objective::replicate_distances(int count) {
+  const std::vector<std::vector<double>> points = noise_points(best_x_, std::size_t(count));
+  std::vector<ModelSpec> models;
+  for (const auto& p : points) models.push_back(model_at(p));
+  std::vector<ModelSpec> missing;  // the realisations whose distance the log does not hold (their curves are not kept)
+  for (const ModelSpec& m : models)
+    if (!log_->contains(std::string(kReplicateStage), log_key(m))) missing.push_back(m);
+  std::vector<EnsembleRun> runs;
+  if (!missing.empty()) {
+    if (!best_in_memory_) {  // the best's own curve (from the log so far): kept for the outputs as well
+      EnsembleRun r = run_compression_ensemble(problem_->specimens, model_at(best_x_), compression_,
+                                               Progress::silent(), *ranks_);
+      best_curve_ = r.mean, best_runs_ = std::move(r.runs), best_in_memory_ = true;
+    }
+    runs = run_compression_ensembles(problem_->specimens, missing, compression_, *ranks_);
+  }
+  std::vector<double> distances;
+  std::size_t next = 0;
+  for (std::size_t j = 0; j < models.size(); ++j) {
+    const std::vector<double> key = log_key(models[j]);
+    if (auto logged = log_->find(std::string(kReplicateStage), key)) {
+      distances.push_back(logged->cost);
+      continue;
+    }
+    const CostTerms t = curve_distance(best_curve_, runs[next++].mean, spec_->cost_grid);
+    log_->append({std::string(kReplicateStage), int(j) + 1, key, t.total(), t.load, t.unload, 0.0});
+    distances.push_back(t.total());
+  }
+  return cost_noise(std::move(distances));
+}
+
 }  // namespace aerobpm

@@ -59,6 +59,11 @@ class Objective {
   // The cost's noise at x: its cost and `count` perturbations of relative size 1e-9 (uncertainty.hpp).
   CostNoise measure_noise(const std::vector<double>& x, double cost_at_x, int count);
 
+  // The replicate level at the best point: the Eq. 3 distances between its own curve and each of `count`
+  // realisations of it (its noise points), logged as kReplicateStage. Two runs of the same model differ by that
+  // much, so a fit whose cost is within it reproduces the measured curve as well as the model reproduces itself.
+  CostNoise replicate_distances(int count);
+
   // Evaluates at once, spread over the ranks as (point, specimen) items, the points of xs that neither the log
   // nor an earlier batch holds. The simplex and the assessment ask for them later, one at a time; cost_at()
   // answers from here and logs them then, so the log's rows and their order are those of one process computing

@@ -33,6 +33,12 @@ std::string uncertainty_toml(const CalibrationResult& r) {
   };
   noise("noise_at_start", r.start_noise);
   noise("noise_at_optimum", r.optimum_noise);
+  if (r.replicate)
+    s += fmt::format("\n[fit.replicate]\ndistance_MPa = {:.10g}\nsd_MPa = {:.6g}\nlevel_MPa = {:.6g}\nrealisations = {}\n"
+                     "within = {}\n",
+                     r.replicate->cost * 1e-6, r.replicate->sd * 1e-6,
+                     (r.replicate->cost + r.replicate->threshold()) * 1e-6, r.replicate->samples.size(),
+                     r.within_replicate);
   if (!r.intervals.empty()) s += fmt::format("\n[fit.interval]\nthreshold_MPa = {:.6g}\n", r.interval_threshold * 1e-6);
   for (const ParameterInterval& iv : r.intervals) {
     s += fmt::format("\n[fit.interval.{}]\nverdict = \"{}\"\n", iv.name, to_string(iv.verdict));
@@ -108,6 +114,19 @@ std::string step1_markdown(const CalibrationResult& r) {
   return md + "\n\n";
 }
 
+// How close the fit comes to the curve against how close the model comes to itself.
+std::string replicate_markdown(const CalibrationResult& r) {
+  if (!r.replicate) return "";
+  const double level = r.replicate->cost + r.replicate->threshold();
+  return fmt::format("Two realisations of the fitted model (1e-9 apart) differ by {:.3g} +- {:.3g} MPa (Eq. 3, {} "
+                     "pairs): the replicate level is {:.3g} MPa. The fit's cost {:.3g} MPa is {}.\n\n",
+                     r.replicate->cost * 1e-6, r.replicate->sd * 1e-6, r.replicate->samples.size(), level * 1e-6,
+                     r.best_cost.total() * 1e-6,
+                     r.within_replicate
+                         ? "within it: the model reproduces the measured curve as well as it reproduces itself"
+                         : fmt::format("{:.2g} times it: model error, or a false valley", r.best_cost.total() / level));
+}
+
 std::string starts_markdown(const CalibrationResult& r) {
   if (r.starts.size() < 2) return "";
   std::string md = fmt::format(
@@ -122,7 +141,9 @@ std::string starts_markdown(const CalibrationResult& r) {
     const StartResult& st = r.starts[s];
     md += fmt::format("| {} | {} | {:.5g} | {} | {:.5g} | {} | {} | {} |\n", s + 1, params_text(r.names, st.from),
                       st.from_cost * 1e-6, params_text(r.names, st.fitted), st.cost * 1e-6, st.evaluations,
-                      st.stop_reason, st.agrees ? "yes" : "**no**");
+                      st.stop_reason, st.agrees ? "yes" : st.dismissed ? "no (a false valley: costlier than a best within "
+                                                                          "the replicate level)"
+                                                        : "**no**");
   }
   return md + "\n";
 }
@@ -183,7 +204,7 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
                       "around the optimum and the logged evaluations near it; each interval is where the cost, "
                       "minimised over the other parameters, stays within the threshold below.\n\n",
                       100 * r.design_step) +
-          intervals_markdown(r.intervals, *r.optimum_noise, r.interval_threshold);
+          replicate_markdown(r) + intervals_markdown(r.intervals, *r.optimum_noise, r.interval_threshold);
   md += warnings_markdown(warnings);
   md += "Files: `fitted.toml` (the model), `history.csv` (every evaluation), `fit.csv` / `fit.h5` / `fit.xdmf` (the "
         "fitted curve and final states), `log.csv` (the resumable evaluation log).\n";

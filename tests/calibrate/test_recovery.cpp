@@ -73,10 +73,14 @@ void check(const Recovery& r) {
   // Stopped by a tolerance or the noise criterion, not the budget. (The cost ratio is no criterion: a true
   // recovery stopped by the noise has ended 76x below its start, false valleys 18x and 57x, docs/calibration.md.)
   CHECK(r.result.stop_reason.find("maximum number of evaluations") == std::string::npos);
-  // The intervals bound the larger of the noise threshold and the simplex's own tolerance (ftol_rel 1e-3 here).
+  // The intervals bound the largest of the noise threshold, the simplex's own tolerance (ftol_rel 1e-3 here) and
+  // the replicate level less the cost; a recovered point fits within that level (the same specimen and speed).
   REQUIRE(r.result.optimum_noise);
-  CHECK(r.result.interval_threshold ==
-        std::max(r.result.optimum_noise->threshold(), 1e-3 * r.result.best_cost.total()));
+  REQUIRE(r.result.replicate);
+  const double level = r.result.replicate->cost + r.result.replicate->threshold();
+  CHECK(r.result.interval_threshold == std::max({r.result.optimum_noise->threshold(), 1e-3 * r.result.best_cost.total(),
+                                                 level - r.result.best_cost.total()}));
+  CHECK(r.result.within_replicate);
 }
 }  // namespace
 
