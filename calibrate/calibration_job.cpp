@@ -59,7 +59,11 @@ CalibrationJob read_calibration_job(const std::string& path, const CalibrationOv
         option_value(declared(calibration_params(), "initial_step"), *o.initial_step, "--initial-step");
   check_evaluation_budget(root.table("calibration"), job.calibration.spec);
   root.finish();
-  job.measured = read_measured_curve(job.calibration.measured_curve);
+  // A test without unloading ([compression] unload = false) is fitted to the loading branch alone: a curve
+  // measured in loading only needs no unloading branch, and one that has it is compared over its loading part.
+  job.measured = read_measured_curve(job.calibration.measured_curve,
+                                     job.compression.unload ? RequiredBranches::both : RequiredBranches::loading);
+  if (!job.compression.unload) job.measured.curve.unload = {};
   check_covers_curve(root, job.compression, job.measured);
   if (!o.start_model.empty()) job.start_model_text = file_text(o.start_model);
   return job;

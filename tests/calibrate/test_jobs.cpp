@@ -44,6 +44,29 @@ TEST_CASE("the log's fingerprint covers the config, the curve, the start model a
   CHECK(read_calibration_job(config, out).log_path() == "elsewhere/log.csv");
 }
 
+// A test without unloading is fitted to the loading branch: a loading-only curve is accepted then (and refused
+// otherwise, with its file named), and a curve with both branches loses its unloading one.
+TEST_CASE("calibration without unloading: the loading branch alone is fitted, a loading-only curve accepted",
+          "[calibration]") {
+  const fs::path d = scratch("loading_only");
+  std::string curve = "strain,stress_MPa,branch\n";
+  for (int k = 0; k <= 20; ++k) curve += fmt::format("{},{},load\n", 0.02 * k, 0.05 * k);
+  write(d / "load.csv", curve);
+  const std::string config = fmt::format(
+      "[specimen]\nconfig = \"{}/configs/specimens/cg_300.toml\"\nseeds = [1]\n[compression]\nunload = {}\n"
+      "[calibration]\nmeasured_curve = \"{}\"\n", kSource, "{}", "{}");
+  write(d / "without.toml", fmt::format(fmt::runtime(config), "false", (d / "load.csv").string()));
+  CHECK(read_calibration_job((d / "without.toml").string()).measured.curve.unload.empty());
+  write(d / "both.toml", fmt::format(fmt::runtime(config), "false", kSource + "/configs/curves/alginate_5gL.csv"));
+  const CalibrationJob both = read_calibration_job((d / "both.toml").string());
+  CHECK(both.measured.curve.unload.empty());
+  CHECK(both.measured.curve.load.size() > 10);
+  write(d / "with.toml", fmt::format(fmt::runtime(config), "true", (d / "load.csv").string()));
+  CHECK_THROWS_WITH(read_calibration_job((d / "with.toml").string()),
+                    Catch::Contains("load.csv") && Catch::Contains("unloading branch"));
+  fs::remove_all(d);
+}
+
 TEST_CASE("predict: the paper's Eq. 1 without data, the reference density from the calibration curve",
           "[prediction]") {
   const fs::path d = scratch("predict_config");
