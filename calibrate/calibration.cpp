@@ -302,6 +302,43 @@ void run_starts(Objective& obj, const CalibrationSpec& spec, const std::vector<s
   out.stop_reason = best_reason;
 }
 
+int evaluation_budget(const CalibrationSpec& spec, std::size_t n);
+
+// loading_first: the stages before the search over all parameters. Stage 1 fits the parameters that act in the
+// loading to the loading branch's part of the cost, those that act only in unloading held at x; stage 2 fits the
+// latter alone to the whole curve. Each stage is a search of its own over its parameters (the global phase and
+// the starts, the budget per parameter), logged like the last one. Returns x with both stages' results.
+std::vector<double> fit_loading_first(const CalibrationProblem& p, const CalibrationSpec& spec, EvaluationLog& log,
+                                      const Ranks& ranks, const Objective& whole, std::vector<double> x,
+                                      CalibrationResult& out) {
+  std::vector<std::size_t> loading, unloading;  // positions in x
+  for (std::size_t k = 0; k < x.size(); ++k)
+    (acts_in_unloading(p.model.bond_law, whole.fit()[k]) ? unloading : loading).push_back(k);
+  if (loading.empty() || unloading.empty() || !p.compression.unload) return x;
+  for (const auto& [stage, on_loading] : {std::pair{&loading, true}, std::pair{&unloading, false}}) {
+    CalibrationSpec s = spec;
+    s.fit.clear(), s.lower.clear(), s.upper.clear();
+    std::vector<double> from;
+    for (std::size_t k : *stage) {
+      s.fit.push_back(whole.fit()[k]), from.push_back(x[k]);
+      if (!spec.lower.empty()) s.lower.push_back(spec.lower[k]);
+      if (!spec.upper.empty()) s.upper.push_back(spec.upper[k]);
+    }
+    Objective obj(p, s, log, ranks, whole.law_at(x));
+    if (whole.tied()) obj.tie_modulus(out.measured_modulus, out.modulus_window);
+    obj.set_loading_only(on_loading);
+    obj.set_max_evaluations(evaluation_budget(s, from.size()));
+    spdlog::info("step 2, {}:{} to the {}, the others held at{}", on_loading ? "stage 1" : "stage 2",
+                 obj.params_text(from), on_loading ? "loading branch alone" : "whole curve", whole.params_text(x));
+    CalibrationResult r;
+    r.start_noise = out.start_noise;  // the simplex's threshold
+    run_starts(obj, s, global_starts(obj, s, from, r), obj.max_evaluations(), r);
+    for (std::size_t j = 0; j < stage->size(); ++j) x[(*stage)[j]] = obj.best_x()[j];
+    out.stage_evaluations += obj.evaluations();
+  }
+  return x;
+}
+
 // The measured curve's side of step 1: the part of the configured window where the curve is linear, its modulus
 // there; and its area, the cost's scale.
 void measure_curve(const CalibrationProblem& p, const CalibrationSpec& spec, CalibrationResult& out) {
@@ -336,7 +373,7 @@ void prefetch_first_batch(Objective& obj, const CalibrationSpec& spec, const std
     batch.insert(batch.begin(), x);
   }
   for (auto& v : global_design_points(spec, x.size())) batch.push_back(std::move(v));
-  if (spec.method == SearchMethod::nelder_mead)
+  if (spec.method == SearchMethod::nelder_mead && !spec.loading_first)  // staged: the last search starts elsewhere
     for (auto& v : obj.simplex_guesses(x, simplex_step(x, spec.initial_step))) batch.push_back(v);
   obj.prefetch(batch);
 }
@@ -358,7 +395,7 @@ void record_fit(const CalibrationProblem& p, Objective& obj, const Ranks& ranks,
     set_parameter(out.model.bond_law, obj.fit()[k], obj.best_x()[k]);
   out.start_cost = obj.first_terms();
   out.best_cost = obj.best_terms();
-  out.evaluations = obj.evaluations();
+  out.evaluations = obj.evaluations() + out.stage_evaluations;
   out.replayed = obj.replayed();
   Objective::Best best = obj.take_best();
   if (best.in_memory) {
@@ -447,6 +484,7 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
   prefetch_first_batch(obj, spec, x);
   if (spec.noise_samples > 0) measure_start_noise(obj, spec, x, out);
   const int per_start = obj.max_evaluations();
+  if (spec.loading_first) x = fit_loading_first(p, spec, log, ranks, obj, x, out);
   run_starts(obj, spec, global_starts(obj, spec, x, out), per_start, out);
   x = obj.best_x();
   if (spec.fit_modulus && !obj.tied() && spec.max_consistency_rounds > 0)

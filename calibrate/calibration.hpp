@@ -46,6 +46,11 @@ struct CalibrationSpec {
   // the reference, and the check above is not needed. false: every law has step 1's E_b (the paper's procedure).
   // Only with fit_modulus: a given E_b stays given.
   bool modulus_per_law = true;
+  // Step 2 in stages: the law parameters that act in the loading (aerogel: eps_y, beta) fitted to the loading
+  // branch alone with those that act only in unloading (alpha: collapsed bonds pulled back) held at the start,
+  // then the latter alone to the whole curve, then all from there (each stage with the global phase and the
+  // starts). The whole curve alone lets the unloading parameter trade against the others along false valleys.
+  bool loading_first = true;
   // The elastic runs go this much slower than the punch speed of the full runs: the initial slope needs more
   // quasi-static loading than the whole curve does (docs/calibration.md), and these runs are short anyway.
   double modulus_speed_ratio = 0.25;
@@ -119,6 +124,7 @@ struct CalibrationResult {
   double law_modulus = 0.0;        // the fitted law's (0: not checked)
   double elastic_bond_youngs = 0.0;  // E_b as step 1's elastic runs left it, before the check rescaled it
   int modulus_runs = 0, consistency_rounds = 0;
+  int stage_evaluations = 0;  // loading_first: the searches before the last one (in `evaluations` too)
   bool consistency_undone = false;  // the last round fitted the curve worse and was undone
   bool modulus_per_law = false;     // step 2 tied E_b to each law (elastic_bond_youngs its reference)
   std::vector<std::string> names;   // fitted parameter keys

@@ -11,7 +11,7 @@
 namespace aerobpm {
 
 namespace {
-constexpr std::array<Field<CalibrationSpec>, 21> kCalibration{{
+constexpr std::array<Field<CalibrationSpec>, 22> kCalibration{{
     {{"global_points", 1.0, 0, 10000, "the global phase: this many costs on a Latin hypercube over the bounds"},
      &CalibrationSpec::global_points},
     {{"starts", 1.0, 1, 100, "a simplex from the start and from the best (starts - 1) points of the global phase"},
@@ -55,6 +55,8 @@ constexpr std::array<Field<CalibrationSpec>, 21> kCalibration{{
     {flag("modulus_per_law",
           "with fit_modulus, step 2 gives each law the E_b of the measured modulus (a short run); false: step 1's"),
      &CalibrationSpec::modulus_per_law},
+    {flag("loading_first", "step 2 fits the loading parameters to the loading branch first, then alpha, then all"),
+     &CalibrationSpec::loading_first},
 }};
 
 // The keys that are not single numbers, each read by its own function below.

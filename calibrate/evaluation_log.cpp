@@ -134,7 +134,15 @@ EvaluationLog::EvaluationLog(std::string path, std::string fp, std::vector<std::
     : ranks_(&ranks), path_(std::move(path)), fingerprint_(std::move(fp)), names_(std::move(names)) {
   const std::string text = ranks.from_root([&] { return open_file(); });
   entries_ = parse_evaluation_log(text, path_, fingerprint_, names_);
-  for (std::size_t k = 0; k < entries_.size(); ++k) index_[{entries_[k].stage, entries_[k].params}] = k;
+  for (std::size_t k = 0; k < entries_.size(); ++k) {
+    index_[{entries_[k].stage, entries_[k].params}] = k;
+    ++counts_[entries_[k].stage];
+  }
+}
+
+int EvaluationLog::count(const std::string& stage) const {
+  const auto it = counts_.find(stage);
+  return it == counts_.end() ? 0 : it->second;
 }
 
 bool EvaluationLog::contains(const std::string& stage, const std::vector<double>& params) const {
@@ -164,6 +172,7 @@ void EvaluationLog::append(const Evaluation& e) {
     if (!ok) throw_system_error(path_, "writing the calibration log failed");
   });
   index_[{e.stage, e.params}] = entries_.size();
+  ++counts_[e.stage];
   entries_.push_back(e);
 }
 

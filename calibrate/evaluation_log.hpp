@@ -46,6 +46,7 @@ class EvaluationLog {
   // A finished evaluation of `stage` at exactly these parameters, if logged (counted as replayed).
   std::optional<Evaluation> find(const std::string& stage, const std::vector<double>& params) const;
   bool contains(const std::string& stage, const std::vector<double>& params) const;
+  int count(const std::string& stage) const;  // the rows of that stage so far
   // Writes one line and flushes it to disk (the root), then holds it (every rank).
   void append(const Evaluation& e);
 
@@ -62,6 +63,7 @@ class EvaluationLog {
   std::vector<std::string> names_;
   std::vector<Evaluation> entries_;
   std::map<std::pair<std::string, std::vector<double>>, std::size_t> index_;
+  std::map<std::string, int> counts_;
   mutable std::size_t replayed_ = 0;
 };
 

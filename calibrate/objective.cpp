@@ -82,9 +82,6 @@ ModelSpec Objective::model_at(const std::vector<double>& x) {
 
 void Objective::tie_modulus(double measured_modulus, const ModulusWindow& window) {
   tie_ = Tie{measured_modulus, window, window_compression(compression_, window)};
-  // A resumed run numbers its new window runs after the logged ones.
-  window_index_ = int(std::count_if(log_->entries().begin(), log_->entries().end(),
-                                    [](const Evaluation& e) { return e.stage == "modulus_law"; }));
   // The reference becomes the start law's own E_b, so that the laws near it need one window run each.
   model_.bond_youngs = youngs_at(fitted_values(model_));
 }
@@ -111,7 +108,7 @@ std::optional<double> Objective::window_modulus(const ModelSpec& m, bool may_run
     }
     secs = seconds_since(t0);
   }
-  log_->append({"modulus_law", ++window_index_, key, modulus, 0.0, 0.0, secs});
+  log_->append({"modulus_law", log_->count("modulus_law") + 1, key, modulus, 0.0, 0.0, secs});
   return modulus;
 }
 
@@ -284,16 +281,17 @@ double Objective::operator()(const std::vector<double>& x) {
   Cost c = cost_at(x, "simplex", evaluations_);
   if (c.logged_as == "simplex") ++replayed_;
   if (evaluations_ == 1) first_terms_ = c.terms;
-  if (c.terms.total() < best_) {
-    best_ = c.terms.total(), best_x_ = x, best_terms_ = c.terms;
+  const double cost = loading_only_ ? c.terms.load : c.terms.total();
+  if (cost < best_) {
+    best_ = cost, best_x_ = x, best_terms_ = c.terms;
     best_in_memory_ = c.ran;
     if (c.ran) best_curve_ = c.run.mean, best_runs_ = std::move(c.run.runs);
   }
   const double per_eval = simulated_ ? simulated_seconds_ / simulated_ : 0.0;
-  spdlog::info("step 2, evaluation {}{}:{} cost {:.6g} MPa (best {:.6g}); {:.1f} s/evaluation, at most {} left",
-               evaluations_, c.ran ? "" : " (from the log)", params_text(x), c.terms.total() * 1e-6, best_ * 1e-6,
-               per_eval, format_duration(per_eval * (max_evaluations_ - evaluations_)));
-  return c.terms.total();
+  spdlog::info("step 2, evaluation {}{}:{} {}cost {:.6g} MPa (best {:.6g}); {:.1f} s/evaluation, at most {} left",
+               evaluations_, c.ran ? "" : " (from the log)", params_text(x), loading_only_ ? "loading " : "",
+               cost * 1e-6, best_ * 1e-6, per_eval, format_duration(per_eval * (max_evaluations_ - evaluations_)));
+  return cost;
 }
 
 CostNoise Objective::measure_noise(const std::vector<double>& x, double cost_at_x, int count) {

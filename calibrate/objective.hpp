@@ -85,6 +85,9 @@ class Objective {
   double youngs_at(const std::vector<double>& x);  // the window run from the log, computed ahead, or simulated
   // The model of law x: at its tied E_b (computed if need be), or at the reference E_b.
   ModelSpec model_at(const std::vector<double>& x);
+  // The search sees the loading branch's part of the cost alone (the first stage of loading_first,
+  // calibration.hpp), or the whole cost. Every row is logged whole either way.
+  void set_loading_only(bool on) { loading_only_ = on; }
   ModelSpec law_at(const std::vector<double>& x) const;  // at the reference E_b
   std::string params_text(const std::vector<double>& x) const;  // " name=value" for each fitted parameter
 
@@ -131,7 +134,7 @@ class Objective {
     double modulus = 0.0, seconds = 0.0;
   };
   std::map<std::vector<double>, WindowAhead> windows_ahead_;  // by log key at the reference E_b
-  int window_index_ = 0;                                      // window runs logged so far
+  bool loading_only_ = false;
 
   // Costs computed ahead of their request (prefetch()), by log key; cost_at() takes them from here.
   struct Ahead {

@@ -41,6 +41,10 @@ double parameter(const BondLaw& law, std::size_t k) {
   return std::visit([k](const auto& l) { return get_si(l.fields.at(k), l); }, law);
 }
 
+bool acts_in_unloading(const BondLaw& law, std::size_t k) {
+  return std::visit([k](const auto& l) { return l.fields.at(k).spec.key == l.unloading_field; }, law);
+}
+
 void set_parameter(BondLaw& law, std::size_t k, double si) {
   std::visit([k, si](auto& l) { set_si(l.fields.at(k), l, si); }, law);
 }

@@ -25,6 +25,7 @@ namespace aerobpm {
 struct LinearElasticLaw {
   static constexpr std::string_view name = "linear_elastic";
   static constexpr std::array<Field<LinearElasticLaw>, 0> fields{};
+  static constexpr std::string_view unloading_field = {};
   static double stress(const LinearElasticLaw&, double c, double e, BondStatus&, double&) { return e * c; }
   static double energy(const LinearElasticLaw&, double c, double e, BondStatus, double) { return 0.5 * e * c * c; }
   static double stiffness_ratio(const LinearElasticLaw&, BondStatus) { return 1.0; }
@@ -76,6 +77,8 @@ struct AerogelLaw {
       {{"interlocking_ratio", 1.0, 1e-6, 1e4, "interlocking tension stiffness ratio alpha (paper: 30)"},
        &AerogelLaw::alpha},
   }};
+  // Acts only on collapsed bonds pulled back from their largest compression: mostly in the unloading.
+  static constexpr std::string_view unloading_field = "interlocking_ratio";
   static double stress(const AerogelLaw& k, double c, double e, BondStatus& s, double& c_max) {
     return detail::aerogel_stress(c, e, k.eps_y, k.beta, k.alpha, s, c_max);
   }
@@ -101,6 +104,8 @@ struct AerogelStressYieldLaw {
       {{"interlocking_ratio", 1.0, 1e-6, 1e4, "interlocking tension stiffness ratio alpha"},
        &AerogelStressYieldLaw::alpha},
   }};
+  // Acts only on collapsed bonds pulled back from their largest compression: mostly in the unloading.
+  static constexpr std::string_view unloading_field = "interlocking_ratio";
   static double stress(const AerogelStressYieldLaw& k, double c, double e, BondStatus& s, double& c_max) {
     return detail::aerogel_stress(c, e, k.sigma_y / e, k.beta, k.alpha, s, c_max);
   }
@@ -145,5 +150,8 @@ std::size_t parameter_count(const BondLaw& law);
 const ParamSpec& parameter_spec(const BondLaw& law, std::size_t k);
 double parameter(const BondLaw& law, std::size_t k);
 void set_parameter(BondLaw& law, std::size_t k, double si);
+// Whether field k acts only where collapsed bonds are pulled back (the unloading, mostly): the calibration fits
+// the others to the loading branch first (calibration.hpp).
+bool acts_in_unloading(const BondLaw& law, std::size_t k);
 
 }  // namespace aerobpm
