@@ -104,6 +104,10 @@ void mark_slopes(const Objective& obj, const LocalSamples& s, CalibrationResult&
 }
 }  // namespace
 
+double replicate_level(const CostNoise& replicate, const CostNoise& optimum_noise) {
+  return replicate.cost + 2.0 * std::max(replicate.sd, optimum_noise.sd);
+}
+
 void assess_uncertainty(Objective& obj, const CalibrationSpec& spec, CalibrationResult& out) {
   const std::vector<double>& x = obj.best_x();
   const double h = spec.uncertainty.design_step;
@@ -111,7 +115,7 @@ void assess_uncertainty(Objective& obj, const CalibrationSpec& spec, Calibration
   sample_around(obj, spec, s, out);
   add_logged_neighbours(obj, h, s);
   out.replicate = obj.replicate_distances(int(out.optimum_noise->samples.size()) - 1);
-  const double level = out.replicate->cost + out.replicate->threshold();
+  const double level = replicate_level(*out.replicate, *out.optimum_noise);
   out.within_replicate = obj.best_cost() <= level;
   spdlog::info("replicate level at the optimum {:.3g} MPa (distances of its realisations {:.3g} +- {:.3g} MPa): the "
                "best cost {:.3g} MPa is {}", level * 1e-6, out.replicate->cost * 1e-6, out.replicate->sd * 1e-6,

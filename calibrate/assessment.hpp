@@ -13,6 +13,12 @@ namespace aerobpm {
 // out.interval_threshold, out.design_step).
 void assess_uncertainty(Objective& obj, const CalibrationSpec& spec, CalibrationResult& out);
 
+// The replicate level: the mean distance between the optimum's curve and its realisations' plus twice their
+// spread. The spread is the larger of theirs and that of the realisations' costs (distances between realisations
+// as well, against the measured curve): three samples can put one far too low (measured: 1.3e-6 MPa against
+// 1.0e-5 MPa at the same point).
+double replicate_level(const CostNoise& replicate, const CostNoise& optimum_noise);
+
 // Whether each start's optimum lies within the intervals of the best (within 5 % of it, parameter by parameter,
 // where no interval was assessed). A parameter on which a start ends outside the best's interval is not
 // determined whatever that interval says: the best may itself lie in a false valley, its interval then

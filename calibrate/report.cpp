@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "calibrate/assessment.hpp"
 #include "experiments/outputs.hpp"
 #include "experiments/subprocess.hpp"
 #include "experiments/warnings.hpp"
@@ -37,7 +38,7 @@ std::string uncertainty_toml(const CalibrationResult& r) {
     s += fmt::format("\n[fit.replicate]\ndistance_MPa = {:.10g}\nsd_MPa = {:.6g}\nlevel_MPa = {:.6g}\nrealisations = {}\n"
                      "within = {}\n",
                      r.replicate->cost * 1e-6, r.replicate->sd * 1e-6,
-                     (r.replicate->cost + r.replicate->threshold()) * 1e-6, r.replicate->samples.size(),
+                     replicate_level(*r.replicate, *r.optimum_noise) * 1e-6, r.replicate->samples.size(),
                      r.within_replicate);
   if (!r.intervals.empty()) s += fmt::format("\n[fit.interval]\nthreshold_MPa = {:.6g}\n", r.interval_threshold * 1e-6);
   for (const ParameterInterval& iv : r.intervals) {
@@ -117,9 +118,9 @@ std::string step1_markdown(const CalibrationResult& r) {
 // How close the fit comes to the curve against how close the model comes to itself.
 std::string replicate_markdown(const CalibrationResult& r) {
   if (!r.replicate) return "";
-  const double level = r.replicate->cost + r.replicate->threshold();
+  const double level = replicate_level(*r.replicate, *r.optimum_noise);
   return fmt::format("Two realisations of the fitted model (1e-9 apart) differ by {:.3g} +- {:.3g} MPa (Eq. 3, {} "
-                     "pairs): the replicate level is {:.3g} MPa. The fit's cost {:.3g} MPa is {}.\n\n",
+                     "pairs; the level adds twice the larger of that spread and the cost's): the replicate level is {:.3g} MPa. The fit's cost {:.3g} MPa is {}.\n\n",
                      r.replicate->cost * 1e-6, r.replicate->sd * 1e-6, r.replicate->samples.size(), level * 1e-6,
                      r.best_cost.total() * 1e-6,
                      r.within_replicate

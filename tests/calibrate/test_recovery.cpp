@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "calibrate/assessment.hpp"
 #include "calibrate/calibration.hpp"
 #include "specimen/generator.hpp"
 #include "specimen/specimen_config.hpp"
@@ -77,7 +78,7 @@ void check(const Recovery& r) {
   // the replicate level less the cost; a recovered point fits within that level (the same specimen and speed).
   REQUIRE(r.result.optimum_noise);
   REQUIRE(r.result.replicate);
-  const double level = r.result.replicate->cost + r.result.replicate->threshold();
+  const double level = replicate_level(*r.result.replicate, *r.result.optimum_noise);
   CHECK(r.result.interval_threshold == std::max({r.result.optimum_noise->threshold(), 1e-3 * r.result.best_cost.total(),
                                                  level - r.result.best_cost.total()}));
   CHECK(r.result.within_replicate);
