@@ -120,9 +120,9 @@ void run_point(std::size_t k, std::uint64_t seed = kFirstSweep) {
   const Curve target = synthetic_curve(dir, "truth", x);
   const TruthProfile profile = truth_profile(dir / "profile", x, target);
   const auto t0 = std::chrono::steady_clock::now();
-  // The defaults of [calibration] (global phase, two starts, step 1 and its check, the assessment, the budget of
-  // 200 evaluations per parameter and start) but the box and the tolerances: the main job's bounds, the recovery
-  // tests' tolerances.
+  // The defaults of [calibration] (step 1, E_b tied to each law, step 2 in stages, each with the global phase and
+  // two starts, the assessment, the budget of 200 evaluations per parameter and start) but the box and the
+  // tolerances: the main job's bounds, the recovery tests' tolerances.
   write(dir / "fit.toml",
         kScene + model_toml(30.0, start) +
             fmt::format("[calibration]\nmeasured_curve = \"{}\"\nlower = [0.005, -3.0, 1.0]\nupper = [0.2, -0.01, 300.0]\n"
