@@ -115,9 +115,9 @@ std::optional<double> Objective::window_modulus(const ModelSpec& m, bool may_run
 // The modulus is nearly, not exactly, proportional to E_b (at a fixed punch speed the dynamics change with the
 // stiffness: 1 % off gave 0.16 % off on the 300-particle specimen), so a correction larger than kTieTolerance is
 // refined by the secant through the two runs. Further runs do not pay: between nearby E_b the window modulus of
-// a fast or yielding run scatters by 0.1-10 % (measured), and more secant steps chase that scatter. E_b stays within a factor
-// kTieRange of the reference: a law that softens inside the window (a modulus near zero or negative there) cannot
-// match the measured one with any E_b, and its cost says so.
+// a fast or yielding run scatters by 0.1-10 % (measured), and more secant steps chase that scatter. E_b stays
+// within a factor kTieRange of the reference: a law that softens inside the window (a modulus near zero or
+// negative there) cannot match the measured one with any E_b, and its cost says so.
 std::optional<double> Objective::tied_youngs(const std::vector<double>& x, bool may_run, ModelSpec* missing) {
   constexpr double kTieTolerance = 1e-3, kTieRange = 2.0;
   if (!tie_) return model_.bond_youngs;
