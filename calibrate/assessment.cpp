@@ -1,5 +1,7 @@
 #include "calibrate/assessment.hpp"
 
+#include <boost/math/distributions/students_t.hpp>
+
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -105,7 +107,12 @@ void mark_slopes(const Objective& obj, const LocalSamples& s, CalibrationResult&
 }  // namespace
 
 double replicate_level(const CostNoise& replicate, const CostNoise& optimum_noise) {
-  return replicate.cost + 2.0 * std::max(replicate.sd, optimum_noise.sd);
+  const double spread = std::max(replicate.sd, optimum_noise.sd);
+  const std::size_t n = replicate.samples.size();
+  if (n < 2) return replicate.cost + 2.0 * spread;
+  // The 95 % prediction bound of one more realisation from n samples whose spread is itself estimated.
+  const boost::math::students_t t(double(n - 1));
+  return replicate.cost + boost::math::quantile(t, 0.975) * std::sqrt(1.0 + 1.0 / double(n)) * spread;
 }
 
 void assess_uncertainty(Objective& obj, const CalibrationSpec& spec, CalibrationResult& out) {

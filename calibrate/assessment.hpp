@@ -13,10 +13,11 @@ namespace aerobpm {
 // out.interval_threshold, out.design_step).
 void assess_uncertainty(Objective& obj, const CalibrationSpec& spec, CalibrationResult& out);
 
-// The replicate level: the mean distance between the optimum's curve and its realisations' plus twice their
-// spread. The spread is the larger of theirs and that of the realisations' costs (distances between realisations
-// as well, against the measured curve): three samples can put one far too low (measured: 1.3e-6 MPa against
-// 1.0e-5 MPa at the same point).
+// The replicate level: the mean distance between the optimum's curve and its realisations' plus the 95 %
+// prediction bound of one more (Student's t over the n distances, t_0.975(n - 1) sqrt(1 + 1/n): 4.97 spreads for
+// three, 2.0 in the limit). The spread is the larger of theirs and that of the realisations' costs (distances
+// between realisations as well, against the measured curve): three samples can put one far too low (measured:
+// 1.3e-6 MPa against 1.0e-5 MPa at the same point).
 double replicate_level(const CostNoise& replicate, const CostNoise& optimum_noise);
 
 // Whether each start's optimum lies within the intervals of the best (within 5 % of it, parameter by parameter,

@@ -59,6 +59,8 @@ class CompressionProtocol {
   CompressionRun run(Progress& progress, std::size_t task) {
     const auto t0 = std::chrono::steady_clock::now();
     dt_min_ = dt_max_ = sim_.time_step();
+    energy0_ = sim_.energy().total();
+    max_energy_excess_ = -std::numeric_limits<double>::infinity();
     travel(-spec_.punch_speed, progress, task);
     final_kinetic_ratio_ = kinetic_ratio();
     max_kinetic_ratio_ = std::max(max_kinetic_ratio_, final_kinetic_ratio_);
@@ -76,6 +78,7 @@ class CompressionProtocol {
     s.turn_strain = turn_strain_;
     s.residual_strain = residual_strain_;
     s.height = height_, s.area = area_;
+    s.max_energy_excess = std::isfinite(max_energy_excess_) ? max_energy_excess_ : 0.0;
     out.final_state = final_state(sim_);
     progress.update(task, 1.0, "done");
     return out;
@@ -90,6 +93,11 @@ class CompressionProtocol {
   double kinetic_ratio() const {
     const Energy e = sim_.energy();
     return e.elastic() > 0.0 ? e.kinetic() / e.elastic() : 0.0;
+  }
+  double punch_power() const { return -sim_.scene().walls[1].force.dot(sim_.scene().walls[1].velocity); }
+  void check_energy() {
+    const double in = energy0_ + work_;
+    if (in > 0.0) max_energy_excess_ = std::max(max_energy_excess_, (sim_.energy().total() - in) / in);
   }
 
   // The speed factor of the slow start: slow_ratio_ up to slow_end, then rising linearly (in strain) to 1 over
@@ -118,15 +126,17 @@ class CompressionProtocol {
           spec_.ramp_strain <= 0.0 || moved >= ramp ? 1.0 : std::max(std::sqrt(moved / ramp), 1e-3);
       const double slow = slow_factor(moved, loading ? spec_.slow_strain : spec_.slow_unload_strain);
       sim_.wall(1).velocity = Vec3(0, 0, v * ramp_factor * slow);
-      const double before = strain();
+      const double before = strain(), power_before = punch_power(), dt = sim_.time_step();
       sim_.step();
       const double after = strain();
+      work_ += 0.5 * (power_before + punch_power()) * dt;
       const double stress = punch_force() / area_;
       grid.add(before, after, stress);
       dt_min_ = std::min(dt_min_, sim_.time_step()), dt_max_ = std::max(dt_max_, sim_.time_step());
       if (loading ? after >= next_energy : after <= next_energy) {
         next_energy += loading ? spec_.energy_every : -spec_.energy_every;
         const double ratio = kinetic_ratio();
+        check_energy();
         if (loading && after > kinetic_ratio_from()) max_kinetic_ratio_ = std::max(max_kinetic_ratio_, ratio);
         const double load_share = spec_.unload ? 0.5 : 1.0;  // of the whole run, for the time left
         const double done = loading ? load_share * after / spec_.max_strain
@@ -158,6 +168,7 @@ class CompressionProtocol {
   double slow_ratio_;
   double dt_min_ = 0.0, dt_max_ = 0.0, max_kinetic_ratio_ = 0.0, final_kinetic_ratio_ = 0.0;
   double residual_strain_ = 0.0, turn_strain_ = 0.0;
+  double energy0_ = 0.0, work_ = 0.0, max_energy_excess_ = 0.0;
 };
 }  // namespace
 

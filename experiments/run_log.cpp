@@ -32,8 +32,10 @@ void log_ensemble_time(std::size_t runs, double wall_seconds, bool side_by_side,
 void log_summary(const RunSummary& s) {
   std::string energy = fmt::format("kinetic/elastic energy at most {:.3g} during loading", s.max_kinetic_ratio);
   if (s.turn_strain > 0.0)  // compression
-    energy += fmt::format(" past strain {:.3g}, {:.3g} at the turn (strain {:.4f}); residual strain {:.4f}",
-                          s.kinetic_ratio_from, s.final_kinetic_ratio, s.turn_strain, s.residual_strain);
+    energy += fmt::format(" past strain {:.3g}, {:.3g} at the turn (strain {:.4f}); energy balance at most {:+.2g} of "
+                          "the work put in; residual strain {:.4f}",
+                          s.kinetic_ratio_from, s.final_kinetic_ratio, s.turn_strain, s.max_energy_excess,
+                          s.residual_strain);
   spdlog::info("run: {} particles, {} bonds; {} steps (dt {:.3g} .. {:.3g} s), {:.1f} s wall; {} bonds collapsed; {}; "
                "{} Verlet list builds, {} contact list refreshes",
                s.particles, s.bonds, s.steps, s.dt_min, s.dt_max, s.wall_seconds, s.bonds_collapsed, energy,

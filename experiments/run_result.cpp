@@ -54,7 +54,8 @@ std::vector<std::pair<std::string, double>> summary_fields(const RunSummary& s) 
           {"residual_strain", s.residual_strain},
           {"peak_force_N", s.peak_force},
           {"height_m", s.height},
-          {"area_m2", s.area}};
+          {"area_m2", s.area},
+          {"max_energy_excess", s.max_energy_excess}};
 }
 
 }  // namespace aerobpm

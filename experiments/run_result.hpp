@@ -26,6 +26,9 @@ struct RunSummary {
   double residual_strain = 0.0;     // compression: where the unloading force vanished
   double peak_force = 0.0;          // bending: largest punch force (N)
   double height = 0.0, area = 0.0;  // initial height and cross-section
+  // Compression: the largest (E - E0 - W) / (E0 + W) at the energy checks, E the total energy, W the punch's work.
+  // Damping and friction keep it below 0; above 0 the run made energy from nowhere (an instability).
+  double max_energy_excess = 0.0;
 };
 
 // Final configuration (paper's Figure 6): positions, bond states and residual bond strains.
@@ -41,11 +44,11 @@ struct FinalState {
 // Their fields, to pass them between ranks (kernel/wire.hpp). A field added to either struct must be added here:
 // the sizes below fail to compile until it is.
 inline auto wire_fields(RunSummary& s) {
-  static_assert(sizeof(RunSummary) == 19 * 8, "RunSummary changed: update its wire_fields");
+  static_assert(sizeof(RunSummary) == 20 * 8, "RunSummary changed: update its wire_fields");
   return std::tie(s.particles, s.bonds, s.steps, s.wall_seconds, s.simulated_seconds, s.dt_min, s.dt_max,
                   s.bonds_collapsed, s.bonds_broken, s.neighbor_builds, s.contact_list_refreshes, s.max_kinetic_ratio,
                   s.kinetic_ratio_from, s.final_kinetic_ratio, s.turn_strain, s.residual_strain, s.peak_force,
-                  s.height, s.area);
+                  s.height, s.area, s.max_energy_excess);
 }
 inline auto wire_fields(FinalState& f) {
   static_assert(sizeof(FinalState) == 8 * sizeof(std::vector<double>), "FinalState changed: update its wire_fields");

@@ -386,7 +386,7 @@ void Simulation::follow_state_changes() {
   // Both bounds hold for the new state; the step follows the larger (each is safe).
   eig_element_ = std::max(eig_element_, eig);
   estimate_.eigenvalue = std::min(eig_element_, estimate_.rows.eigenvalue);
-  const double bound = std::max(damped_step_bound(estimate_.rows.amplification * eig_element_, estimate_.damping),
+  const double bound = std::max(damped_step_bound(estimate_.amplification * eig_element_, estimate_.damping),
                                 estimate_.rows.empty() ? 0.0 : estimate_.rows.step);
   if (bound < estimate_.bound) {
     estimate_.bound = bound;

@@ -169,7 +169,8 @@ void estimate_time_step(const Scene& s, const BondStiffness& k, const std::array
   }
   // Both bound the same stable step from below: the larger is safe.
   est.eigenvalue = std::min(worst, est.rows.eigenvalue);
-  const double element_step = damped_step_bound(est.rows.amplification * worst, est.damping);
+  est.amplification = local_damping_amplification(s);
+  const double element_step = damped_step_bound(est.amplification * worst, est.damping);
   est.bound = std::max(element_step, rows_step);
   if (rows_step > element_step)
     est.limited_by = fmt::format("row sums at particle {} ({})", est.rows.worst / kDofs,

@@ -17,6 +17,9 @@
 // larger of the two (either is safe).
 // With the row sums on, the step is that of the damped system (damped_step_bound, row_sum_bound.hpp): the
 // element bound's with the largest damping rate of the contacts' dampers, the row sums' row by row.
+// Both steps are those of (1 + lambda) K under Cundall's local damping (local_damping_amplification): where one
+// collapsed bond holds most of its ends' mass the element bound is nearly exact, and without the factor that
+// pair's fastest mode runs at omega dt = 2 * 0.8 * sqrt(1.7) > 2 (docs/kernel.md, "Local damping and the step").
 // dt = safety * that bound, and while contacts are active also <= rayleigh_fraction * Rayleigh time.
 #include <array>
 #include <cstdint>
@@ -65,6 +68,7 @@ struct TimeStepEstimate {
   double eigenvalue = 0.0;      // the bound on the largest eigenvalue of M^-1 K: the smaller of the two below
   double element = 0.0;         // the element bound's largest eigenvalue
   double damping = 0.0;         // bound on the largest eigenvalue of M^-1 C, the contacts' viscous dampers
+  double amplification = 1.0;   // local_damping_amplification: the fastest mode's stiffness is this times K
   RowSumBound rows;             // the row-sum bound (eigenvalue infinite when solver.time_step_power_steps < 0)
   double rayleigh = 0.0;        // smallest Rayleigh time (0 when contacts are off)
   std::string limited_by;       // which interaction sets it, for logs

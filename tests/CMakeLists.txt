@@ -57,6 +57,7 @@ add_dependencies(calibrate_tests aerobpm)  # the recovery sweep runs the command
 aerobpm_test_program(experiment_tests
   experiments/test_bending.cpp
   experiments/test_compression.cpp
+  experiments/test_corner_matrix.cpp
   experiments/test_ensemble.cpp
   experiments/test_experiment_jobs.cpp
   experiments/test_export_job.cpp

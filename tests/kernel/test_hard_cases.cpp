@@ -166,3 +166,48 @@ TEST_CASE("hard case: a bond shortened to 60 % strain, then released", "[hard]")
   }
   CHECK(worst_law_error(sim) <= 1e-9);
 }
+
+// The calibration box's corner (eps_y 0.603 %, beta -0.0113, alpha 298.9) on a pair: the bond yields at almost no
+// stress and collapses only at 54 % strain, so its spheres are pushed until their centres nearly meet. There the
+// collapsed bond's pull is no longer one-sided: it draws the centres towards each other from either side, a spring
+// of alpha k_n through the point where they coincide, which holds nearly all of both spheres' mass. The element
+// bound is then exact for that mode, and Cundall's damping, which opposes the velocity, makes its force (1 +
+// lambda) times larger in the fastest mode (the velocity's sign alternates each step): without that factor in the
+// step the pair runs at omega dt = 0.8 * 2 * sqrt(1.7) = 2.09 and its oscillation grows 1.5-fold per step.
+TEST_CASE("hard case: a collapsed bond whose spheres' centres meet, at the default safety with local damping",
+          "[hard]") {
+  test::TestMaterial m;
+  m.particle_e = 0.3 * m.bond_e;  // the configs' particle_youngs_ratio: the contact is then far softer than the bond
+  Scene s = test::bonded_pair(370e-6, m);
+  s.bond_law = AerogelLaw{0.00603, -0.0113, 298.9};
+  s.effects.particle_contacts = true;
+  s.effects.damping = true;
+  s.particles.prescribed = {1, 1};
+  Simulation sim(s);
+  const double l0 = s.bonds.length0[0];
+  auto& p = sim.particles();
+  const int steps = 8000;
+  for (int k = 1; k <= steps; ++k) {  // to 99.9 % strain: the centres 0.37 um apart
+    const double target = l0 * (1.0 - 0.999 * k / steps);
+    p.velocity[1] = Vec3((target - p.position[1].x()) / sim.time_step(), 0, 0);
+    sim.step();
+  }
+  REQUIRE(sim.bonds().status[0] == BondStatus::collapsed);
+  p.prescribed = {0, 0};
+  p.velocity[0].setZero();
+  p.velocity[1] = Vec3(0.0, 1e-3, 0.0);  // a small lateral push: the centres pass beside each other
+  sim.update_time_step();
+
+  // The pair's axial mode, exactly: omega^2 = (alpha k_n + k_contact) (1/m_0 + 1/m_1).
+  const double k_n = std::numbers::pi * s.bonds.radius[0] * s.bonds.radius[0] * s.bonds.youngs_modulus[0] / l0;
+  const double omega2 = (298.9 * k_n + sim.pair_slots().stiffness[0]) * (1.0 / p.mass[0] + 1.0 / p.mass[1]);
+  CHECK(sim.time_step() * std::sqrt((1.0 + s.solver.local_damping) * omega2) < 2.0);
+
+  const double e0 = sim.energy().total();
+  for (int k = 0; k < 40; ++k) {
+    sim.advance(500);  // throws SimulationError if a sphere runs away
+    REQUIRE(all_finite(sim));
+    CHECK(sim.energy().total() <= 1.02 * e0);
+  }
+  CHECK(worst_law_error(sim) <= 1e-9);
+}
