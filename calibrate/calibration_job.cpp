@@ -50,7 +50,13 @@ std::string CalibrationJob::log_path() const {
 }
 
 CalibrationJob read_calibration_job(const std::string& path, const CalibrationOverrides& o) {
-  CalibrationJob job{read_experiment_config(path, {o.start_model, o.output}), {}, {}, {}, {}, o.restart};
+  return read_calibration_job(ConfigTable::load(path), path, folder_of(path), o);
+}
+
+CalibrationJob read_calibration_job(ConfigTable root_table, const std::string& path, const std::string& base_dir,
+                                    const CalibrationOverrides& o) {
+  CalibrationJob job{read_experiment_config(std::move(root_table), path, base_dir, {o.start_model, o.output}),
+                     {}, {}, {}, {}, o.restart};
   const ConfigTable& root = job.config.root;
   job.compression = read_compression_spec(root);
   job.calibration = read_calibration_config(root, job.config.model.bond_law, job.config.base_dir);
@@ -104,6 +110,8 @@ CalibrationJobResult run_calibration_job(const CalibrationJob& job, const Ranks&
                spec.fit.size());
   CalibrationJobResult out;
   out.result = calibrate(problem, spec, log, ranks);
+  out.history = log.entries();
+  out.parameters = columns;
   ranks.on_root([&] {
     out.files = write_calibration_outputs(c.output.directory, out.result, problem, log, c.path, c.root.text(),
                                           c.specimens.seeds, warnings.messages());

@@ -29,6 +29,9 @@ struct CalibrationJob {
 };
 
 CalibrationJob read_calibration_job(const std::string& path, const CalibrationOverrides& overrides = {});
+// The same for a document already in memory (read_experiment_config); `path` names it.
+CalibrationJob read_calibration_job(ConfigTable root, const std::string& path, const std::string& base_dir,
+                                    const CalibrationOverrides& overrides = {});
 
 // The cost compares the curves up to the measured curve's largest strain: refuses (naming [compression]
 // max_strain) a simulated test that turns back before it, whose curve would be held at its end value there.
@@ -42,6 +45,8 @@ std::string calibration_fingerprint(const CalibrationJob& job);
 struct CalibrationJobResult {
   CalibrationResult result;
   CalibrationOutputs files;
+  std::vector<Evaluation> history;      // every row of the evaluation log, replayed ones included
+  std::vector<std::string> parameters;  // the names of each row's params (log_columns)
 };
 
 // Opens (or, with restart, replaces) the log, makes the specimens, calibrates and writes the outputs. Over

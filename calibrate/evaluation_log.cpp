@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "io/atomic_file.hpp"
+#include "io/input_error.hpp"
 
 namespace aerobpm {
 
@@ -47,10 +48,10 @@ void check_row(const Evaluation& e, const std::string& path, std::size_t line) {
     for (auto s : kModulusStages) known += fmt::format(" {}", s);
     for (auto s : kCurveStages) known += fmt::format(" {}", s);
     known += fmt::format(" {}", kReplicateStage);
-    throw std::runtime_error(fmt::format("{}:{}: stage '{}' is none of{}", path, line, e.stage, known));
+    throw InputFileError(fmt::format("{}:{}: stage '{}' is none of{}", path, line, e.stage, known));
   }
   if (curve && e.cost != e.cost_load + e.cost_unload)
-    throw std::runtime_error(fmt::format("{}:{}: cost {} is not the sum of cost_load {} and cost_unload {}: the log "
+    throw InputFileError(fmt::format("{}:{}: cost {} is not the sum of cost_load {} and cost_unload {}: the log "
                                          "was edited. Delete that row (it is then run again) or pass --restart.",
                                          path, line, e.cost, e.cost_load, e.cost_unload));
 }
@@ -67,16 +68,16 @@ std::vector<Evaluation> parse_evaluation_log(const std::string& text, const std:
   std::string line;
   std::getline(in, line);
   if (line != header_line(fp))
-    throw std::runtime_error(fmt::format(
+    throw InputFileError(fmt::format(
         "{}: this log belongs to a different calibration (config, measured curve or version changed: its first "
         "line is '{}', expected '{}'). Delete it, or pass --restart, to start a new calibration.",
         path, line, header_line(fp)));
   std::getline(in, line);
   if (line != columns_line(names))
-    throw std::runtime_error(fmt::format("{}: unexpected columns '{}'", path, line));
+    throw InputFileError(fmt::format("{}: unexpected columns '{}'", path, line));
   // Without its newline the stream has no position to give (tellg below), and a row appended would continue it.
   if (in.eof())
-    throw std::runtime_error(fmt::format("{}: the columns line is cut short (no newline). Delete the log, or pass "
+    throw InputFileError(fmt::format("{}: the columns line is cut short (no newline). Delete the log, or pass "
                                          "--restart, to start a new calibration.", path));
   std::vector<Evaluation> entries;
   std::size_t n = 2;

@@ -1,4 +1,5 @@
 #include "calibrate/measured_curve.hpp"
+#include "io/input_error.hpp"
 
 #include <fmt/format.h>
 
@@ -28,7 +29,7 @@ std::vector<std::string> split(const std::string& line) {
 }
 
 [[noreturn]] void fail(const std::string& source, std::size_t line, const std::string& what) {
-  throw std::runtime_error(fmt::format("{}:{}: {}", source, line, what));
+  throw InputFileError(fmt::format("{}:{}: {}", source, line, what));
 }
 
 double number(const std::string& cell, const std::string& column, const std::string& source, std::size_t line) {
@@ -120,7 +121,7 @@ MeasuredCurve parse_measured_curve(const std::string& text, const std::string& s
 
 MeasuredCurve read_measured_curve(const std::string& path, RequiredBranches required) {
   std::ifstream f(path);
-  if (!f) throw std::runtime_error(fmt::format("{}: cannot open the curve file", path));
+  if (!f) throw InputFileError(fmt::format("{}: cannot open the curve file", path));
   std::stringstream buf;
   buf << f.rdbuf();
   return parse_measured_curve(buf.str(), path, required);

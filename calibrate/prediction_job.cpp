@@ -96,7 +96,12 @@ PredictionConfig read_prediction_config(const ConfigTable& root, const std::stri
 }
 
 PredictionJob read_prediction_job(const std::string& path, const ExperimentOverrides& overrides) {
-  PredictionJob job{read_experiment_config(path, {"", overrides.output}), {}, {}};
+  return read_prediction_job(ConfigTable::load(path), path, folder_of(path), overrides);
+}
+
+PredictionJob read_prediction_job(ConfigTable root_table, const std::string& path, const std::string& base_dir,
+                                  const ExperimentOverrides& overrides) {
+  PredictionJob job{read_experiment_config(std::move(root_table), path, base_dir, {"", overrides.output}), {}, {}};
   const ConfigTable& root = job.config.root;
   job.compression = read_compression_spec(root);
   job.prediction = read_prediction_config(root, job.config.base_dir, overrides.model_file);

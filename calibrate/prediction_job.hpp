@@ -37,6 +37,9 @@ struct PredictionJob {
 };
 
 PredictionJob read_prediction_job(const std::string& path, const ExperimentOverrides& overrides = {});
+// The same for a document already in memory (read_experiment_config); `path` names it.
+PredictionJob read_prediction_job(ConfigTable root, const std::string& path, const std::string& base_dir,
+                                  const ExperimentOverrides& overrides = {});
 
 struct PredictionJobResult {
   std::vector<PredictionItem> items;

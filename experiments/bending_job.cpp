@@ -14,7 +14,11 @@
 namespace aerobpm {
 
 BendingJob read_bending_job(const std::string& path, const ExperimentOverrides& overrides) {
-  BendingJob job{read_experiment_config(path, overrides), {}};
+  return read_bending_job(read_experiment_config(path, overrides));
+}
+
+BendingJob read_bending_job(ExperimentConfig config) {
+  BendingJob job{std::move(config), {}};
   job.spec = read_bending_spec(job.config.root);
   job.config.root.finish();
   return job;

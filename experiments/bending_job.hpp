@@ -14,6 +14,7 @@ struct BendingJob {
 };
 
 BendingJob read_bending_job(const std::string& path, const ExperimentOverrides& overrides = {});
+BendingJob read_bending_job(ExperimentConfig config);  // the common tables already read (read_experiment_config)
 
 struct BendingJobResult {
   BendingEnsemble run;

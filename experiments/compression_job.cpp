@@ -14,7 +14,11 @@ namespace aerobpm {
 
 CompressionJob read_compression_job(const std::string& path, const ExperimentOverrides& overrides,
                                     std::optional<double> punch_speed_mm_s) {
-  CompressionJob job{read_experiment_config(path, overrides), {}, {}};
+  return read_compression_job(read_experiment_config(path, overrides), punch_speed_mm_s);
+}
+
+CompressionJob read_compression_job(ExperimentConfig config, std::optional<double> punch_speed_mm_s) {
+  CompressionJob job{std::move(config), {}, {}};
   job.spec = read_compression_spec(job.config.root);
   job.config.root.finish();
   if (punch_speed_mm_s) {

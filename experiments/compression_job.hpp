@@ -19,6 +19,8 @@ struct CompressionJob {
 // [compression] punch_speed_mm_s and is checked against the same range.
 CompressionJob read_compression_job(const std::string& path, const ExperimentOverrides& overrides = {},
                                     std::optional<double> punch_speed_mm_s = std::nullopt);
+// The same for the common tables already read (read_experiment_config).
+CompressionJob read_compression_job(ExperimentConfig config, std::optional<double> punch_speed_mm_s = std::nullopt);
 
 struct CompressionJobResult {
   EnsembleRun run;

@@ -24,7 +24,12 @@ OutputSpec read_output_spec(const ConfigTable& root, const std::string& base_dir
 }
 
 ExperimentConfig read_experiment_config(const std::string& path, const ExperimentOverrides& overrides) {
-  ExperimentConfig c{ConfigTable::load(path), path, folder_of(path), {}, {}, {}};
+  return read_experiment_config(ConfigTable::load(path), path, folder_of(path), overrides);
+}
+
+ExperimentConfig read_experiment_config(ConfigTable root, const std::string& path, const std::string& base_dir,
+                                        const ExperimentOverrides& overrides) {
+  ExperimentConfig c{std::move(root), path, base_dir, {}, {}, {}};
   c.specimens = read_specimen_source(c.root, c.base_dir);
   c.model = read_model(c.root);
   if (!overrides.model_file.empty()) c.model = with_model_file(c.model, overrides.model_file);

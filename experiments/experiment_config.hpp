@@ -33,6 +33,10 @@ struct ExperimentConfig {
 };
 
 ExperimentConfig read_experiment_config(const std::string& path, const ExperimentOverrides& overrides = {});
+// The same for a document already in memory (the Python module's dicts): `path` names it (the default output
+// folder is results/<its stem>), base_dir is the folder its relative paths are resolved against.
+ExperimentConfig read_experiment_config(ConfigTable root, const std::string& path, const std::string& base_dir,
+                                        const ExperimentOverrides& overrides = {});
 
 // [output] of root; `override_dir` (from -o) wins over its directory.
 OutputSpec read_output_spec(const ConfigTable& root, const std::string& base_dir, const std::string& config_path,

@@ -11,6 +11,7 @@
 #include "io/config.hpp"
 #include "io/hdf5_file.hpp"
 #include "specimen/specimen_io.hpp"
+#include "io/input_error.hpp"
 
 namespace aerobpm {
 
@@ -70,7 +71,7 @@ ExportJobResult run_export_job(const ExportJob& job) {
   } else if (format == "aerobpm-result") {
     packing = final_state_packing(job.input, job.specimen, r);
   } else {
-    throw std::runtime_error(fmt::format("{}: neither an aerobpm specimen nor a result (attribute format is \"{}\")",
+    throw InputFileError(fmt::format("{}: neither an aerobpm specimen nor a result (attribute format is \"{}\")",
                                          job.input, format));
   }
   r.particles = packing.position.size();

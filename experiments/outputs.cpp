@@ -12,6 +12,7 @@
 #include "io/atomic_file.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/xdmf.hpp"
+#include "io/input_error.hpp"
 
 namespace aerobpm {
 
@@ -119,12 +120,12 @@ ResultPaths write_results(const std::string& dir, const std::string& stem, const
 FinalState read_final_state(const std::string& path, std::size_t k) {
   const h5::File f = h5::File::open(path);
   if (!f.has_attribute("/", "format") || f.string_attribute("/", "format") != "aerobpm-result")
-    throw std::runtime_error(fmt::format("{}: not an aerobpm result (attribute format is not \"aerobpm-result\")", path));
+    throw InputFileError(fmt::format("{}: not an aerobpm result (attribute format is not \"aerobpm-result\")", path));
   const std::string g = fmt::format("/final_state/specimen_{}", k);
   if (!f.exists(g + "/position")) {
     std::size_t n = 0;
     while (f.exists(fmt::format("/final_state/specimen_{}/position", n))) ++n;
-    throw std::runtime_error(fmt::format("{}: {} does not exist; the file holds the final states of {} specimen(s), "
+    throw InputFileError(fmt::format("{}: {} does not exist; the file holds the final states of {} specimen(s), "
                                          "0 to {}",
                                          path, g, n, n == 0 ? 0 : n - 1));
   }
@@ -136,7 +137,7 @@ FinalState read_final_state(const std::string& path, std::size_t k) {
   const std::size_t nb = ends.size() / 2;
   for (std::size_t q = 0; q < nb; ++q) {
     if (ends[2 * q] >= ends[2 * q + 1] || ends[2 * q + 1] >= n)
-      throw std::runtime_error(fmt::format("{}: {}/bond_particles: bond {} joins particles {} and {}; need first < "
+      throw InputFileError(fmt::format("{}: {}/bond_particles: bond {} joins particles {} and {}; need first < "
                                            "second < {} (the particle count)",
                                            path, g, q, ends[2 * q], ends[2 * q + 1], n));
     s.bond_first.push_back(ends[2 * q]), s.bond_second.push_back(ends[2 * q + 1]);
@@ -147,7 +148,7 @@ FinalState read_final_state(const std::string& path, std::size_t k) {
   if (f.exists(g + "/bond_radius")) s.bond_radius = f.read<double>(g + "/bond_radius", nb);
   for (std::size_t i = 0; i < n; ++i)
     if (!s.position[i].allFinite() || !(s.radius[i] > 0.0))
-      throw std::runtime_error(fmt::format("{}: {}: particle {} has a non-finite position or a radius <= 0", path, g, i));
+      throw InputFileError(fmt::format("{}: {}: particle {} has a non-finite position or a radius <= 0", path, g, i));
   return s;
 }
 

@@ -23,6 +23,10 @@ Progress::Progress(std::string label, std::size_t tasks, double log_every)
       status_(fraction_.size()), start_(std::chrono::steady_clock::now()), last_(start_), log_every_(log_every),
       tty_(isatty(fileno(stderr)) != 0), quiet_(!Ranks::world().root()) {}  // the root alone reports
 
+Progress::Progress(Listener listener, std::size_t tasks) : Progress("", tasks) {
+  listener_ = std::move(listener);
+}
+
 Progress::Progress() : Progress("", 1) { quiet_ = true; }
 
 Progress::~Progress() { finish(); }
@@ -35,6 +39,7 @@ Progress& Progress::silent() {
 void Progress::update(std::size_t task, double fraction, const std::string& status) {
   if (quiet_) return;
   std::lock_guard lock(mutex_);
+  if (listener_) return listener_(task, std::clamp(fraction, 0.0, 1.0), status);
   fraction_[task % fraction_.size()] = std::clamp(fraction, 0.0, 1.0);
   status_[task % status_.size()] = status;
   draw(false);
@@ -66,7 +71,7 @@ void Progress::draw(bool force) {
 }
 
 void Progress::finish() {
-  if (quiet_ || finished_) return;
+  if (quiet_ || finished_ || listener_) return;
   std::lock_guard lock(mutex_);
   finished_ = true;
   draw(true);

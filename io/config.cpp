@@ -34,16 +34,22 @@ ConfigTable::ConfigTable(std::shared_ptr<State> s, const toml::table* t, std::st
     : state_(std::move(s)), table_(t), path_(std::move(path)) {}
 
 ConfigTable ConfigTable::parse(std::string_view text, const std::string& source_name) {
-  auto s = std::make_shared<State>();
-  s->source = source_name;
+  toml::table root;
   try {
-    s->root = toml::parse(text, source_name);
+    root = toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {
     throw ConfigError(fmt::format("{}:{}:{}: TOML syntax error: {}", source_name, e.source().begin.line,
                                   e.source().begin.column, e.description()));
   }
-  const toml::table* root = &s->root;
-  return ConfigTable(std::move(s), root, "");
+  return adopt(std::move(root), source_name);
+}
+
+ConfigTable ConfigTable::adopt(toml::table root, const std::string& source_name) {
+  auto s = std::make_shared<State>();
+  s->source = source_name;
+  s->root = std::move(root);
+  const toml::table* t = &s->root;
+  return ConfigTable(std::move(s), t, "");
 }
 
 ConfigTable ConfigTable::load(const std::string& path) {

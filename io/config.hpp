@@ -31,6 +31,9 @@ class ConfigTable {
   // Parses a file; syntax errors are reported with their line and column.
   static ConfigTable load(const std::string& path);
   static ConfigTable parse(std::string_view text, const std::string& source_name);
+  // A document built in memory (the Python module's dicts): read and checked as a parsed one, its keys without
+  // lines in the messages.
+  static ConfigTable adopt(toml::table root, const std::string& source_name);
 
   bool has(std::string_view key) const;
   double number(std::string_view key) const;  // required

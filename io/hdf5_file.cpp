@@ -1,6 +1,7 @@
 #include "io/hdf5_file.hpp"
 
 #include "io/atomic_file.hpp"
+#include "io/input_error.hpp"
 
 #include <H5Cpp.h>
 #include <fmt/format.h>
@@ -22,6 +23,9 @@ struct File::Impl {
 namespace {
 
 [[noreturn]] void fail(const std::string& file, const std::string& object, const std::string& what) {
+  throw InputFileError(fmt::format("{}: {}: {}", file, object, what));
+}
+[[noreturn]] void fail_write(const std::string& file, const std::string& object, const std::string& what) {
   throw std::runtime_error(fmt::format("{}: {}: {}", file, object, what));
 }
 
@@ -120,7 +124,7 @@ File File::create(const std::string& path) {
     access.setCore(std::size_t(1) << 20, false);
     impl->file = H5::H5File(path, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
   } catch (const H5::Exception& e) {
-    fail(path, "/", "cannot create the HDF5 file (" + e.getDetailMsg() + ")");
+    fail_write(path, "/", "cannot create the HDF5 file (" + e.getDetailMsg() + ")");
   }
   return File(std::move(impl));
 }
@@ -155,7 +159,7 @@ void File::close() {
       throw H5::FileIException("H5Fget_file_image", "cannot take the file image");
     impl_->file.close();
   } catch (const H5::Exception& e) {
-    fail(impl_->path, "/", "cannot finish the HDF5 file (" + e.getDetailMsg() + ")");
+    fail_write(impl_->path, "/", "cannot finish the HDF5 file (" + e.getDetailMsg() + ")");
   }
   impl_->in_memory = false;
   write_file_atomically(impl_->path, std::string_view(image.data(), image.size()));
@@ -175,7 +179,7 @@ template <class T>
 void write_array(H5::H5File& f, const std::string& path, const std::string& name, const T* data, std::size_t n,
                  std::size_t columns) {
   if (columns == 0 || n % columns != 0)
-    fail(path, name, fmt::format("cannot write {} values as rows of {} columns", n, columns));
+    fail_write(path, name, fmt::format("cannot write {} values as rows of {} columns", n, columns));
   try {
     const hsize_t dims[2] = {static_cast<hsize_t>(n / columns), static_cast<hsize_t>(columns)};
     const H5::DataSpace space(columns == 1 ? 1 : 2, dims);
@@ -183,7 +187,7 @@ void write_array(H5::H5File& f, const std::string& path, const std::string& name
                                      H5::DSetAccPropList::DEFAULT, with_parents());
     if (n > 0) ds.write(data, native_type<T>());
   } catch (const H5::Exception& e) {
-    fail(path, name, "cannot write the dataset (" + e.getDetailMsg() + ")");
+    fail_write(path, name, "cannot write the dataset (" + e.getDetailMsg() + ")");
   }
 }
 }  // namespace
@@ -209,7 +213,7 @@ void File::write_string(const std::string& name, const std::string& text) {
                                                with_parents());
     ds.write(text, text_type());
   } catch (const H5::Exception& e) {
-    fail(impl_->path, name, "cannot write the string (" + e.getDetailMsg() + ")");
+    fail_write(impl_->path, name, "cannot write the string (" + e.getDetailMsg() + ")");
   }
 }
 
@@ -319,7 +323,7 @@ auto with_object(const File& file, H5::H5File& f, const std::string& object, boo
     H5::Group g = f.openGroup(object);
     return fn(static_cast<H5::H5Object&>(g));
   } catch (const H5::Exception& e) {
-    fail(file.path(), object, "cannot open (" + e.getDetailMsg() + ")");
+    (create ? fail_write : fail)(file.path(), object, "cannot open (" + e.getDetailMsg() + ")");
   }
 }
 
@@ -335,7 +339,7 @@ void put_attribute(const File& file, H5::H5File& f, const std::string& object, c
         obj.createAttribute(name, native_type<T>(), H5::DataSpace(H5S_SCALAR)).write(native_type<T>(), &value);
       }
     } catch (const H5::Exception& e) {
-      fail(file.path(), object, fmt::format("cannot write attribute {} ({})", name, e.getDetailMsg()));
+      fail_write(file.path(), object, fmt::format("cannot write attribute {} ({})", name, e.getDetailMsg()));
     }
   });
 }

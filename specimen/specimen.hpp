@@ -63,6 +63,29 @@ struct SpecimenStats {
   double seconds = 0.0;                // wall-clock time of generate()
 };
 
+// Calls f(name, member) for every field of s, the name with its SI unit (the HDF5 attributes of /stats, the Python
+// module's dict).
+template <class Stats, class F>
+void visit_stats(Stats& s, F&& f) {
+  f("particles", s.particles);
+  f("bonds", s.bonds);
+  f("unbonded_particles", s.unbonded_particles);
+  f("bonds_per_particle", s.bonds_per_particle);
+  f("interior_bonds_per_particle", s.interior_bonds_per_particle);
+  f("bond_length_mean_m", s.bond_length_mean);
+  f("bond_length_min_m", s.bond_length_min);
+  f("bond_length_max_m", s.bond_length_max);
+  f("packing_fraction_initial", s.packing_fraction_initial);
+  f("packing_fraction_final", s.packing_fraction_final);
+  f("inflated_radius_m", s.inflated_radius);
+  f("max_residual_overlap", s.max_residual_overlap);
+  f("min_gap_m", s.min_gap);
+  f("boundary_fraction", s.boundary_fraction);
+  f("iterations", s.iterations);
+  f("shakes", s.shakes);
+  f("seconds", s.seconds);
+}
+
 // Where an imported specimen came from (`aerobpm import`, specimen_import.hpp); empty for a generated one.
 struct SourceFile {
   std::string role;    // "particles", "bonds" (CSV) or "lammps-data"

@@ -141,13 +141,16 @@ GeneratorSpec read_generator_spec(const ConfigTable& t) {
 }
 
 GeneratorSpec parse_generator_spec(const std::string& text, const std::string& source_name) {
-  const ConfigTable root = ConfigTable::parse(text, source_name);
+  return read_generator_document(ConfigTable::parse(text, source_name));
+}
+
+GeneratorSpec read_generator_document(const ConfigTable& root) {
   const GeneratorSpec spec = read_generator_spec(root);
   root.finish();
   try {
     validate(spec);  // the combination of keys (each one is already range-checked)
   } catch (const std::invalid_argument& e) {
-    throw ConfigError(fmt::format("{}: {}", source_name, e.what()));
+    throw ConfigError(fmt::format("{}: {}", root.source(), e.what()));
   }
   return spec;
 }

@@ -53,6 +53,8 @@ GeneratorSpec load_generator_spec(const std::string& path, std::string* config_t
 
 // The same for TOML text (source_name appears in the error messages).
 GeneratorSpec parse_generator_spec(const std::string& text, const std::string& source_name);
+// The same for a whole document already in memory (the Python module's dicts).
+GeneratorSpec read_generator_document(const ConfigTable& root);
 
 // Markdown description of every key (for --help and docs/specimen.md).
 std::string describe_specimen_config();

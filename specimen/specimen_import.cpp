@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <numeric>
@@ -15,12 +17,12 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "io/atomic_file.hpp"
 #include "io/sha256.hpp"
 #include "specimen/bonding.hpp"
 #include "specimen/cylinder.hpp"
 #include "specimen/generator.hpp"
 #include "specimen/specimen_config.hpp"
+#include "io/input_error.hpp"
 
 namespace aerobpm {
 
@@ -39,10 +41,10 @@ constexpr std::array<Field<ImportOptions>, 3> kOptions{{
 }};
 
 [[noreturn]] void fail_at(const std::string& file, std::size_t line, const std::string& what) {
-  throw std::runtime_error(fmt::format("{}:{}: {}", file, line, what));
+  throw InputFileError(fmt::format("{}:{}: {}", file, line, what));
 }
 [[noreturn]] void fail_in(const std::string& file, const std::string& what) {
-  throw std::runtime_error(fmt::format("{}: {}", file, what));
+  throw InputFileError(fmt::format("{}: {}", file, what));
 }
 
 // A text file as lines (a UTF-8 byte-order mark and the '\r' of CRLF line ends removed) and the SHA-256 of its
@@ -54,10 +56,10 @@ struct TextFile {
 
 TextFile read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw_system_error(path, "cannot open");
+  if (!in) fail_in(path, fmt::format("cannot open: {}", std::strerror(errno)));
   std::stringstream buffer;
   buffer << in.rdbuf();
-  if (in.bad()) throw_system_error(path, "cannot read");
+  if (in.bad()) fail_in(path, fmt::format("cannot read: {}", std::strerror(errno)));
   TextFile f;
   f.path = path;
   const std::string bytes = buffer.str();
@@ -647,21 +649,34 @@ ImportResult build_imported_specimen(const ImportedPacking& in, const GeneratorS
 }
 
 ImportResult import_csv_specimen(const std::string& particles_csv, const std::string& bonds_csv,
+                                 const GeneratorSpec& config, const std::string& config_text,
+                                 const std::string& config_name, const ImportOptions& options) {
+  ImportResult r =
+      build_imported_specimen(read_csv_packing(particles_csv, bonds_csv, options), config, config_text, options);
+  r.specimen.provenance.config_path = config_name;
+  return r;
+}
+
+ImportResult import_lammps_specimen(const std::string& data_file, const GeneratorSpec& config,
+                                    const std::string& config_text, const std::string& config_name,
+                                    const ImportOptions& options) {
+  ImportResult r = build_imported_specimen(read_lammps_data(data_file, options), config, config_text, options);
+  r.specimen.provenance.config_path = config_name;
+  return r;
+}
+
+ImportResult import_csv_specimen(const std::string& particles_csv, const std::string& bonds_csv,
                                  const std::string& config_path, const ImportOptions& options) {
   std::string text;
   const GeneratorSpec config = load_generator_spec(config_path, &text);
-  ImportResult r = build_imported_specimen(read_csv_packing(particles_csv, bonds_csv, options), config, text, options);
-  r.specimen.provenance.config_path = config_path;
-  return r;
+  return import_csv_specimen(particles_csv, bonds_csv, config, text, config_path, options);
 }
 
 ImportResult import_lammps_specimen(const std::string& data_file, const std::string& config_path,
                                     const ImportOptions& options) {
   std::string text;
   const GeneratorSpec config = load_generator_spec(config_path, &text);
-  ImportResult r = build_imported_specimen(read_lammps_data(data_file, options), config, text, options);
-  r.specimen.provenance.config_path = config_path;
-  return r;
+  return import_lammps_specimen(data_file, config, text, config_path, options);
 }
 
 std::string format_import_stats(const Specimen& s) {

@@ -76,6 +76,13 @@ ImportResult import_csv_specimen(const std::string& particles_csv, const std::st
                                  const std::string& config_path, const ImportOptions& options);
 ImportResult import_lammps_specimen(const std::string& data_file, const std::string& config_path,
                                     const ImportOptions& options);
+// The same with the specimen config already read (the Python module's dicts): config_name is recorded as its path.
+ImportResult import_csv_specimen(const std::string& particles_csv, const std::string& bonds_csv,
+                                 const GeneratorSpec& config, const std::string& config_text,
+                                 const std::string& config_name, const ImportOptions& options);
+ImportResult import_lammps_specimen(const std::string& data_file, const GeneratorSpec& config,
+                                    const std::string& config_text, const std::string& config_name,
+                                    const ImportOptions& options);
 
 // Human-readable statistics of an imported specimen (the generator's, without the packing's).
 std::string format_import_stats(const Specimen& specimen);

@@ -1,4 +1,5 @@
 #include "specimen/specimen_io.hpp"
+#include "io/input_error.hpp"
 
 #include <fmt/format.h>
 
@@ -18,7 +19,7 @@ constexpr const char* kFormat = "aerobpm-specimen";
 constexpr std::int64_t kFormatVersion = 1;
 
 [[noreturn]] void bad(const h5::File& f, const std::string& object, const std::string& what) {
-  throw std::runtime_error(fmt::format("{}: {}: {}", f.path(), object, what));
+  throw InputFileError(fmt::format("{}: {}: {}", f.path(), object, what));
 }
 
 // A field the file stores at half its value: the file keeps the cylinder's radius (format version 1), the spec
@@ -58,27 +59,6 @@ void visit_spec(Spec& s, F&& f) {
   f("particle_poisson_ratio", s.material.particle_poisson);
   f("bond_youngs_modulus_Pa", s.material.bond_youngs);
   f("bond_poisson_ratio", s.material.bond_poisson);
-}
-
-template <class Stats, class F>
-void visit_stats(Stats& s, F&& f) {
-  f("particles", s.particles);
-  f("bonds", s.bonds);
-  f("unbonded_particles", s.unbonded_particles);
-  f("bonds_per_particle", s.bonds_per_particle);
-  f("interior_bonds_per_particle", s.interior_bonds_per_particle);
-  f("bond_length_mean_m", s.bond_length_mean);
-  f("bond_length_min_m", s.bond_length_min);
-  f("bond_length_max_m", s.bond_length_max);
-  f("packing_fraction_initial", s.packing_fraction_initial);
-  f("packing_fraction_final", s.packing_fraction_final);
-  f("inflated_radius_m", s.inflated_radius);
-  f("max_residual_overlap", s.max_residual_overlap);
-  f("min_gap_m", s.min_gap);
-  f("boundary_fraction", s.boundary_fraction);
-  f("iterations", s.iterations);
-  f("shakes", s.shakes);
-  f("seconds", s.seconds);
 }
 
 // Writes the visited fields as attributes of group: doubles as doubles, everything else as integers.
