@@ -122,3 +122,15 @@ if(AEROBPM_MPI)
                        "ranks: a killed rank ends the job, its log intact, resumed over other ranks like an uninterrupted run"
                        PROPERTIES LABELS slow TIMEOUT 3600)
 endif()
+
+# The Python module's tests (tests/python, pytest under the interpreter the module is built for), one CTest
+# test per file; they compare with the command line's own outputs.
+if(AEROBPM_PYTHON)
+  foreach(area errors specimens compress cost leaks examples)
+    set(name "python: tests/python/test_${area}.py")
+    add_test(NAME "${name}" COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                                    ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${area}.py)
+    set_tests_properties("${name}" PROPERTIES TIMEOUT 300 ENVIRONMENT
+                         "PYTHONPATH=${CMAKE_BINARY_DIR}/python;AEROBPM_EXECUTABLE=$<TARGET_FILE:aerobpm>")
+  endforeach()
+endif()

@@ -1,0 +1,77 @@
+"""aerobpm.cost is the Eq. 3 cost of a calibration evaluation to the last bit: every row of a small calibration's
+log (the command line's, %.17g) is recomputed from its parameters and E_b and compared exactly."""
+import csv
+
+import pytest
+
+import aerobpm
+from conftest import CG300, COMPRESS_SMALL, run_cli
+
+NAMES = ["yield_strain", "softening_ratio"]
+
+
+@pytest.fixture(scope="module")
+def calibration(tmp_path_factory):
+    work = tmp_path_factory.mktemp("cost")
+    run_cli("compress", COMPRESS_SMALL, "-o", work / "target")  # the target curve: the paper's law, E_b 100 MPa
+    config = work / "calibration.toml"
+    config.write_text(f"""[specimen]
+config = "{CG300}"
+seeds = [1]
+[model]
+bond_youngs_modulus_MPa = 80.0
+[compression]
+max_strain = 0.05
+punch_speed_mm_s = 8000.0
+[calibration]
+measured_curve = "{work}/target/compression.csv"
+fit = {NAMES}
+lower = [0.005, -3.0]
+upper = [0.2, -0.01]
+fit_modulus = false
+global_points = 0
+starts = 1
+max_evaluations = 4
+restarts = 0
+noise_samples = 0
+assess_uncertainty = false
+loading_first = false
+max_consistency_rounds = 0
+""")
+    run_cli("calibrate", config, "-o", work / "fit")
+    with open(work / "fit" / "log.csv") as f:
+        rows = [r for r in csv.DictReader(line for line in f if not line.startswith("#")) if r["stage"] == "simplex"]
+    return config, work, rows
+
+
+def test_cost_equals_the_logged_costs(calibration, specimen300):
+    config, work, rows = calibration
+    measured = aerobpm.read_curve(work / "target" / "compression.csv")
+    model, protocol = aerobpm.Model(config), aerobpm.Compression(config)
+    assert len(rows) == 4
+    for row in rows:
+        params = [float(row[n]) for n in NAMES]
+        cost = aerobpm.cost(params, measured, specimen300, model, protocol, names=NAMES,
+                            bond_youngs=float(row["bond_youngs_modulus_Pa"]))
+        assert cost.hex() == float(row["cost"]).hex()
+
+
+def test_cost_with_a_dict_and_the_distance(calibration, specimen300):
+    config, work, rows = calibration
+    measured = aerobpm.read_curve(work / "target" / "compression.csv")
+    model, protocol = aerobpm.Model(config), aerobpm.Compression(config)
+    params = {n: float(rows[0][n]) for n in NAMES}
+    cost = aerobpm.cost(params, measured, [specimen300], model, protocol)
+    run = aerobpm.compress(specimen300, model.with_params(params), protocol)
+    terms = aerobpm.distance(measured, run.curve)
+    assert terms.total == cost == terms.load + terms.unload
+    assert float(rows[0]["cost"]) == cost  # the log's E_b is the config's: fit_modulus is off
+
+
+def test_calibrate_from_python_writes_the_same_fit(calibration, tmp_path):
+    config, work, _ = calibration
+    r = aerobpm.calibrate(config, output=tmp_path)
+    assert (tmp_path / "fitted.toml").read_text() == (work / "fit" / "fitted.toml").read_text()
+    assert r.evaluations == 4 and list(r.fitted) == NAMES
+    assert r.cost.total == min(r.history["cost"][r.history["stage"] == "simplex"])
+    assert r.files["fitted_toml"] == str(tmp_path / "fitted.toml")
