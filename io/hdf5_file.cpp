@@ -323,7 +323,8 @@ auto with_object(const File& file, H5::H5File& f, const std::string& object, boo
     H5::Group g = f.openGroup(object);
     return fn(static_cast<H5::H5Object&>(g));
   } catch (const H5::Exception& e) {
-    (create ? fail_write : fail)(file.path(), object, "cannot open (" + e.getDetailMsg() + ")");
+    if (create) fail_write(file.path(), object, "cannot open (" + e.getDetailMsg() + ")");
+    fail(file.path(), object, "cannot open (" + e.getDetailMsg() + ")");
   }
 }
 
