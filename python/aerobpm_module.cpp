@@ -1,4 +1,5 @@
 // The Python module `aerobpm` (docs/python.md): the toolkit from a script or a notebook.
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include "python/bindings.hpp"
@@ -8,7 +9,9 @@ PYBIND11_MODULE(aerobpm, m) {
   m.doc() = "aerobpm: bonded-particle model of biopolymer aerogels - specimens, virtual experiments, calibration "
             "and prediction (docs/python.md)";
   m.attr("__version__") = AEROBPM_VERSION;
-  // The libraries log through spdlog as the command line does; a script sees warnings and errors by default.
+  // The libraries log through spdlog as the command line does, here all to stderr (stdout is the script's); a
+  // script sees warnings and errors by default.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("aerobpm"));
   spdlog::set_level(spdlog::level::warn);
   m.def("set_log_level", [](const std::string& level) {
     const spdlog::level::level_enum l = spdlog::level::from_str(level);

@@ -72,5 +72,5 @@ def test_unstable_run_is_a_simulation_error(specimen300):
     # A time step far above the stable one: the run blows up and the kernel names the step.
     model = aerobpm.Model({"solver": {"time_step_safety": 10.0}})
     with pytest.raises(aerobpm.SimulationError) as e:
-        aerobpm.compress(specimen300, model, {"compression": {"max_strain": 0.05, "punch_speed_mm_s": 8000.0}})
-    assert "step" in str(e.value)
+        aerobpm.compress(specimen300, model, {"compression": {"max_strain": 0.05, "punch_speed_mm_s": 500.0}})
+    assert str(e.value).startswith("unstable run at step ") and "Lower solver.time_step_safety" in str(e.value)
