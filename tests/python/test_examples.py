@@ -14,12 +14,13 @@ def run_example(name, *args):
     return done.stdout
 
 
-def test_recovery_lowers_the_cost_and_moves_towards_the_truth():
-    out = run_example("recover_parameters.py", "--max-strain", "0.06", "--evaluations", "10")
+def test_recovery_finds_the_known_parameters():
+    out = run_example("recover_parameters.py", "--evaluations", "40")  # ~300 particles to 10 % strain, ~10 s
     start, end = map(float, re.search(r"cost ([\d.]+)% of the area at the start, ([\d.]+)% at the end", out).groups())
-    assert end < start
-    found = float(re.search(r"yield_strain\s+truth \+0.03520\s+start \+0.04500\s+found ([+-][\d.]+)", out).group(1))
-    assert abs(found - 0.0352) < abs(0.045 - 0.0352)
+    assert start > 10.0 and end < 0.5
+    for name, truth in (("yield_strain", 0.0352), ("softening_ratio", -0.3)):
+        found = float(re.search(name + r"\s+truth \S+\s+start \S+\s+found ([+-][\d.]+)", out).group(1))
+        assert abs(found - truth) < 0.02 * abs(truth), (name, found)
 
 
 def test_sweep_writes_the_figure(tmp_path):
