@@ -111,6 +111,15 @@ void bind_results(py::module_& m) {
       .def_readonly("cost", &PredictionItem::cost, "Eq. 3 distance to the target's measured curve (None without one)");
 }
 
+// The output folder of a command that writes files: `output`, or the config's [output] directory; a dict has no
+// file name to make the default results/<name> of.
+std::string output_folder(const Document& d, const py::object& output) {
+  if (!output.is_none()) return path_string(output);
+  if (!d.from_file && !d.root.table("output").has("directory"))
+    throw std::invalid_argument("output: a config given as a dict needs output= or [output] directory");
+  return "";
+}
+
 }  // namespace
 
 void bind_calibration(py::module_& m) {
@@ -145,7 +154,7 @@ void bind_calibration(py::module_& m) {
                         const py::object& initial_step, const py::object& base_dir) {
     Document d = read_document(config, base_dir);
     CalibrationOverrides o;
-    o.output = output.is_none() ? "" : path_string(output);
+    o.output = output_folder(d, output);
     o.restart = restart;
     o.start_model = start.is_none() ? "" : path_string(start);
     if (!initial_step.is_none()) o.initial_step = initial_step.cast<double>();
@@ -159,7 +168,7 @@ void bind_calibration(py::module_& m) {
   m.def("predict", [](const py::object& config, const py::object& model, const py::object& output,
                       const py::object& base_dir) {
     Document d = read_document(config, base_dir);
-    ExperimentOverrides o{model.is_none() ? "" : path_string(model), output.is_none() ? "" : path_string(output)};
+    ExperimentOverrides o{model.is_none() ? "" : path_string(model), output_folder(d, output)};
     const PredictionJob job = read_prediction_job(d.root, d.path, d.base_dir, o);
     py::gil_scoped_release release;
     return run_prediction_job(job).items;

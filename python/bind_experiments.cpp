@@ -168,12 +168,6 @@ auto run_released(const std::vector<Specimen>& specimens, const py::object& call
   return run(progress);
 }
 
-// What an experiment config holds, read whole as the command line reads it.
-template <class Job>
-struct Setup {
-  Job job;
-};
-
 void bind_protocols(py::module_& m) {
   py::class_<ModelSpec>(m, "Model", "The material model of a run: the [model] and [solver] tables of a config.")
       .def(py::init(&read_model_tables), py::arg("config") = py::none(), py::arg("base_dir") = py::none(),
@@ -225,17 +219,17 @@ void bind_protocols(py::module_& m) {
 
 template <class Job, class ProtocolT>
 void bind_setup(py::module_& m, const char* name, const char* doc) {
-  py::class_<Setup<Job>>(m, name, doc)
-      .def_property_readonly("model", [](const Setup<Job>& s) { return s.job.config.model; })
-      .def_property_readonly("protocol", [](const Setup<Job>& s) { return ProtocolT{s.job.spec, s.job.config.root}; })
-      .def_property_readonly("output_directory", [](const Setup<Job>& s) { return s.job.config.output.directory; })
-      .def_property_readonly("measured_curve", [](const Setup<Job>& s) { return s.job.config.output.measured_curve; })
-      .def("specimens", [](const Setup<Job>& s) {
+  py::class_<Job>(m, name, doc)
+      .def_property_readonly("model", [](const Job& j) { return j.config.model; })
+      .def_property_readonly("protocol", [](const Job& j) { return ProtocolT{j.spec, j.config.root}; })
+      .def_property_readonly("output_directory", [](const Job& j) { return j.config.output.directory; })
+      .def_property_readonly("measured_curve", [](const Job& j) { return j.config.output.measured_curve; })
+      .def("specimens", [](const Job& j) {
         std::vector<std::shared_ptr<Specimen>> out;
         std::vector<Specimen> made;
         {
           py::gil_scoped_release release;
-          made = make_specimens(s.job.config.specimens);
+          made = make_specimens(j.config.specimens);
         }
         for (Specimen& x : made) out.push_back(std::make_shared<Specimen>(std::move(x)));
         return out;
@@ -314,12 +308,12 @@ void bind_experiments(py::module_& m) {
 
   m.def("read_compression", [](const py::object& config, const py::object& base_dir) {
     Document d = read_document(config, base_dir);
-    return Setup<CompressionJob>{read_compression_job(read_experiment_config(d.root, d.path, d.base_dir))};
+    return read_compression_job(read_experiment_config(d.root, d.path, d.base_dir));
   }, py::arg("config"), py::arg("base_dir") = py::none(),
      "A compression config (TOML path or dict) read and checked whole: .model, .protocol, .specimens().");
   m.def("read_bending", [](const py::object& config, const py::object& base_dir) {
     Document d = read_document(config, base_dir);
-    return Setup<BendingJob>{read_bending_job(read_experiment_config(d.root, d.path, d.base_dir))};
+    return read_bending_job(read_experiment_config(d.root, d.path, d.base_dir));
   }, py::arg("config"), py::arg("base_dir") = py::none(), "A bending config read and checked whole.");
 
   m.def("compress", [](const py::object& specimens, const py::object& model, const py::object& protocol,

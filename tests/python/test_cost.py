@@ -1,11 +1,14 @@
 """aerobpm.cost is the Eq. 3 cost of a calibration evaluation to the last bit: every row of a small calibration's
-log (the command line's, %.17g) is recomputed from its parameters and E_b and compared exactly."""
+log (the command line's, %.17g) is recomputed from its parameters and E_b and compared exactly. aerobpm.calibrate
+and aerobpm.predict write what the commands write."""
 import csv
 
+import h5py
 import pytest
 
 import aerobpm
 from conftest import CG300, COMPRESS_SMALL, run_cli
+from test_specimens import same_bits
 
 NAMES = ["yield_strain", "softening_ratio"]
 
@@ -75,3 +78,30 @@ def test_calibrate_from_python_writes_the_same_fit(calibration, tmp_path):
     assert r.evaluations == 4 and list(r.fitted) == NAMES
     assert r.cost.total == min(r.history["cost"][r.history["stage"] == "simplex"])
     assert r.files["fitted_toml"] == str(tmp_path / "fitted.toml")
+
+
+def test_predict_equals_the_cli(calibration, tmp_path):
+    config, work, _ = calibration
+    prediction = tmp_path / "prediction.toml"
+    prediction.write_text(f"""[specimen]
+config = "{CG300}"
+seeds = [1]
+[compression]
+max_strain = 0.05
+punch_speed_mm_s = 8000.0
+[prediction]
+model = "{work}/fit/fitted.toml"
+reference_density_kg_m3 = 66.3
+[prediction.power_law]
+a = 1.0
+b = 2.0
+[[prediction.target]]
+name = "half"
+density_kg_m3 = 33.15
+""")
+    run_cli("predict", prediction, "-o", tmp_path / "cli")
+    items = aerobpm.predict(prediction, output=tmp_path / "py")
+    assert [p.name for p in items] == ["half"] and items[0].modulus_ratio == 0.25  # (1/2)^2
+    with h5py.File(tmp_path / "cli" / "predicted_half.h5") as f:
+        assert same_bits(items[0].result.curve.load.stress, f["curve/mean/load/y"][()])
+    assert (tmp_path / "py" / "prediction.md").read_text() == (tmp_path / "cli" / "prediction.md").read_text()

@@ -74,3 +74,8 @@ def test_unstable_run_is_a_simulation_error(specimen300):
     with pytest.raises(aerobpm.SimulationError) as e:
         aerobpm.compress(specimen300, model, {"compression": {"max_strain": 0.05, "punch_speed_mm_s": 500.0}})
     assert str(e.value).startswith("unstable run at step ") and "Lower solver.time_step_safety" in str(e.value)
+
+
+def test_a_dict_config_that_writes_files_needs_a_folder():
+    with pytest.raises(aerobpm.ArgumentError, match=r"^output: a config given as a dict needs output= or \[output\] directory$"):
+        aerobpm.calibrate({"calibration": {}})
