@@ -3,6 +3,7 @@
 # PYTHONPATH=<build>/python /usr/bin/python3 -c "import aerobpm" works from the build tree.
 pybind11_add_module(aerobpm_python MODULE
   aerobpm_module.cpp
+  arrays.cpp
   bind_calibration.cpp
   bind_errors.cpp
   bind_experiments.cpp

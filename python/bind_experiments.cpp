@@ -61,18 +61,12 @@ py::array_t<double> joined(const Curve& c, std::vector<double> CurveBranch::*col
 }
 
 py::array branch_names(const Curve& c) {
-  py::list names;
-  for (std::size_t k = 0; k < c.load.size(); ++k) names.append("load");
-  for (std::size_t k = 0; k < c.unload.size(); ++k) names.append("unload");
-  return py::module_::import("numpy").attr("array")(names, "U6");
+  const py::module_ numpy = py::module_::import("numpy");
+  return numpy.attr("repeat")(numpy.attr("array")(py::make_tuple("load", "unload")),
+                              py::make_tuple(c.load.size(), c.unload.size()));
 }
 
-py::array_t<std::uint32_t> final_bonds(const FinalState& f) {
-  py::array_t<std::uint32_t> out({py::ssize_t(f.bond_first.size()), py::ssize_t(2)});
-  auto w = out.mutable_unchecked<2>();
-  for (std::size_t k = 0; k < f.bond_first.size(); ++k) w(k, 0) = f.bond_first[k], w(k, 1) = f.bond_second[k];
-  return out;
-}
+py::array_t<std::uint32_t> final_bonds(const FinalState& f) { return pairs_array(f.bond_first, f.bond_second); }
 
 void bind_curves(py::module_& m) {
   py::class_<CurveBranch>(m, "CurveBranch", "One branch of a curve: views of its arrays (SI: strain, stress in Pa; "

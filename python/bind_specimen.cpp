@@ -24,13 +24,6 @@ py::dict stats_dict(const SpecimenStats& stats) {
   return d;
 }
 
-py::array_t<std::uint32_t> bond_pairs(const Bonds& b) {
-  py::array_t<std::uint32_t> out({py::ssize_t(b.size()), py::ssize_t(2)});
-  auto w = out.mutable_unchecked<2>();
-  for (std::size_t k = 0; k < b.size(); ++k) w(k, 0) = b.first[k], w(k, 1) = b.second[k];
-  return out;
-}
-
 py::array_t<std::int64_t> coordination(const Specimen& s) {
   py::array_t<std::int64_t> out(py::ssize_t(s.particles.size()));
   std::fill_n(out.mutable_data(), out.size(), 0);
@@ -107,7 +100,7 @@ void bind_specimens(py::module_& m) {
                              "particle radii, (N,) float64, m")
       .def_property_readonly("masses", array_getter<Specimen>([](const Specimen& s) -> auto& { return s.particles.mass; }),
                              "particle masses, (N,) float64, kg")
-      .def_property_readonly("bonds", [](const Specimen& s) { return bond_pairs(s.bonds); },
+      .def_property_readonly("bonds", [](const Specimen& s) { return pairs_array(s.bonds.first, s.bonds.second); },
                              "the particles each bond joins, (M, 2) uint32, first < second (a copy)")
       .def_property_readonly("bond_radii", array_getter<Specimen>([](const Specimen& s) -> auto& { return s.bonds.radius; }),
                              "bond radii, (M,) float64, m")

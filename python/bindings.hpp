@@ -57,6 +57,9 @@ py::array_t<T> copy_of(const std::vector<T>& v) {
   return py::array_t<T>(py::ssize_t(v.size()), v.data());
 }
 
+// Bond ends kept as two vectors, as one M x 2 array (a copy).
+py::array_t<std::uint32_t> pairs_array(const std::vector<std::uint32_t>& first, const std::vector<std::uint32_t>& second);
+
 void bind_errors(py::module_& m);
 void bind_specimens(py::module_& m);
 void bind_experiments(py::module_& m);
