@@ -116,7 +116,7 @@ void bind_run_parts(py::module_& m) {
       .def_readonly("final_kinetic_ratio", &RunSummary::final_kinetic_ratio)
       .def_readonly("turn_strain", &RunSummary::turn_strain).def_readonly("residual_strain", &RunSummary::residual_strain)
       .def_readonly("peak_force", &RunSummary::peak_force).def_readonly("height", &RunSummary::height)
-      .def_readonly("area", &RunSummary::area);
+      .def_readonly("area", &RunSummary::area).def_readonly("max_energy_excess", &RunSummary::max_energy_excess);
 
   using F = FinalState;
   py::class_<FinalState>(m, "FinalState", "The specimen at the end of a run (views, SI units).")
