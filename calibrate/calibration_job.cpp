@@ -13,6 +13,7 @@
 #include "experiments/warnings.hpp"
 #include "io/toml_document.hpp"
 #include "io/folder_lock.hpp"
+#include "io/sha256.hpp"
 
 namespace aerobpm {
 
@@ -66,6 +67,8 @@ CalibrationJob read_calibration_job(const std::string& path, const CalibrationOv
   if (!job.compression.unload) job.measured.curve.unload = {};
   check_covers_curve(root, job.compression, job.measured);
   if (!o.start_model.empty()) job.start_model_text = file_text(o.start_model);
+  for (const std::string& f : job.config.specimens.files) job.inputs.push_back({"specimen", f, sha256_file(f)});
+  job.inputs.push_back({"measured_curve", job.calibration.measured_curve, sha256_file(job.calibration.measured_curve)});
   return job;
 }
 
@@ -75,8 +78,9 @@ std::string calibration_fingerprint(const CalibrationJob& job) {
   // the evaluations with fewer restarts are the first ones of those with more).
   TomlDocument config = TomlDocument::parse(job.config.root.text(), job.config.path);
   for (const char* key : {"max_evaluations", "xtol_rel", "ftol_rel", "restarts"}) config.erase("calibration", key);
-  return fingerprint(config.text() + file_text(job.calibration.measured_curve) +
-                     job.config.specimens.config_text + AEROBPM_VERSION + job.start_model_text +
+  std::string inputs;
+  for (const LogInput& in : job.inputs) inputs += in.path + " " + in.sha256 + "\n";
+  return fingerprint(config.text() + inputs + job.config.specimens.config_text + AEROBPM_VERSION + job.start_model_text +
                      fmt::format("{}", job.calibration.spec.initial_step));
 }
 
@@ -92,7 +96,7 @@ CalibrationJobResult run_calibration_job(const CalibrationJob& job, const Ranks&
   CalibrationProblem problem{job.measured, {}, c.model, job.compression};
   const CalibrationSpec& spec = job.calibration.spec;
   const std::vector<std::string> columns = log_columns(problem.model.bond_law);
-  EvaluationLog log(log_path, calibration_fingerprint(job), columns, ranks);
+  EvaluationLog log(log_path, calibration_fingerprint(job), columns, job.inputs, ranks);
   if (!log.entries().empty())
     spdlog::info("resuming from {} ({} finished evaluations)", log_path, log.entries().size());
 

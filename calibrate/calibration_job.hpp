@@ -25,6 +25,9 @@ struct CalibrationJob {
   MeasuredCurve measured;
   std::string start_model_text;  // the --start file, verbatim (part of the fingerprint)
   bool restart = false;
+  // The files the costs depend on, with the SHA-256 of their bytes (the specimen files, the measured curve): the
+  // log records them, and one that has changed is named when the log is refused.
+  std::vector<LogInput> inputs;
   std::string log_path() const;  // <output>/log.csv
 };
 
@@ -35,8 +38,8 @@ CalibrationJob read_calibration_job(const std::string& path, const CalibrationOv
 void check_covers_curve(const ConfigTable& root, const CompressionSpec& compression, const MeasuredCurve& measured);
 
 // A hash of everything that determines the costs of the evaluations: the config, the measured curve, the
-// specimen config, the version, the start model and the initial step. A log with another fingerprint is not
-// replayed.
+// specimen config or the specimen files' SHA-256, the version, the start model and the initial step. A log with
+// another fingerprint is not replayed.
 std::string calibration_fingerprint(const CalibrationJob& job);
 
 struct CalibrationJobResult {

@@ -25,10 +25,35 @@ std::string fingerprint(const std::string& text) {
 namespace {
 std::string header_line(const std::string& fp) { return "# aerobpm calibration log; fingerprint " + fp; }
 
+// "# input <role> sha256 <hex> <path>": the path last, so that it may hold blanks.
+std::string input_line(const LogInput& in) { return fmt::format("# input {} sha256 {} {}", in.role, in.sha256, in.path); }
+std::string header_text(const std::string& fp, const std::vector<LogInput>& inputs, const std::vector<std::string>& names);
+
+// An input recorded in the log whose file now has other bytes: the logged costs are of the old file. Checked
+// before the fingerprint (which covers the inputs too) so that the message can name the file.
+void check_inputs(const std::vector<std::string>& logged, const std::vector<LogInput>& inputs, const std::string& path) {
+  for (const LogInput& in : inputs)
+    for (const std::string& line : logged) {
+      const std::string prefix = fmt::format("# input {} sha256 ", in.role);
+      if (!line.starts_with(prefix) || !line.ends_with(" " + in.path) || line == input_line(in)) continue;
+      throw std::runtime_error(fmt::format(
+          "{}: {} {} has changed since this calibration began (SHA-256 {} in the log, {} now): the logged "
+          "evaluations are of the old file. Restore the file, or remove {} (or pass --restart) to start a new "
+          "calibration.",
+          path, in.role, in.path, line.substr(prefix.size(), 64), in.sha256, path));
+    }
+}
+
 std::string columns_line(const std::vector<std::string>& names) {
   std::string s = "stage,evaluation";
   for (const auto& n : names) s += "," + n;
   return s + ",cost,cost_load,cost_unload,wall_seconds";
+}
+
+std::string header_text(const std::string& fp, const std::vector<LogInput>& inputs, const std::vector<std::string>& names) {
+  std::string text = header_line(fp) + "\n";
+  for (const LogInput& in : inputs) text += input_line(in) + "\n";
+  return text + columns_line(names) + "\n";
 }
 
 std::vector<std::string> split(const std::string& line) {
@@ -62,16 +87,19 @@ bool is_curve_stage(std::string_view stage) {
 
 std::vector<Evaluation> parse_evaluation_log(const std::string& text, const std::string& path,
                                              const std::string& fp, const std::vector<std::string>& names,
-                                             std::size_t* complete_out) {
+                                             std::size_t* complete_out, const std::vector<LogInput>& inputs) {
   std::istringstream in(text);
-  std::string line;
-  std::getline(in, line);
-  if (line != header_line(fp))
+  std::string line, first;
+  std::getline(in, first);
+  std::vector<std::string> logged_inputs;
+  std::size_t n = 2;
+  while (std::getline(in, line) && line.starts_with("# input ")) logged_inputs.push_back(line), ++n;
+  check_inputs(logged_inputs, inputs, path);
+  if (first != header_line(fp) || logged_inputs.size() != inputs.size())
     throw std::runtime_error(fmt::format(
-        "{}: this log belongs to a different calibration (config, measured curve or version changed: its first "
+        "{}: this log belongs to a different calibration (config, specimens, measured curve, start model or version changed: its first "
         "line is '{}', expected '{}'). Delete it, or pass --restart, to start a new calibration.",
-        path, line, header_line(fp)));
-  std::getline(in, line);
+        path, first, header_line(fp)));
   if (line != columns_line(names))
     throw std::runtime_error(fmt::format("{}: unexpected columns '{}'", path, line));
   // Without its newline the stream has no position to give (tellg below), and a row appended would continue it.
@@ -79,7 +107,6 @@ std::vector<Evaluation> parse_evaluation_log(const std::string& text, const std:
     throw std::runtime_error(fmt::format("{}: the columns line is cut short (no newline). Delete the log, or pass "
                                          "--restart, to start a new calibration.", path));
   std::vector<Evaluation> entries;
-  std::size_t n = 2;
   std::size_t complete = std::size_t(in.tellg());  // bytes up to the last complete line
   while (std::getline(in, line)) {
     if (in.eof()) break;  // no newline: a line torn by a kill; dropped below, its evaluation runs again
@@ -116,24 +143,26 @@ std::string EvaluationLog::open_file() const {
     in.close();
     std::string text = buf.str();
     std::size_t complete = 0;
-    parse_evaluation_log(text, path_, fingerprint_, names_, &complete);
+    parse_evaluation_log(text, path_, fingerprint_, names_, &complete, inputs_);
     if (text.size() != complete) std::filesystem::resize_file(path_, complete);
     return text.substr(0, complete);
   }
   std::filesystem::create_directories(std::filesystem::path(path_).parent_path().empty()
                                           ? std::filesystem::path(".")
                                           : std::filesystem::path(path_).parent_path());
-  const std::string text = header_line(fingerprint_) + "\n" + columns_line(names_) + "\n";
+  const std::string text = header_text(fingerprint_, inputs_, names_);
   std::ofstream out(path_);
   out << text;
   if (!out) throw std::runtime_error(fmt::format("{}: cannot write the calibration log", path_));
   return text;
 }
 
-EvaluationLog::EvaluationLog(std::string path, std::string fp, std::vector<std::string> names, const Ranks& ranks)
-    : ranks_(&ranks), path_(std::move(path)), fingerprint_(std::move(fp)), names_(std::move(names)) {
+EvaluationLog::EvaluationLog(std::string path, std::string fp, std::vector<std::string> names,
+                             std::vector<LogInput> inputs, const Ranks& ranks)
+    : ranks_(&ranks), path_(std::move(path)), fingerprint_(std::move(fp)), names_(std::move(names)),
+      inputs_(std::move(inputs)) {
   const std::string text = ranks.from_root([&] { return open_file(); });
-  entries_ = parse_evaluation_log(text, path_, fingerprint_, names_);
+  entries_ = parse_evaluation_log(text, path_, fingerprint_, names_, nullptr, inputs_);
   for (std::size_t k = 0; k < entries_.size(); ++k) {
     index_[{entries_[k].stage, entries_[k].params}] = k;
     ++counts_[entries_[k].stage];

@@ -34,14 +34,23 @@ struct Evaluation {
   double wall_seconds = 0.0;
 };
 
+// A file the costs depend on (a specimen file, the measured curve), recorded in the log's header lines with the
+// SHA-256 of its bytes, so that a log whose file has changed since is refused naming that file.
+struct LogInput {
+  std::string role;  // e.g. "specimen", "measured_curve"
+  std::string path;
+  std::string sha256;
+};
+
 class EvaluationLog {
  public:
   // Opens (or creates) the log at path. An existing log must carry the same fingerprint (a hash of everything
-  // that determines the costs) and parameter names, else std::runtime_error says why and how to start anew.
+  // that determines the costs) and parameter names, and its inputs their recorded SHA-256, else
+  // std::runtime_error says why and how to start anew.
   // Over several ranks the root alone opens and writes the file; every rank holds the same entries (the root's
   // reading of the file) and appends to them in memory, so that all replay the same evaluations.
   EvaluationLog(std::string path, std::string fingerprint, std::vector<std::string> parameter_names,
-                const Ranks& ranks = Ranks::single());
+                std::vector<LogInput> inputs = {}, const Ranks& ranks = Ranks::single());
 
   // A finished evaluation of `stage` at exactly these parameters, if logged (counted as replayed).
   std::optional<Evaluation> find(const std::string& stage, const std::vector<double>& params) const;
@@ -61,6 +70,7 @@ class EvaluationLog {
   const Ranks* ranks_;
   std::string path_, fingerprint_;
   std::vector<std::string> names_;
+  std::vector<LogInput> inputs_;
   std::vector<Evaluation> entries_;
   std::map<std::pair<std::string, std::vector<double>>, std::size_t> index_;
   std::map<std::string, int> counts_;
@@ -68,13 +78,14 @@ class EvaluationLog {
 };
 
 // The evaluations logged in `text`, the content of a log file (named `path` in errors), with the constructor's
-// checks: the fingerprint and the parameter names must match, an edited row is refused, a row cut short is
-// skipped. `complete` (if given) receives the length of text up to its last complete line: a torn last line,
+// checks: every input's SHA-256, the fingerprint and the parameter names must match, an edited row is refused, a
+// row cut short is skipped. `complete` (if given) receives the length of text up to its last complete line: a torn last line,
 // without its newline, is not part of it.
 std::vector<Evaluation> parse_evaluation_log(const std::string& text, const std::string& path,
                                              const std::string& fingerprint,
                                              const std::vector<std::string>& parameter_names,
-                                             std::size_t* complete = nullptr);
+                                             std::size_t* complete = nullptr,
+                                             const std::vector<LogInput>& inputs = {});
 
 // FNV-1a 64-bit hash as 16 hex digits (to fingerprint configs and data files).
 std::string fingerprint(const std::string& text);

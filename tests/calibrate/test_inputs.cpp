@@ -93,3 +93,24 @@ TEST_CASE("two prediction targets that would write the same files are refused", 
                     Catch::Contains("p.toml") && Catch::Contains("same files"));
   fs::remove_all(d);
 }
+
+TEST_CASE("a specimen file changed since the log began is refused naming it and resumes once restored",
+          "[calibration]") {
+  const fs::path d = scratch("specimen_changed");
+  write(d / "c.toml", "[specimen]\nfiles = [\"calspec.h5\"]\n[calibration]\nmeasured_curve = \"" + kSource +
+                          "/configs/curves/alginate_5gL.csv\"\n");
+  const std::string config = (d / "c.toml").string(), log_path = (d / "log.csv").string();
+  const auto open_log = [&] {
+    const CalibrationJob job = read_calibration_job(config);
+    return EvaluationLog(log_path, calibration_fingerprint(job), {"a"}, job.inputs);
+  };
+  write(d / "calspec.h5", "the first specimen");
+  open_log().append({"simplex", 1, {0.5}, 3.0, 1.0, 2.0, 0.1});
+  write(d / "calspec.h5", "another specimen");
+  CHECK_THROWS_WITH(open_log(), Catch::Contains("log.csv: specimen " + (d / "calspec.h5").string() +
+                                                " has changed since this calibration began") &&
+                                    Catch::Contains("Restore the file, or remove " + log_path));
+  write(d / "calspec.h5", "the first specimen");
+  CHECK(open_log().entries().size() == 1);
+  fs::remove_all(d);
+}
