@@ -11,6 +11,7 @@
 #include "app/commands.hpp"
 #include "app/common.hpp"
 #include "app/log_sinks.hpp"
+#include "io/interrupt.hpp"
 #include "kernel/ranks.hpp"
 
 namespace {
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
     spdlog::error("{}", e.what());
     return 1;
   }
+  aerobpm::install_interrupt_handlers();  // SIGINT / SIGTERM: temporaries removed, children ended, 128 + signal
   const aerobpm::Ranks& ranks = aerobpm::Ranks::world();
   // The root alone talks; the others compute. A rank's error that the others do not share is still printed
   // (RanksSession::report_error).

@@ -174,15 +174,16 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
       r.measured_modulus * 1e-6, r.simulated_modulus * 1e-6, method_name(r.method), r.evaluations, r.stop_reason);
   fitted += step1_and_starts_toml(r);
   fitted += uncertainty_toml(r);
-  write_file_atomically(o.fitted_toml, fitted);
-  write_file_atomically(o.history_csv, history_csv(log, r.names));
+  OutputSet set;  // every file of the calibration's outputs replaced at once, or none
+  set.write(o.fitted_toml, fitted);
+  set.write(o.history_csv, history_csv(log, r.names));
 
-  const ResultPaths fit = write_results(dir, "fit", r.fitted_curve, r.fitted_runs,
+  const ResultPaths fit = write_results(set, dir, "fit", r.fitted_curve, r.fitted_runs,
                                         {"calibration fit", config_text, seeds, {}});
   o.fit_csv = fit.csv, o.fit_png = fit.png;
-  plot_curves(fit.png, {{"measured", p.measured.path}, {"fitted (mean of specimens)", fit.csv}},
+  plot_curves(set, fit.png, {{"measured", p.measured.path}, {"fitted (mean of specimens)", fit.csv}},
               fmt::format("calibration: {}{}", params_text(r.names, r.fitted), verdicts_text(r.intervals)));
-  if (!run_python_script("plot_history.py", {o.history_csv, o.cost_png})) o.cost_png.clear();
+  if (!run_python_script("plot_history.py", {set.staged(o.history_csv), set.external(o.cost_png)})) o.cost_png.clear();
 
   std::string md = fmt::format("# Calibration report\n\nConfig `{}`, measured curve `{}`, {} specimen(s) (seeds:",
                                config_path, p.measured.path, p.specimens.size());
@@ -209,7 +210,8 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
   md += warnings_markdown(warnings);
   md += "Files: `fitted.toml` (the model), `history.csv` (every evaluation), `fit.csv` / `fit.h5` / `fit.xdmf` (the "
         "fitted curve and final states), `log.csv` (the resumable evaluation log).\n";
-  write_file_atomically(o.report_md, md);
+  set.write(o.report_md, md);
+  set.commit();
   return o;
 }
 

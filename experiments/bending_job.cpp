@@ -59,14 +59,16 @@ BendingJobResult run_bending_job(const BendingJob& job, const Ranks& ranks) {
   log_ensemble_time(out.run, ranks);
   ranks.on_root([&] {
     const CurveColumns columns{"displacement_mm", "force_N", "force_std_N", 1e3, 1.0};
-    out.paths = write_results(c.output.directory, "bending", out.run.mean, out.run.runs,
+    OutputSet set;
+    out.paths = write_results(set, c.output.directory, "bending", out.run.mean, out.run.runs,
                               {"three-point bending", c.root.text(), c.specimens.seeds, {}}, columns);
     out.supports_csv = (std::filesystem::path(c.output.directory) / "supports.csv").string();
-    write_file_atomically(out.supports_csv, support_forces_csv(out.run));
+    set.write(out.supports_csv, support_forces_csv(out.run));
     std::vector<std::pair<std::string, std::string>> series = {{"simulated (mean of specimens)", out.paths.csv}};
     if (!c.output.measured_curve.empty()) series.insert(series.begin(), {"measured", c.output.measured_curve});
-    plot_curves(out.paths.png, series, "three-point bending",
+    plot_curves(set, out.paths.png, series, "three-point bending",
                 {"--xlabel", "punch displacement [mm]", "--ylabel", "force [N]"});
+    set.commit();
   });
   return out;
 }

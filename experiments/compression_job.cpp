@@ -41,12 +41,14 @@ CompressionJobResult run_compression_job(const CompressionJob& job, const Ranks&
   for (const auto& r : out.run.runs) log_summary(r.summary);
   log_ensemble_time(out.run, ranks);
   ranks.on_root([&] {
-    out.paths = write_results(c.output.directory, "compression", out.run.mean, out.run.runs,
+    OutputSet set;
+    out.paths = write_results(set, c.output.directory, "compression", out.run.mean, out.run.runs,
                               {"compression", c.root.text(), c.specimens.seeds, {}});
     std::vector<std::pair<std::string, std::string>> series = {{"simulated (mean of specimens)", out.paths.csv}};
     if (!c.output.measured_curve.empty()) series.insert(series.begin(), {"measured", c.output.measured_curve});
-    plot_curves(out.paths.png, series,
+    plot_curves(set, out.paths.png, series,
                 fmt::format("uniaxial compression, {}", std::filesystem::path(c.path).stem().string()));
+    set.commit();
   });
   return out;
 }

@@ -75,9 +75,10 @@ ExportJobResult run_export_job(const ExportJob& job) {
   }
   r.particles = packing.position.size();
   r.bonds = packing.bond_first.size();
+  OutputSet set;  // the CSV pair and the LAMMPS file: all replaced, or none
   if (!job.particles_csv.empty()) {
-    write_file_atomically(job.particles_csv, particles_csv(packing, job.options));
-    write_file_atomically(job.bonds_csv, bonds_csv(packing, job.options));
+    set.write(job.particles_csv, particles_csv(packing, job.options));
+    set.write(job.bonds_csv, bonds_csv(packing, job.options));
     r.written.push_back(job.particles_csv), r.written.push_back(job.bonds_csv);
   }
   if (!job.lammps_data.empty()) {
@@ -85,9 +86,10 @@ ExportJobResult run_export_job(const ExportJob& job) {
       r.warnings.push_back(fmt::format("{}: atom style sphere has no bonds: the {} bonds are not in the file (create "
                                        "them in LAMMPS, or export bpm/sphere)",
                                        job.lammps_data, r.bonds));
-    write_file_atomically(job.lammps_data, lammps_data(packing, job.options));
+    set.write(job.lammps_data, lammps_data(packing, job.options));
     r.written.push_back(job.lammps_data);
   }
+  set.commit();
   return r;
 }
 

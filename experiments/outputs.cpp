@@ -75,6 +75,15 @@ void write_state(h5::File& f, const std::string& g, const FinalState& s) {
 ResultPaths write_results(const std::string& dir, const std::string& stem, const Curve& mean,
                           const std::vector<Curve>& per_specimen, const std::vector<FinalState>& states,
                           const RunRecord& record, const CurveColumns& columns) {
+  OutputSet set;
+  const ResultPaths paths = write_results(set, dir, stem, mean, per_specimen, states, record, columns);
+  set.commit();
+  return paths;
+}
+
+ResultPaths write_results(OutputSet& set, const std::string& dir, const std::string& stem, const Curve& mean,
+                          const std::vector<Curve>& per_specimen, const std::vector<FinalState>& states,
+                          const RunRecord& record, const CurveColumns& columns) {
   std::filesystem::create_directories(dir);
   ResultPaths paths;
   const std::string base = (std::filesystem::path(dir) / stem).string();
@@ -86,7 +95,7 @@ ResultPaths write_results(const std::string& dir, const std::string& stem, const
                                                    for (auto v : record.seeds) s += fmt::format(" {}", v);
                                                    return s;
                                                  }())};
-  write_file_atomically(paths.csv, curve_csv(mean, header, columns));
+  set.write(paths.csv, curve_csv(mean, header, columns));
 
   std::vector<xdmf::Grid> grids;
   {
@@ -110,9 +119,9 @@ ResultPaths write_results(const std::string& dir, const std::string& stem, const
       grids.push_back(particle_grid(g, states[k].position.size()));
       grids.push_back(bond_grid(g, states[k].position.size(), states[k].bond_first.size()));
     }
-    f.close();
+    f.close(set);
   }
-  xdmf::write(paths.xdmf, std::filesystem::path(paths.h5).filename().string(), grids);
+  xdmf::write(set, paths.xdmf, std::filesystem::path(paths.h5).filename().string(), grids);
   return paths;
 }
 
@@ -151,13 +160,25 @@ FinalState read_final_state(const std::string& path, std::size_t k) {
   return s;
 }
 
-bool plot_curves(const std::string& png, const std::vector<std::pair<std::string, std::string>>& series,
-                 const std::string& title, const std::vector<std::string>& extra_args) {
+namespace {
+bool plot(const std::string& png, const std::vector<std::pair<std::string, std::string>>& series,
+          const std::string& title, const std::vector<std::string>& extra_args, const OutputSet* set) {
   std::vector<std::string> args = {png};
-  for (const auto& [label, path] : series) args.push_back(label + "=" + path);
+  for (const auto& [label, path] : series) args.push_back(label + "=" + (set ? set->staged(path) : path));
   args.insert(args.end(), {"--title", title});
   args.insert(args.end(), extra_args.begin(), extra_args.end());
   return run_python_script("plot_curves.py", args);
+}
+}  // namespace
+
+bool plot_curves(const std::string& png, const std::vector<std::pair<std::string, std::string>>& series,
+                 const std::string& title, const std::vector<std::string>& extra_args) {
+  return plot(png, series, title, extra_args, nullptr);
+}
+
+bool plot_curves(OutputSet& set, const std::string& png, const std::vector<std::pair<std::string, std::string>>& series,
+                 const std::string& title, const std::vector<std::string>& extra_args) {
+  return plot(set.external(png), series, title, extra_args, &set);
 }
 
 }  // namespace aerobpm

@@ -1,5 +1,6 @@
 #pragma once
-// Result files of a virtual experiment, all written atomically (temporary file, then rename):
+// Result files of a virtual experiment, written as one set (io/atomic_file.hpp: every file to its temporary, all
+// renamed when all are complete, so a failed run leaves the previous run's set whole):
 //   <stem>.csv            mean curve with standard deviation
 //   <stem>.h5 / .xdmf     curves (mean and per specimen), config, seeds, version, run summaries, and the final
 //                         state of every specimen (positions, bond status, residual bond strain) for ParaView
@@ -26,6 +27,11 @@ struct ResultPaths {
   std::string csv, h5, xdmf, png;
 };
 
+// Stages the CSV, HDF5 and XDMF files into set (committed by the caller, with its other files).
+ResultPaths write_results(OutputSet& set, const std::string& dir, const std::string& stem, const Curve& mean,
+                          const std::vector<Curve>& per_specimen, const std::vector<FinalState>& states,
+                          const RunRecord& record, const CurveColumns& columns = {});
+// The same as a set of their own, committed.
 ResultPaths write_results(const std::string& dir, const std::string& stem, const Curve& mean,
                           const std::vector<Curve>& per_specimen, const std::vector<FinalState>& states,
                           const RunRecord& record, const CurveColumns& columns = {});
@@ -33,7 +39,7 @@ ResultPaths write_results(const std::string& dir, const std::string& stem, const
 // The same for the runs of an ensemble (anything with a curve, a summary and a final state): their curves, final
 // states and summaries under record.
 template <class Run>
-ResultPaths write_results(const std::string& dir, const std::string& stem, const Curve& mean,
+ResultPaths write_results(OutputSet& set, const std::string& dir, const std::string& stem, const Curve& mean,
                           const std::vector<Run>& runs, RunRecord record, const CurveColumns& columns = {}) {
   std::vector<Curve> curves;
   std::vector<FinalState> states;
@@ -42,7 +48,15 @@ ResultPaths write_results(const std::string& dir, const std::string& stem, const
     states.push_back(r.final_state);
     record.summaries.push_back(summary_fields(r.summary));
   }
-  return write_results(dir, stem, mean, curves, states, record, columns);
+  return write_results(set, dir, stem, mean, curves, states, record, columns);
+}
+template <class Run>
+ResultPaths write_results(const std::string& dir, const std::string& stem, const Curve& mean,
+                          const std::vector<Run>& runs, RunRecord record, const CurveColumns& columns = {}) {
+  OutputSet set;
+  const ResultPaths paths = write_results(set, dir, stem, mean, runs, std::move(record), columns);
+  set.commit();
+  return paths;
 }
 
 // The final state of specimen k of a result file (write_results), checked: shapes, bond ends, finite positions,
@@ -53,6 +67,10 @@ FinalState read_final_state(const std::string& path, std::size_t k);
 // Plots CSV curves (label, path) into png with scripts/plot_curves.py; returns false (and logs why) when Python
 // or matplotlib is missing, so that a missing plot never fails a run.
 bool plot_curves(const std::string& png, const std::vector<std::pair<std::string, std::string>>& series,
+                 const std::string& title, const std::vector<std::string>& extra_args = {});
+// The same as a file of set, from the series' staged files (a figure that cannot be made removes the previous one
+// at commit: OutputSet::external).
+bool plot_curves(OutputSet& set, const std::string& png, const std::vector<std::pair<std::string, std::string>>& series,
                  const std::string& title, const std::vector<std::string>& extra_args = {});
 
 }  // namespace aerobpm

@@ -13,6 +13,8 @@
 #include <string_view>
 #include <vector>
 
+#include "io/interrupt.hpp"
+
 extern char** environ;
 
 namespace aerobpm {
@@ -55,8 +57,11 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
   }
   int status = 0;
   rusage usage{};
-  while (wait4(pid, &status, 0, &usage) < 0)
-    if (errno != EINTR) return r;
+  {
+    const InterruptForward forward(pid);  // an interrupted parent ends its child too (io/interrupt.hpp)
+    while (wait4(pid, &status, 0, &usage) < 0)
+      if (errno != EINTR) return r;
+  }
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.peak_memory_mb = double(usage.ru_maxrss) / 1024.0;  // Linux reports kilobytes
   if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);

@@ -5,6 +5,7 @@ add_library(aerobpm_io
   config.cpp
   folder_lock.cpp
   hdf5_file.cpp
+  interrupt.cpp
   sha256.cpp
   toml_document.cpp
   xdmf.cpp

@@ -140,25 +140,40 @@ File File::open(const std::string& path) {
 
 const std::string& File::path() const { return impl_->path; }
 
+namespace {
+// The image of a file built in memory, the file closed; throws naming the path.
+std::vector<char> take_image(H5::H5File& file, const std::string& path) {
+  std::vector<char> image;
+  try {
+    file.flush(H5F_SCOPE_GLOBAL);
+    const ssize_t size = H5Fget_file_image(file.getId(), nullptr, 0);
+    if (size < 0) throw H5::FileIException("H5Fget_file_image", "cannot take the file image");
+    image.resize(std::size_t(size));
+    if (H5Fget_file_image(file.getId(), image.data(), image.size()) != size)
+      throw H5::FileIException("H5Fget_file_image", "cannot take the file image");
+    file.close();
+  } catch (const H5::Exception& e) {
+    fail(path, "/", "cannot finish the HDF5 file (" + e.getDetailMsg() + ")");
+  }
+  return image;
+}
+}  // namespace
+
 void File::close() {
   if (!impl_->in_memory) {
     impl_->file.close();
     return;
   }
-  std::vector<char> image;
-  try {
-    impl_->file.flush(H5F_SCOPE_GLOBAL);
-    const ssize_t size = H5Fget_file_image(impl_->file.getId(), nullptr, 0);
-    if (size < 0) throw H5::FileIException("H5Fget_file_image", "cannot take the file image");
-    image.resize(std::size_t(size));
-    if (H5Fget_file_image(impl_->file.getId(), image.data(), image.size()) != size)
-      throw H5::FileIException("H5Fget_file_image", "cannot take the file image");
-    impl_->file.close();
-  } catch (const H5::Exception& e) {
-    fail(impl_->path, "/", "cannot finish the HDF5 file (" + e.getDetailMsg() + ")");
-  }
+  const std::vector<char> image = take_image(impl_->file, impl_->path);
   impl_->in_memory = false;
   write_file_atomically(impl_->path, std::string_view(image.data(), image.size()));
+}
+
+void File::close(OutputSet& set) {
+  if (!impl_->in_memory) throw std::logic_error(impl_->path + ": close(OutputSet&) of a file opened for reading");
+  const std::vector<char> image = take_image(impl_->file, impl_->path);
+  impl_->in_memory = false;
+  set.write(impl_->path, std::string_view(image.data(), image.size()));
 }
 
 bool File::exists(const std::string& object) const {

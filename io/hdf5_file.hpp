@@ -17,6 +17,10 @@
 
 #include "kernel/vec3.hpp"
 
+namespace aerobpm {
+class OutputSet;
+}
+
 namespace aerobpm::h5 {
 
 class File {
@@ -33,6 +37,8 @@ class File {
   // A created file: writes it to its path (throws, naming the path and the system's reason, when that fails;
   // the previous file at the path is then untouched). An opened file: closes it.
   void close();
+  // A created file: adds its image to a set of outputs, written with the others (atomic_file.hpp).
+  void close(OutputSet& set);
   bool exists(const std::string& object) const;  // a group or dataset at this absolute path
 
   // Row-major data; columns == 1 writes a 1-D dataset, otherwise (size / columns) x columns.

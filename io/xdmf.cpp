@@ -72,6 +72,10 @@ void write(const std::string& xdmf_path, const std::string& h5_name, std::span<c
   write_file_atomically(xdmf_path, render(h5_name, grids));
 }
 
+void write(OutputSet& set, const std::string& xdmf_path, const std::string& h5_name, std::span<const Grid> grids) {
+  set.write(xdmf_path, render(h5_name, grids));
+}
+
 std::string path_beside(const std::string& h5_path) {
   return std::filesystem::path(h5_path).replace_extension(".xdmf").string();
 }

@@ -8,6 +8,10 @@
 #include <string>
 #include <vector>
 
+namespace aerobpm {
+class OutputSet;
+}
+
 namespace aerobpm::xdmf {
 
 enum class Number { float64, uint32, uint8 };
@@ -42,6 +46,9 @@ std::string render(const std::string& h5_name, std::span<const Grid> grids);
 // Writes render() to xdmf_path atomically (temporary file, then rename). h5_name is stored relative, so the pair
 // can be moved together.
 void write(const std::string& xdmf_path, const std::string& h5_name, std::span<const Grid> grids);
+
+// The same into a set of outputs (atomic_file.hpp), written with the .h5 it refers to.
+void write(OutputSet& set, const std::string& xdmf_path, const std::string& h5_name, std::span<const Grid> grids);
 
 // "dir/specimen.h5" -> "dir/specimen.xdmf".
 std::string path_beside(const std::string& h5_path);

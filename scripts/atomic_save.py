@@ -1,6 +1,7 @@
 """Figures replace their previous version only when complete: written to a temporary file in the same folder,
 flushed to the disk, then renamed (as every other output of aerobpm, io/atomic_file.hpp)."""
 import os
+import re
 
 
 def _replace(path, write):
@@ -16,7 +17,10 @@ def _replace(path, write):
 
 
 def save_figure(fig, path):
-    _replace(path, lambda tmp: fig.savefig(tmp, format=os.path.splitext(path)[1].lstrip(".") or "png"))
+    # A path may be the temporary of an output set ("fit.png.tmp123", io/atomic_file.hpp): the format is the
+    # extension before it.
+    ext = os.path.splitext(re.sub(r"\.tmp[0-9]+$", "", path))[1].lstrip(".")
+    _replace(path, lambda tmp: fig.savefig(tmp, format=ext or "png"))
 
 
 def save_text(path, text):

@@ -10,6 +10,8 @@
 
 #include <unistd.h>
 
+#include "io/atomic_file.hpp"
+
 namespace aerobpm {
 
 namespace {
@@ -293,9 +295,11 @@ void save_specimen(const std::string& path, const Specimen& s) {
   write_particles(f, s.particles);
   write_bonds(f, s.bonds);
   if (!s.provenance.empty()) write_provenance(f, s.provenance);
-  f.close();
+  OutputSet set;  // the .h5 and the .xdmf that refers to it
+  f.close(set);
   const auto grids = xdmf_grids(s.particles.size(), s.bonds.size());
-  xdmf::write(xdmf::path_beside(path), std::filesystem::path(path).filename().string(), grids);
+  xdmf::write(set, xdmf::path_beside(path), std::filesystem::path(path).filename().string(), grids);
+  set.commit();
 }
 
 Specimen load_specimen(const std::string& path) {

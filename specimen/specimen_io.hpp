@@ -22,11 +22,11 @@
 
 namespace aerobpm {
 
-// Writes path (HDF5) and path_beside(path) (XDMF), each atomically: nothing half-written is left on failure.
+// Writes path (HDF5) and path_beside(path) (XDMF) as one set (io/atomic_file.hpp): both replaced, or neither.
 void save_specimen(const std::string& path, const Specimen& specimen);
 
-// Throws if the folder of path does not exist (to check before a long generation). `what` names the output in
-// the message.
+// Throws if the folder of path does not exist, path is a folder, or path is "-" (to check before a long
+// generation). `what` names the output in the message.
 void check_writable_folder(const std::string& path, const std::string& what = "the specimen");
 
 // Reads and validates a specimen file. Errors name the file and the dataset or attribute that is missing or

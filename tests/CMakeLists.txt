@@ -25,6 +25,7 @@ aerobpm_test_program(kernel_tests
   kernel/test_walls.cpp
 )
 aerobpm_test_program(io_tests
+  io/test_output_files.cpp
   io/test_toml_document.cpp
 )
 aerobpm_test_program(specimen_tests
