@@ -4,11 +4,14 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <optional>
 #include <sstream>
@@ -38,6 +41,23 @@ constexpr std::array<Field<ImportOptions>, 3> kOptions{{
      &ImportOptions::overlap_tolerance},
 }};
 
+// The plausible geometry of a specimen, from the ranges a specimen config declares: a particle radius and a bond
+// radius within [particles] / [bonds] radius_um's range, a coordinate within the largest cylinder's length. A value
+// outside comes from a wrong --length-unit or a corrupt file, and is refused rather than simulated.
+struct Range {
+  double lo, hi;  // m
+};
+Range declared_range(const ParamSpec& spec) { return {spec.min * spec.to_si, spec.max * spec.to_si}; }
+Range twice(Range r) { return {2.0 * r.lo, 2.0 * r.hi}; }
+Range particle_radius_range() { return declared_range(declared(particle_params(), "radius_um")); }
+Range bond_radius_range() { return declared_range(declared(bond_params(), "radius_um")); }
+double max_coordinate() { return declared_range(declared(cylinder_params(), "length_mm")).hi; }
+// A bond joins two spheres whose surfaces are at most their two radii apart (the generator's bonds span about
+// 1.2 (r_i + r_j)), and its L0 is within a strain of -0.5 to 1 of the centre distance (a strain beyond the
+// largest yield strain of 1 would break it at once).
+constexpr double kMaxBondSpan = 2.0;  // centre distance / (r_i + r_j)
+constexpr double kMinLength0 = 0.5, kMaxLength0 = 2.0;  // L0 / centre distance
+
 [[noreturn]] void fail_at(const std::string& file, std::size_t line, const std::string& what) {
   throw std::runtime_error(fmt::format("{}:{}: {}", file, line, what));
 }
@@ -53,6 +73,7 @@ struct TextFile {
 };
 
 TextFile read_text(const std::string& path) {
+  if (std::filesystem::is_directory(path)) fail_in(path, "is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw_system_error(path, "cannot open");
   std::stringstream buffer;
@@ -121,6 +142,13 @@ std::optional<std::int64_t> to_integer(std::string_view s) {
   return v;
 }
 
+// Metres per unit of a length, and where it comes from (for messages: "--length-unit 1e-06").
+struct Unit {
+  double metres = 1.0;
+  std::string shown;
+};
+Unit option_unit(double metres) { return {metres, fmt::format("--length-unit {}", metres)}; }
+
 // Readers of one field of a line that fail naming the file, the line, the column and the text.
 struct LineReader {
   const std::string& file;
@@ -141,38 +169,98 @@ struct LineReader {
     if (!v) fail_at(file, line, fmt::format("{} '{}' is not an integer", column, text));
     return *v;
   }
+  // A positive length in metres (the file's value times the length unit) within the plausible range.
+  double size(std::string_view text, std::string_view column, const Unit& unit, Range range) const {
+    return within(positive(text, column), text, column, unit, range);
+  }
+  // A coordinate in metres within +-max_coordinate().
+  double coordinate(std::string_view text, std::string_view column, const Unit& unit) const {
+    return within(finite(text, column), text, column, unit, {-max_coordinate(), max_coordinate()});
+  }
+  double within(double value, std::string_view text, std::string_view column, const Unit& unit, Range range) const {
+    const double v = value * unit.metres;
+    if (!(v >= range.lo && v <= range.hi))
+      fail_at(file, line,
+              fmt::format("{} = {} is {:.6g} m with {}, outside the plausible range [{:g}, {:g}] m (check the "
+                          "length unit)",
+                          column, text, v, unit.shown, range.lo, range.hi));
+    return v;
+  }
 };
 
 // ---- CSV ----
 
-// The columns of a CSV file from its header: each name's position; required and optional names only.
-std::vector<int> csv_columns(const std::string& file, std::size_t line, std::string_view header,
-                             const std::vector<std::string_view>& required,
-                             const std::vector<std::string_view>& optional, std::string_view kind) {
+// A column of a CSV header: its position (-1: absent) and, for a length, its unit (from a suffix of its name,
+// "x_um", else the --length-unit), and the name as the header writes it (for messages).
+struct CsvColumn {
+  int at = -1;
+  Unit unit;
+  std::string name;
+};
+
+// Length columns may name their unit, as MUSEN's and LIGGGHTS's exports do: x_m, radius_mm, L0_um.
+constexpr std::array<std::pair<std::string_view, double>, 3> kUnitSuffixes{{{"m", 1.0}, {"mm", 1e-3}, {"um", 1e-6}}};
+constexpr std::array<std::string_view, 5> kLengthColumns{"x", "y", "z", "radius", "length0"};
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+// The declared name a header field stands for ("X_mm" -> "x" in mm, "L0" -> "length0"); the name itself when it is
+// none of them (then not found).
+std::pair<std::string, std::optional<double>> column_meaning(std::string_view field) {
+  std::string name = lower(field);
+  std::optional<double> unit;
+  for (const auto& [suffix, metres] : kUnitSuffixes) {
+    const std::string tail = "_" + std::string(suffix);
+    if (name.size() > tail.size() && name.ends_with(tail)) {
+      std::string base = name.substr(0, name.size() - tail.size());
+      if (base == "l0") base = "length0";
+      if (std::find(kLengthColumns.begin(), kLengthColumns.end(), base) == kLengthColumns.end()) continue;
+      name = base, unit = metres;
+      break;
+    }
+  }
+  if (name == "l0") name = "length0";
+  return {name, unit};
+}
+
+// The columns of a CSV file from its header: each declared name's position and unit; required and optional names
+// only.
+std::vector<CsvColumn> csv_columns(const std::string& file, std::size_t line, std::string_view header,
+                                   const std::vector<std::string_view>& required,
+                                   const std::vector<std::string_view>& optional, std::string_view kind,
+                                   const Unit& length_unit) {
   std::vector<std::string_view> names = required;
   names.insert(names.end(), optional.begin(), optional.end());
-  std::vector<int> position(names.size(), -1);
+  std::vector<CsvColumn> columns(names.size());
   const std::vector<std::string_view> fields = split_commas(header);
   const auto accepted = [&] {
     std::string s;
     for (auto n : required) s += fmt::format("{}{}", s.empty() ? "" : ", ", n);
     for (auto n : optional) s += fmt::format(", {} (optional)", n);
-    return s;
+    return s + ", any order; a length column may name its unit: x_m, x_mm, x_um; L0 stands for length0";
   };
   for (std::size_t c = 0; c < fields.size(); ++c) {
-    const auto it = std::find(names.begin(), names.end(), fields[c]);
+    const auto [name, unit] = column_meaning(fields[c]);
+    const auto it = std::find(names.begin(), names.end(), name);
     if (it == names.end())
-      fail_at(file, line, fmt::format("unknown column '{}' in the header of a {} file (its columns: {}, any order)",
-                                      fields[c], kind, accepted()));
-    int& p = position[static_cast<std::size_t>(it - names.begin())];
-    if (p >= 0) fail_at(file, line, fmt::format("column '{}' appears twice in the header", fields[c]));
-    p = static_cast<int>(c);
+      fail_at(file, line, fmt::format("unknown column '{}' in the header of a {} file (its columns: {})", fields[c],
+                                      kind, accepted()));
+    CsvColumn& col = columns[static_cast<std::size_t>(it - names.begin())];
+    if (col.at >= 0)
+      fail_at(file, line, fmt::format("column '{}' appears twice in the header (also as '{}')", fields[c], col.name));
+    col.at = static_cast<int>(c);
+    col.name = std::string(fields[c]);
+    col.unit = unit ? Unit{*unit, fmt::format("its unit, {} m", *unit)} : length_unit;
   }
   for (std::size_t k = 0; k < required.size(); ++k)
-    if (position[k] < 0)
-      fail_at(file, line, fmt::format("the header lacks column '{}' (a {} file has the columns: {}, any order)",
-                                      required[k], kind, accepted()));
-  return position;
+    if (columns[k].at < 0)
+      fail_at(file, line, fmt::format("the header lacks column '{}' (a {} file has the columns: {})", required[k],
+                                      kind, accepted()));
+  return columns;
 }
 
 bool skipped_csv_line(std::string_view line) {
@@ -180,17 +268,18 @@ bool skipped_csv_line(std::string_view line) {
   return t.empty() || t.front() == '#';
 }
 
-// Calls row(reader, fields) for every data line; returns the column positions of the header.
+// Calls row(reader, fields, columns) for every data line; returns the columns of the header.
 template <class Row>
-std::vector<int> for_each_csv_row(const TextFile& f, const std::vector<std::string_view>& required,
-                                  const std::vector<std::string_view>& optional, std::string_view kind, Row&& row) {
-  std::vector<int> columns;
+std::vector<CsvColumn> for_each_csv_row(const TextFile& f, const std::vector<std::string_view>& required,
+                                        const std::vector<std::string_view>& optional, std::string_view kind,
+                                        const Unit& length_unit, Row&& row) {
+  std::vector<CsvColumn> columns;
   std::size_t header_fields = 0;
   for (std::size_t k = 0; k < f.lines.size(); ++k) {
     const std::string_view line = f.lines[k];
     if (skipped_csv_line(line)) continue;
     if (columns.empty()) {
-      columns = csv_columns(f.path, k + 1, line, required, optional, kind);
+      columns = csv_columns(f.path, k + 1, line, required, optional, kind, length_unit);
       header_fields = split_commas(line).size();
       continue;
     }
@@ -258,6 +347,7 @@ struct LammpsHeader {
   std::int64_t angles = 0, dihedrals = 0, impropers = 0, angle_types = 0, dihedral_types = 0, improper_types = 0;
   std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0};
   bool triclinic = false;
+  std::map<std::string, std::size_t> line_of;  // the line of each count ("atoms" -> 3)
 };
 
 // The line without its comment, and the comment (after '#') trimmed.
@@ -282,6 +372,7 @@ void read_header_line(const std::string& file, std::size_t line, std::string_vie
   const auto count = [&](std::int64_t& out) {
     if (numbers != 1) fail_at(file, line, fmt::format("'{}' needs one count before it", keyword));
     out = r.integer(words[0], keyword);
+    h.line_of[keyword] = line;
     if (out < 0) fail_at(file, line, fmt::format("{} = {} must be >= 0", keyword, out));
   };
   std::int64_t ignored = 0;
@@ -319,6 +410,23 @@ void read_header_line(const std::string& file, std::size_t line, std::string_vie
   }
 }
 
+// A bond's span, L0 and radius against its two spheres (the limits above); refuse(what) throws, naming the bond.
+template <class Refuse>
+void check_bond_geometry(double d, double l0, double r, double r_i, double r_j, const Refuse& refuse) {
+  if (d > kMaxBondSpan * (r_i + r_j))
+    refuse(fmt::format(": their centres are {:.6g} m apart, {:.4g} times the sum of their radii {:.6g} m; a bond "
+                       "joins spheres at most {:g} times that apart (a corrupt file or a wrong particle id?)",
+                       d, d / (r_i + r_j), r_i + r_j, kMaxBondSpan));
+  if (l0 < kMinLength0 * d || l0 > kMaxLength0 * d)
+    refuse(fmt::format(": length0 {:.6g} m is {:.4g} times their centre distance {:.6g} m; it must be between {:g} "
+                       "and {:g} times it (check the length unit)",
+                       l0, l0 / d, d, kMinLength0, kMaxLength0));
+  if (r > std::min(r_i, r_j) * (1.0 + 1e-12))
+    refuse(fmt::format(": radius {:.6g} m is larger than the smaller particle radius {:.6g} m; a bond is at most "
+                       "as wide as the spheres it joins",
+                       r, std::min(r_i, r_j)));
+}
+
 }  // namespace
 
 Fields<ImportOptions> import_option_params() { return kOptions; }
@@ -331,25 +439,28 @@ ImportedPacking read_csv_packing(const std::string& particles_csv, const std::st
   p.bond_file = bonds_csv;
   const TextFile pf = read_text(particles_csv);
   p.particle_sha256 = pf.sha256;
-  for_each_csv_row(pf, {"id", "x", "y", "z", "radius"}, {}, "particles",
-                   [&](const LineReader& r, const auto& fields, const std::vector<int>& col) {
-                     p.id.push_back(r.integer(fields[col[0]], "id"));
-                     p.position.push_back(Vec3(r.finite(fields[col[1]], "x") * o.length_unit,
-                                               r.finite(fields[col[2]], "y") * o.length_unit,
-                                               r.finite(fields[col[3]], "z") * o.length_unit));
-                     p.radius.push_back(r.positive(fields[col[4]], "radius") * o.length_unit);
+  const Unit unit = option_unit(o.length_unit);
+  for_each_csv_row(pf, {"id", "x", "y", "z", "radius"}, {}, "particles", unit,
+                   [&](const LineReader& r, const auto& fields, const std::vector<CsvColumn>& col) {
+                     const auto field = [&](std::size_t k) { return fields[std::size_t(col[k].at)]; };
+                     const auto length = [&](std::size_t k) { return r.coordinate(field(k), col[k].name, col[k].unit); };
+                     p.id.push_back(r.integer(field(0), col[0].name));
+                     p.position.push_back(Vec3(length(1), length(2), length(3)));
+                     p.radius.push_back(r.size(field(4), col[4].name, col[4].unit, particle_radius_range()));
                      p.line.push_back(r.line);
                    });
   if (bonds_csv.empty()) return p;
   const TextFile bf = read_text(bonds_csv);
   p.bond_sha256 = bf.sha256;
-  for_each_csv_row(bf, {"id1", "id2"}, {"radius", "length0"}, "bonds",
-                   [&](const LineReader& r, const auto& fields, const std::vector<int>& col) {
-                     p.bond_a.push_back(r.integer(fields[col[0]], "id1"));
-                     p.bond_b.push_back(r.integer(fields[col[1]], "id2"));
-                     p.bond_radius.push_back(col[2] >= 0 ? r.positive(fields[col[2]], "radius") * o.length_unit : kNaN);
+  for_each_csv_row(bf, {"id1", "id2"}, {"radius", "length0"}, "bonds", unit,
+                   [&](const LineReader& r, const auto& fields, const std::vector<CsvColumn>& col) {
+                     const auto field = [&](std::size_t k) { return fields[std::size_t(col[k].at)]; };
+                     p.bond_a.push_back(r.integer(field(0), col[0].name));
+                     p.bond_b.push_back(r.integer(field(1), col[1].name));
+                     p.bond_radius.push_back(
+                         col[2].at >= 0 ? r.size(field(2), col[2].name, col[2].unit, bond_radius_range()) : kNaN);
                      p.bond_length0.push_back(
-                         col[3] >= 0 ? r.positive(fields[col[3]], "bond length length0") * o.length_unit : kNaN);
+                         col[3].at >= 0 ? r.positive(field(3), col[3].name) * col[3].unit.metres : kNaN);
                      p.bond_line.push_back(r.line);
                    });
   return p;
@@ -361,6 +472,7 @@ ImportedPacking read_lammps_data(const std::string& path, const ImportOptions& o
   p.format = "lammps-data";
   p.particle_file = p.bond_file = path;
   p.particle_sha256 = f.sha256;
+  const Unit unit = option_unit(o.length_unit);
   if (f.lines.empty()) fail_in(path, "empty file (a LAMMPS data file starts with a title line, then its header)");
   LammpsHeader h;
   std::size_t k = 1;  // line 1 is the title
@@ -387,17 +499,19 @@ ImportedPacking read_lammps_data(const std::string& path, const ImportOptions& o
       fail_at(path, section_line, fmt::format("a second '{}' section", name));
     seen.push_back(name);
     std::int64_t count = 0;
-    if (name == "Atoms" || name == "Velocities") count = h.atoms;
-    else if (name == "Masses" || name == "Pair Coeffs") count = h.atom_types;
-    else if (name == "PairIJ Coeffs") count = h.atom_types * (h.atom_types + 1) / 2;
-    else if (name == "Bonds") count = h.bonds;
-    else if (name == "Bond Coeffs") count = h.bond_types;
-    else if (name == "Angles") count = h.angles;
-    else if (name == "Angle Coeffs") count = h.angle_types;
-    else if (name == "Dihedrals") count = h.dihedrals;
-    else if (name == "Dihedral Coeffs") count = h.dihedral_types;
-    else if (name == "Impropers") count = h.impropers;
-    else if (name == "Improper Coeffs") count = h.improper_types;
+    std::string count_key;  // the header line that declares the count
+    const auto counted = [&](std::int64_t n, const char* key) { count = n, count_key = key; };
+    if (name == "Atoms" || name == "Velocities") counted(h.atoms, "atoms");
+    else if (name == "Masses" || name == "Pair Coeffs") counted(h.atom_types, "atom types");
+    else if (name == "PairIJ Coeffs") counted(h.atom_types * (h.atom_types + 1) / 2, "atom types");
+    else if (name == "Bonds") counted(h.bonds, "bonds");
+    else if (name == "Bond Coeffs") counted(h.bond_types, "bond types");
+    else if (name == "Angles") counted(h.angles, "angles");
+    else if (name == "Angle Coeffs") counted(h.angle_types, "angle types");
+    else if (name == "Dihedrals") counted(h.dihedrals, "dihedrals");
+    else if (name == "Dihedral Coeffs") counted(h.dihedral_types, "dihedral types");
+    else if (name == "Impropers") counted(h.impropers, "impropers");
+    else if (name == "Improper Coeffs") counted(h.improper_types, "improper types");
     else
       fail_at(path, section_line,
               fmt::format("section '{}' is not read by aerobpm (it reads Atoms and Bonds, and skips Masses, "
@@ -425,6 +539,14 @@ ImportedPacking read_lammps_data(const std::string& path, const ImportOptions& o
                                                    read, count, name, section_line));
       const auto [entry, entry_comment] = split_comment(f.lines[k]);
       if (entry.empty()) continue;
+      // Entries start with a number: a word is the next section's name, the header's count too large.
+      if (starts_section(entry))
+        fail_at(path, k + 1,
+                fmt::format("'{}' begins a section after {} of the {} entries of section '{}' (line {}) that the "
+                            "header declares{}: correct the count '{} {}', or add the missing entries",
+                            entry, read, count, name, section_line,
+                            h.line_of.count(count_key) ? fmt::format(" on line {}", h.line_of[count_key]) : "",
+                            count, count_key));
       ++read;
       const LineReader r{path, k + 1};
       const std::vector<std::string_view> w = split_words(entry);
@@ -446,11 +568,11 @@ ImportedPacking read_lammps_data(const std::string& path, const ImportOptions& o
             case AtomColumn::id: id = r.integer(w[c], "atom-ID"); break;
             case AtomColumn::type: r.integer(w[c], "atom-type"); break;
             case AtomColumn::molecule: r.integer(w[c], "molecule-ID"); break;
-            case AtomColumn::diameter: radius = 0.5 * r.positive(w[c], "diameter") * o.length_unit; break;
+            case AtomColumn::diameter: radius = 0.5 * r.size(w[c], "diameter", unit, twice(particle_radius_range())); break;
             case AtomColumn::density: density = r.positive(w[c], "density") * o.density_unit; break;
-            case AtomColumn::x: x.x() = r.finite(w[c], "x") * o.length_unit; break;
-            case AtomColumn::y: x.y() = r.finite(w[c], "y") * o.length_unit; break;
-            case AtomColumn::z: x.z() = r.finite(w[c], "z") * o.length_unit; break;
+            case AtomColumn::x: x.x() = r.coordinate(w[c], "x", unit); break;
+            case AtomColumn::y: x.y() = r.coordinate(w[c], "y", unit); break;
+            case AtomColumn::z: x.z() = r.coordinate(w[c], "z", unit); break;
             case AtomColumn::charge: r.finite(w[c], "q"); break;
           }
         }
@@ -462,6 +584,10 @@ ImportedPacking read_lammps_data(const std::string& path, const ImportOptions& o
               fail_at(path, k + 1, "non-zero image flags in a triclinic box: unwrap the positions first");
             x[a] += static_cast<double>(image) * (h.hi[a] - h.lo[a]) * o.length_unit;
           }
+          if (!(x.cwiseAbs().maxCoeff() <= max_coordinate()))
+            fail_at(path, k + 1, fmt::format("the image flags move the centre to ({:.6g}, {:.6g}, {:.6g}) m, outside "
+                                             "the plausible range [{:g}, {:g}] m",
+                                             x.x(), x.y(), x.z(), -max_coordinate(), max_coordinate()));
         }
         p.id.push_back(id);
         p.position.push_back(x);
@@ -586,12 +712,13 @@ ImportResult build_imported_specimen(const ImportedPacking& in, const GeneratorS
       const std::uint32_t i = e.first, j = e.second;
       // As the generator: L0 the centre distance, radius min(r_b, r_i, r_j) (specimen/bonding.cpp).
       const double given_l0 = in.bond_length0[e.source], given_r = in.bond_radius[e.source];
-      const double l0 = std::isnan(given_l0) ? (p.position[i] - p.position[j]).norm() : given_l0;
+      const double d = (p.position[i] - p.position[j]).norm();
+      const double l0 = std::isnan(given_l0) ? d : given_l0;
       const double r = std::isnan(given_r) ? std::min({config.bond_radius, p.radius[i], p.radius[j]}) : given_r;
-      if (!(l0 > 0.0))
-        fail_at(in.bond_file, in.bond_line[e.source],
-                fmt::format("bond between particles id {} and id {} has length {} m; it must be > 0",
-                            in.bond_a[e.source], in.bond_b[e.source], l0));
+      const std::string bond = fmt::format("bond between particles id {} and id {}", ids[i], ids[j]);
+      const auto refuse = [&](const std::string& what) { fail_at(in.bond_file, in.bond_line[e.source], bond + what); };
+      if (!(l0 > 0.0)) refuse(fmt::format(" has length {} m; it must be > 0", l0));
+      check_bond_geometry(d, l0, r, p.radius[i], p.radius[j], refuse);
       b.add(i, j, l0, r, m.bond_youngs, m.bond_poisson);
     }
   }

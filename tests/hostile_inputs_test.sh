@@ -259,6 +259,39 @@ expect 1 "nowhere/imp.h5: cannot write the specimen: folder nowhere does not exi
   "$aerobpm" import spec_ok.toml --csv particles.csv bonds.csv -o nowhere/imp.h5
 expect 106 "one source" "import without a source" -- "$aerobpm" import spec_ok.toml -o imp.h5
 expect 0 "wrote imp.h5" "import of two bonded particles" -- "$aerobpm" import spec_ok.toml --csv particles.csv bonds.csv -o imp.h5
+# Geometry no specimen has: sizes beyond the plausible range (a wrong length unit), bonds that cannot join their
+# spheres, a header count that does not match its section.
+printf 'id,x,y,z,radius\n1,0,0,5e297,4e296\n2,1e300,0,5e297,4e296\n' > far.csv
+expect 1 "far.csv:2: z = 5e297 is 5e\+297 m with --length-unit 1, outside the plausible range \[-10, 10\] m" \
+  "coordinates times 1e300" -- "$aerobpm" import spec_ok.toml --csv far.csv bonds.csv -o imp.h5
+expect 1 "particles.csv:2: radius = 4e-4 is 4e-10 m with --length-unit 1e-06, outside the plausible range \[1e-08, 1\] m" \
+  "a file in metres read as micrometres" -- "$aerobpm" import spec_ok.toml --csv particles.csv bonds.csv --length-unit 1e-6 -o imp.h5
+printf 'id1,id2,length0\n1,2,1\n' > l0.csv
+expect 1 "l0.csv:2: bond between particles id 1 and id 2: length0 1 m is 1000 times their centre distance 0.001 m; it must be between 0.5 and 2" \
+  "a bond length0 times 1000" -- "$aerobpm" import spec_ok.toml --csv particles.csv l0.csv -o imp.h5
+printf 'id,x,y,z,radius\n1,0,0,0.005,5e-4\n2,5e-3,0,0.005,5e-4\n' > apart.csv
+expect 1 "bonds.csv:2: bond between particles id 1 and id 2: their centres are 0.005 m apart, 5 times the sum of their radii 0.001 m; a bond joins spheres at most 2 times" \
+  "a bond 5 mm long between 1 mm spheres" -- "$aerobpm" import spec_ok.toml --csv apart.csv bonds.csv -o imp.h5
+printf 'id1,id2,radius\n1,2,0.4\n' > wide.csv
+expect 1 "wide.csv:2: bond between particles id 1 and id 2: radius 0.4 m is larger than the smaller particle radius 0.0004 m" \
+  "a bond radius times 1000" -- "$aerobpm" import spec_ok.toml --csv particles.csv wide.csv -o imp.h5
+lammps_three() {  # lammps_three ATOMS: three atoms (ids 1, 5, 51; 1 and 51 1 mm apart, 5 20 mm away), bond 1-51
+  printf 't\n\n%s atoms\n1 bonds\n1 atom types\n1 bond types\n\n-0.01 0.03 xlo xhi\n-0.01 0.01 ylo yhi\n' "$1"
+  printf -- '-0.01 0.02 zlo zhi\n\nAtoms # bpm/sphere\n\n1 1 1 0.0008 147 0 0 0.005\n5 1 1 0.0008 147 0.02 0 0.005\n'
+  printf '51 1 1 0.0008 147 0.001 0 0.005\n\nBonds\n\n1 1 1 51\n'
+}
+lammps_three 3 | head -c -2 > cut.data
+expect 1 "cut.data:20: bond between particles id 1 and id 5: their centres are 0.02 m apart, 25 times the sum" \
+  "a LAMMPS file cut two bytes short" -- "$aerobpm" import spec_ok.toml --lammps cut.data -o imp.h5
+lammps_three 4 > count.data
+expect 1 "count.data:18: 'Bonds' begins a section after 3 of the 4 entries of section 'Atoms' \(line 12\) that the header declares on line 3: correct the count '4 atoms'" \
+  "a LAMMPS header with a wrong atom count" -- "$aerobpm" import spec_ok.toml --lammps count.data -o imp.h5
+printf 'id,x_in,y_in,z_in,radius_in\n1,0,0,0.2,0.016\n' > inches.csv
+expect 1 "inches.csv:1: unknown column 'x_in' .*id, x, y, z, radius, any order; a length column may name its unit: x_m, x_mm, x_um" \
+  "a column with an unknown unit suffix" -- "$aerobpm" import spec_ok.toml --csv inches.csv bonds.csv -o imp.h5
+printf 'id,x\x89\x01,y,z,radius\n' > binary.csv
+expect 1 "binary.csv:1: unknown column 'x\\\\x89\\\\x01'" "binary bytes in a header, escaped" -- \
+  "$aerobpm" import spec_ok.toml --csv binary.csv bonds.csv -o imp.h5
 expect 1 "nowhere/x.data: cannot write the export" "export into a missing folder" -- \
   "$aerobpm" export imp.h5 --lammps nowhere/x.data
 expect 1 "particles.csv: .*not an HDF5|particles.csv" "export of a file that is no specimen" -- \

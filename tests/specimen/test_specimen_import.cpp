@@ -111,6 +111,18 @@ TEST_CASE("CSV: ids sorted, bonds first < second, L0 and radius as the generator
   CHECK(g.specimen.particles.position[1].x() == 1000 * 1e-6);
   CHECK(g.specimen.bonds.length0[0] == 990 * 1e-6);
   CHECK(g.specimen.bonds.radius[0] == 150 * 1e-6);
+  // Length columns may name their unit (MUSEN's and LIGGGHTS's exports do), which wins over the length unit; L0
+  // stands for length0, names are read regardless of case.
+  const ImportResult named = import_csv_text(d, "ID,X_mm,y_mm,z_m,radius_um\n1,0,0,0.005,400\n2,1,0,0.005,400\n",
+                                             "id1,id2,L0_m,radius_m\n1,2,0.00099,1.5e-4\n", um);
+  CHECK(named.specimen.particles.position[1] == Vec3(1e-3, 0, 0.005));
+  CHECK(named.specimen.particles.radius[0] == 400 * 1e-6);
+  CHECK(named.specimen.bonds.length0[0] == 0.00099);
+  CHECK(named.specimen.bonds.radius[0] == 1.5e-4);
+  CHECK_THROWS_WITH(import_csv_text(d, "id,x_in,y,z,radius\n1,0,0,0,1\n", "id1,id2\n1,2\n"),
+                    Catch::Contains("p.csv:1: unknown column 'x_in'") && Catch::Contains("x_m, x_mm, x_um"));
+  CHECK_THROWS_WITH(import_csv_text(d, "id,x,x_mm,y,z,radius\n1,0,0,0,0,1\n", "id1,id2\n1,2\n"),
+                    Catch::Contains("p.csv:1: column 'x_mm' appears twice in the header (also as 'x')"));
   // The particles stick out of cg_300's cylinder (12.2 mm wide, centred on the origin)? x up to 2.4 mm: no.
   CHECK(r.warnings.empty());
   // Saved and loaded: the provenance is kept.
@@ -205,7 +217,7 @@ TEST_CASE("CSV errors name the file, the line and the culprit", "[import]") {
   fails("id,x,y,radius\n", kBonds, "p.csv:1", "lacks column 'z'");
   fails("id,x,y,z,radius,colour\n", kBonds, "p.csv:1", "unknown column 'colour'");
   fails("# only a comment\n", kBonds, "p.csv", "no header line");
-  fails(kParticles, "id1,id2,length0\n10,20,0\n", "b.csv:2", "bond length length0 = 0 must be > 0");
+  fails(kParticles, "id1,id2,length0\n10,20,0\n", "b.csv:2", "length0 = 0 must be > 0");
   fails(kParticles, "id1,id2,length0\n10,20,-1e-3\n", "b.csv:2", "must be > 0");
   fails(kParticles, "id1,id2,radius\n10,20,1e-3\n10,x,1e-3\n", "b.csv:3", "id2 'x' is not an integer");
   // Within the tolerance an overlap is accepted and recorded.
