@@ -53,7 +53,7 @@ void add_export_command(CLI::App& app) {
   cmd->add_option("--lammps", opt->job.lammps_data, "the LAMMPS data file to write");
   cmd->add_option("--atom-style", opt->job.options.atom_style, "LAMMPS atom style (default bpm/sphere)")
       ->check(CLI::IsMember(export_atom_styles()));
-  cmd->add_option("--specimen", opt->job.specimen, "which specimen's final state of a result file (default 0)");
+  cmd->add_option("--specimen", opt->job.specimen, "which specimen's final state of a result file, 1 to N as the run's log counts them (default 1)");
   cmd->add_option("--length-unit", opt->length_unit, "metres per length unit written, e.g. 1e-6 (default 1)");
   cmd->add_option("--density-unit", opt->density_unit, "kg/m^3 per density unit written, e.g. 1000 (default 1)");
   cmd->footer("Layouts and units: docs/import_export.md. The round trip is exact with the default length unit.");

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -119,6 +120,9 @@ MeasuredCurve parse_measured_curve(const std::string& text, const std::string& s
 }
 
 MeasuredCurve read_measured_curve(const std::string& path, RequiredBranches required) {
+  // A folder opens as a stream that reads nothing: said as it is, not as a file without a header.
+  if (std::filesystem::is_directory(path))
+    throw std::runtime_error(fmt::format("{}: is a folder, not a curve file (give the CSV file of the measured curve)", path));
   std::ifstream f(path);
   if (!f) throw std::runtime_error(fmt::format("{}: cannot open the curve file", path));
   std::stringstream buf;

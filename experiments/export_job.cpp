@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <stdexcept>
 
 #include "experiments/model.hpp"
@@ -17,9 +18,16 @@ namespace aerobpm {
 namespace {
 // The final state as a packing: its broken bonds left out; L0 and radius where the file has them; the density of
 // the run's [model].
-ExportPacking final_state_packing(const std::string& path, std::size_t k, ExportJobResult& r) {
-  const FinalState s = read_final_state(path, k);
+ExportPacking final_state_packing(const std::string& path, std::optional<std::int64_t> number, ExportJobResult& r) {
   const h5::File f = h5::File::open(path);
+  std::int64_t held = 0;
+  while (f.exists(fmt::format("/final_state/specimen_{}/position", held))) ++held;
+  const std::int64_t k = number.value_or(1);
+  if (k < 1 || k > held)
+    throw std::invalid_argument(fmt::format("--specimen {}: {} holds the final states of {} specimen(s); give 1 to {} "
+                                            "(counted from 1, as the run's log counts them)",
+                                            k, path, held, held));
+  const FinalState s = read_final_state(path, static_cast<std::size_t>(k - 1));
   const std::string kind = f.has_attribute("/", "kind") ? f.string_attribute("/", "kind") : "experiment";
   ExportPacking e;
   e.description = fmt::format("final state of specimen {} of the {} result {}, exported by aerobpm {}", k, kind, path,
@@ -47,6 +55,22 @@ ExportPacking final_state_packing(const std::string& path, std::size_t k, Export
   r.source = fmt::format("final state of specimen {} of the {} result", k, kind);
   return e;
 }
+// Two outputs at one path would leave only the last one written (the bonds in place of the particles), and an
+// output at the input's path would replace what is being read.
+void check_distinct_outputs(const ExportJob& job) {
+  namespace fs = std::filesystem;
+  const std::vector<std::pair<std::string, std::string>> paths = {
+      {"the input", job.input}, {"--csv (particles)", job.particles_csv}, {"--csv (bonds)", job.bonds_csv},
+      {"--lammps", job.lammps_data}};
+  for (std::size_t a = 0; a < paths.size(); ++a)
+    for (std::size_t b = a + 1; b < paths.size(); ++b) {
+      if (paths[a].second.empty() || paths[b].second.empty()) continue;
+      std::error_code ec;
+      if (fs::weakly_canonical(paths[a].second, ec) == fs::weakly_canonical(paths[b].second, ec))
+        throw std::invalid_argument(fmt::format("{} and {} name the same file {}: give each output a file of its own",
+                                                paths[a].first, paths[b].first, paths[b].second));
+    }
+}
 }  // namespace
 
 ExportJobResult run_export_job(const ExportJob& job) {
@@ -54,6 +78,7 @@ ExportJobResult run_export_job(const ExportJob& job) {
     throw std::invalid_argument("--csv needs two files: the particles and the bonds");
   if (job.particles_csv.empty() && job.lammps_data.empty())
     throw std::invalid_argument("nothing to write: give --csv PARTICLES BONDS and / or --lammps FILE");
+  check_distinct_outputs(job);
   for (const std::string* out : {&job.particles_csv, &job.bonds_csv, &job.lammps_data})
     if (!out->empty()) check_writable_folder(*out, "the export");
   ExportJobResult r;
@@ -62,9 +87,9 @@ ExportJobResult run_export_job(const ExportJob& job) {
   const std::string format = f.has_attribute("/", "format") ? f.string_attribute("/", "format") : "";
   if (format == "aerobpm-specimen") {
     const Specimen s = load_specimen(job.input);
-    if (job.specimen != 0)
-      throw std::invalid_argument(fmt::format("--specimen {}: {} is a specimen file, not a result with several", 
-                                              job.specimen, job.input));
+    if (job.specimen)
+      throw std::invalid_argument(fmt::format("--specimen {}: {} is a specimen file, not a result with several",
+                                              *job.specimen, job.input));
     packing = export_packing(s, fmt::format("aerobpm specimen {}, exported by aerobpm {}", job.input, AEROBPM_VERSION));
     r.source = "specimen";
   } else if (format == "aerobpm-result") {

@@ -2,6 +2,8 @@
 // `aerobpm export`: a specimen file (generate, import) or the final state of one specimen of a result file
 // (compress, bend) as the CSV files and / or the LAMMPS data file of docs/import_export.md.
 #include <cstddef>
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,7 +13,9 @@ namespace aerobpm {
 
 struct ExportJob {
   std::string input;                    // specimen.h5 or a result's .h5 (told apart by its format attribute)
-  std::size_t specimen = 0;             // which final state of a result file
+  // Which final state of a result file, counted from 1 as the run's log counts its specimens (K is the group
+  // /final_state/specimen_{K-1}); none: the first. Not for a specimen file.
+  std::optional<std::int64_t> specimen;
   std::string particles_csv, bonds_csv;  // both or neither
   std::string lammps_data;               // optional
   ExportOptions options;
@@ -23,8 +27,9 @@ struct ExportJobResult {
   std::vector<std::string> written, warnings;
 };
 
-// Checks the output folders first, reads the input, writes every requested file atomically. Throws
-// std::runtime_error naming the file (and the dataset or option) when something is wrong.
+// Checks the outputs first (their folders; no path given twice or equal to the input), reads the input, writes
+// the requested files as one set (all replaced, or none). Throws std::runtime_error naming the file (and the
+// dataset or option) when something is wrong.
 ExportJobResult run_export_job(const ExportJob& job);
 
 }  // namespace aerobpm

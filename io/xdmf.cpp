@@ -21,13 +21,29 @@ const char* number_type(Number n) {
   return "";
 }
 
+// Names and paths as XML text: a file called "R&D <v2>.h5" must not end the element or start an entity.
+std::string escaped(std::string_view s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
 std::string data_item(const std::string& h5, const std::string& dataset, std::size_t rows, std::size_t columns,
                       Number type, const char* indent) {
   // An empty path makes a grid ParaView cannot read (it once slipped through for the final states).
   if (dataset.empty()) throw std::logic_error(fmt::format("xdmf: a data item of {} has no dataset path", h5));
   const std::string dims = columns == 1 ? fmt::format("{}", rows) : fmt::format("{} {}", rows, columns);
   return fmt::format("{}<DataItem Dimensions=\"{}\" {} Format=\"HDF\">{}:{}</DataItem>\n", indent, dims,
-                     number_type(type), h5, dataset);
+                     number_type(type), escaped(h5), escaped(dataset));
 }
 
 std::string topology(const std::string& h5, const Grid& g) {
@@ -45,14 +61,14 @@ std::string field(const std::string& h5, const Grid& g, const Field& f) {
     throw std::invalid_argument(fmt::format("xdmf: field {} has {} components; 1 or 3 are supported", f.name,
                                             f.components));
   const bool per_point = g.topology == Topology::points;
-  return fmt::format("      <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"{}\">\n", f.name,
+  return fmt::format("      <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"{}\">\n", escaped(f.name),
                      f.components == 1 ? "Scalar" : "Vector", per_point ? "Node" : "Cell") +
          data_item(h5, f.dataset, per_point ? g.points : g.lines, f.components, f.type, "        ") +
          "      </Attribute>\n";
 }
 
 std::string grid(const std::string& h5, const Grid& g) {
-  std::string out = fmt::format("    <Grid Name=\"{}\" GridType=\"Uniform\">\n", g.name);
+  std::string out = fmt::format("    <Grid Name=\"{}\" GridType=\"Uniform\">\n", escaped(g.name));
   out += topology(h5, g);
   out += "      <Geometry GeometryType=\"XYZ\">\n" +
          data_item(h5, g.geometry, g.points, 3, Number::float64, "        ") + "      </Geometry>\n";

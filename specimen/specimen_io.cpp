@@ -271,6 +271,8 @@ void check_writable_folder(const std::string& path, const std::string& what) {
   const auto refuse = [&](const std::string& why) {
     throw std::runtime_error(fmt::format("{}: cannot write {}: {}", path, what, why));
   };
+  // "-" is stdout to many tools; aerobpm writes its files atomically, which a stream cannot be.
+  if (path == "-") refuse("'-' would be a file named '-' (aerobpm writes no files to stdout); give a file name");
   std::error_code error;  // a name too long, a folder that is a file: the system's reason, not an exception
   const fs::file_status status = fs::status(path, error);
   if (error && error != std::errc::no_such_file_or_directory && error != std::errc::not_a_directory)

@@ -199,6 +199,8 @@ calibrate_with unused.toml 's/^global_points = .*/global_points = 5\nstarts = 1/
 expect 1 "unused.toml.*global_points.*would not be used with starts = 1" "a global design no start uses" -- \
   "$aerobpm" calibrate unused.toml -o "cal$cases"
 calibrate_with ok_cal.toml 's/x/x/'
+calibrate_with foldercurve.toml "s|^measured_curve = .*|measured_curve = \"$work\"|"
+expect 1 "$work: is a folder, not a curve file" "a measured curve that is a folder" -- "$aerobpm" calibrate foldercurve.toml -o "cal$cases"
 expect 1 "no_model.toml.*\[model\]" "--start file without [model]" -- "$aerobpm" calibrate ok_cal.toml --start no_model.toml -o "cal$cases"
 expect 1 "--initial-step: nan is outside the valid range \[1e-06, 10\]" "--initial-step nan" -- \
   "$aerobpm" calibrate ok_cal.toml --initial-step nan -o "cal$cases"
@@ -297,6 +299,19 @@ expect 1 "nowhere/x.data: cannot write the export" "export into a missing folder
 expect 1 "particles.csv: .*not an HDF5|particles.csv" "export of a file that is no specimen" -- \
   "$aerobpm" export particles.csv --lammps x.data
 expect 114 "--csv: At least 2 required" "export --csv with one file" -- "$aerobpm" export imp.h5 --csv only.csv
+expect 1 "--csv \(particles\) and --csv \(bonds\) name the same file same.csv" "export --csv same.csv same.csv" -- \
+  "$aerobpm" export imp.h5 --csv same.csv same.csv
+expect 1 "the input and --lammps name the same file imp.h5" "an export over its own input" -- "$aerobpm" export imp.h5 --lammps imp.h5
+expect 1 "\] -: cannot write the export: '-' would be a file named '-'" "export --lammps -" -- "$aerobpm" export imp.h5 --lammps -
+expect 1 "run_coarse/compression.h5 holds the final states of 1 specimen\(s\); give 1 to 1 \(counted from 1" \
+  "export --specimen 2 of a one-specimen result" -- "$aerobpm" export run_coarse/compression.h5 --specimen 2 --lammps k.data
+expect 1 "--specimen -1: .*give 1 to 1" "export --specimen -1" -- "$aerobpm" export run_coarse/compression.h5 --specimen -1 --lammps k.data
+expect 0 "final state of specimen 1 of the compression result" "export --specimen 1: the first, as the log counts" -- \
+  "$aerobpm" export run_coarse/compression.h5 --specimen 1 --lammps k.data
+expect 0 "wrote R&D <v2>.h5" "import into a file named 'R&D <v2>.h5'" -- \
+  "$aerobpm" import spec_ok.toml --csv particles.csv bonds.csv -o "R&D <v2>.h5"
+expect 0 "well-formed: R&D <v2>.h5:/" "its XDMF is well-formed XML naming the file" -- \
+  python3 -c 'import sys, xml.etree.ElementTree as E; t = E.parse(sys.argv[1]); print("well-formed:", t.find(".//DataItem").text)' "R&D <v2>.xdmf"
 
 echo
 echo "$cases cases, $failures failed"

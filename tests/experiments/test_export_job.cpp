@@ -82,6 +82,19 @@ TEST_CASE("export: a result's final state as CSV and LAMMPS; broken bonds left o
   CHECK_THROWS_WITH(run_export_job(again), Catch::Contains("no_such_folder") && Catch::Contains("does not exist"));
   again.lammps_data.clear();
   again.specimen = 1;
-  CHECK_THROWS_WITH(run_export_job(again), Catch::Contains("--specimen 1"));
+  CHECK_THROWS_WITH(run_export_job(again), Catch::Contains("--specimen 1") && Catch::Contains("a specimen file"));
+  // A result's specimens count from 1, as the run's log counts them; outputs at one path are refused.
+  job.specimen = 2;
+  job.lammps_data.clear();
+  CHECK(run_export_job(job).particles == 3);
+  CHECK_THAT(testing::read(d / "p.csv"), Catch::Contains("final state of specimen 2") && Catch::Contains("0.0022000000000000001"));
+  for (std::int64_t k : {0, 3, -1}) {
+    job.specimen = k;
+    CHECK_THROWS_WITH(run_export_job(job), Catch::Contains(fmt::format("--specimen {}:", k)) &&
+                                               Catch::Contains("holds the final states of 2 specimen(s); give 1 to 2"));
+  }
+  job.specimen.reset();
+  job.bonds_csv = job.particles_csv;
+  CHECK_THROWS_WITH(run_export_job(job), Catch::Contains("--csv (particles) and --csv (bonds) name the same file"));
   fs::remove_all(d);
 }
