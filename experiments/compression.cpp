@@ -39,6 +39,9 @@ double packing_radius(const Particles& p) {
   return r;
 }
 
+// Steps between progress reports besides those at the energy samples.
+constexpr int kStepsPerProgressReport = 256;
+
 void set_material(Wall& w, double youngs, double poisson) { w.youngs_modulus = youngs, w.poisson = poisson; }
 
 class CompressionProtocol {
@@ -124,15 +127,20 @@ class CompressionProtocol {
       const double stress = punch_force() / area_;
       grid.add(before, after, stress);
       dt_min_ = std::min(dt_min_, sim_.time_step()), dt_max_ = std::max(dt_max_, sim_.time_step());
-      if (loading ? after >= next_energy : after <= next_energy) {
+      const bool sample = loading ? after >= next_energy : after <= next_energy;
+      if (sample) {
         next_energy += loading ? spec_.energy_every : -spec_.energy_every;
-        const double ratio = kinetic_ratio();
-        if (loading && after > kinetic_ratio_from()) max_kinetic_ratio_ = std::max(max_kinetic_ratio_, ratio);
+        last_ratio_ = kinetic_ratio();
+        if (loading && after > kinetic_ratio_from()) max_kinetic_ratio_ = std::max(max_kinetic_ratio_, last_ratio_);
+      }
+      // Reported between the energy samples too, which a slow punch takes long to reach (Progress throttles).
+      if (sample || ++steps_unreported_ >= kStepsPerProgressReport) {
+        steps_unreported_ = 0;
         const double load_share = spec_.unload ? 0.5 : 1.0;  // of the whole run, for the time left
         const double done = loading ? load_share * after / spec_.max_strain
                                     : 0.5 + 0.5 * (spec_.max_strain - after) / spec_.max_strain;
-        progress.update(task, done, fmt::format("strain {:.3f} stress {:.4g} MPa Ekin/Eel {:.2g}", after,
-                                                stress * 1e-6, ratio));
+        progress.update(task, done, fmt::format("strain {:.4f} stress {:.4g} MPa Ekin/Eel {:.2g}", after,
+                                                stress * 1e-6, last_ratio_));
       }
       if (loading) {
         if (after >= spec_.max_strain) return;
@@ -157,6 +165,8 @@ class CompressionProtocol {
   // The slow start's speed as a fraction of the punch speed: slow_speed_ratio, raised to slow_min_speed, at most 1.
   double slow_ratio_;
   double dt_min_ = 0.0, dt_max_ = 0.0, max_kinetic_ratio_ = 0.0, final_kinetic_ratio_ = 0.0;
+  double last_ratio_ = 0.0;  // the latest energy sample, for the progress line
+  int steps_unreported_ = 0;
   double residual_strain_ = 0.0, turn_strain_ = 0.0;
 };
 }  // namespace
@@ -205,6 +215,17 @@ CompressionRun run_compression(const Specimen& specimen, const ModelSpec& model,
 
 double steps_per_grid_interval(const Specimen& specimen, const ModelSpec& model, const CompressionSpec& spec) {
   return CompressionProtocol(specimen, model, spec).steps_per_grid_interval();
+}
+
+double estimated_steps(const Specimen& specimen, const ModelSpec& model, const CompressionSpec& spec) {
+  const double per_strain = steps_per_grid_interval(specimen, model, spec) / spec.strain_spacing;
+  const double ratio = std::min(1.0, std::max(spec.slow_speed_ratio, spec.slow_min_speed / spec.punch_speed));
+  // Strain travelled, each part weighted by how much slower than full speed it runs.
+  const auto branch = [&](double slow) {
+    const double s = std::min(slow, spec.max_strain);
+    return spec.max_strain - s + s / ratio + spec.ramp_strain;  // the ramp runs at half speed on average
+  };
+  return per_strain * (branch(spec.slow_strain) + (spec.unload ? branch(spec.slow_unload_strain) : 0.0));
 }
 
 std::string punch_speed_problem(double steps, const CompressionSpec& spec) {

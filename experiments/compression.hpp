@@ -51,6 +51,9 @@ struct CompressionSpec {
   // times, with a warning. 0 for a user's own run (the error tells what to change); a calibration sets its
   // [calibration] unstable_retries, so that one pathological point of the box does not end the fit.
   int unstable_retries = 0;
+  // A test estimated to take more time steps per specimen than this is refused before it starts (a punch speed
+  // mistyped by orders of magnitude would run for days): the key to raise for a long run on purpose.
+  double max_steps = 1e9;
 };
 
 struct CompressionRun {
@@ -78,6 +81,9 @@ double steps_per_grid_interval(const Specimen& specimen, const ModelSpec& model,
 // kQuasiStaticStepsPerGridInterval samples it coarsely, at speeds far from quasi-static (a warning).
 inline constexpr double kMinStepsPerGridInterval = 1.0;
 inline constexpr double kQuasiStaticStepsPerGridInterval = 10.0;
+// The time steps of the whole test on this specimen (loading, with its slow start and ramp, and unloading as far
+// back as the turning strain, at the initial time step): an estimate, before any step, of how long it runs.
+double estimated_steps(const Specimen& specimen, const ModelSpec& model, const CompressionSpec& spec);
 // What is wrong with a speed that gives `steps` per grid interval, with the fastest speed that would do.
 std::string punch_speed_problem(double steps, const CompressionSpec& spec);
 

@@ -43,7 +43,9 @@ void Progress::update(std::size_t task, double fraction, const std::string& stat
 void Progress::draw(bool force) {
   const auto now = std::chrono::steady_clock::now();
   const double since_last = std::chrono::duration<double>(now - last_).count();
-  if (!force && since_last < (tty_ ? 0.5 : log_every_)) return;
+  // The first report is drawn at once: a run shows that it runs from its start, not after log_every_.
+  if (!force && drawn_ && since_last < (tty_ ? 0.5 : log_every_)) return;
+  drawn_ = true;
   last_ = now;
   double done = 0.0;
   for (double f : fraction_) done += f;

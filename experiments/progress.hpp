@@ -27,7 +27,7 @@ class Progress {
   std::vector<std::string> status_;
   std::chrono::steady_clock::time_point start_, last_;
   double log_every_;
-  bool tty_ = false, quiet_ = false, finished_ = false;
+  bool tty_ = false, quiet_ = false, finished_ = false, drawn_ = false;
   std::mutex mutex_;
 };
 

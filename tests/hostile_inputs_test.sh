@@ -135,6 +135,11 @@ expect 1 "fast.toml.*punch_speed_mm_s.*no sample at all; at most" "a punch so fa
 compress_with coarse.toml '[compression]' 'max_strain = 0.03' 'punch_speed_mm_s = 20000.0'
 expect 0 "coarse.toml.*punch_speed_mm_s.*far from quasi-static; at most" "a fast punch: run, with a warning" -- \
   "$aerobpm" compress coarse.toml -o run_coarse
+expect 1 "--speed: at 1e-06 mm/s the test would take about [0-9.e+]+ time steps per specimen, .* days of wall time .*more than \[compression\] max_steps = 1e\+09; give a faster punch, or raise max_steps" \
+  "--speed 1e-6: a run of days" -- "$aerobpm" compress coarse.toml --speed 1e-6 -o run
+compress_with crawl.toml '[compression]' 'punch_speed_mm_s = 0.0167'
+expect 1 "crawl.toml: \[compression\] punch_speed_mm_s \(line 5\): at 0.0167 mm/s the test would take about .*max_steps = 1e\+09" \
+  "a punch of 0.0167 mm/s" -- "$aerobpm" compress crawl.toml -o run
 compress_with strain.toml '[compression]' 'max_strain = 1.2'
 expect 1 "strain.toml.*max_strain.*\[0.0001, 0.95\]" "strain beyond the range" -- "$aerobpm" compress strain.toml -o run
 compress_with seeds.toml
