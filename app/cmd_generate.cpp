@@ -10,6 +10,7 @@
 #include <string>
 
 #include "app/commands.hpp"
+#include "io/folder_lock.hpp"
 #include "io/xdmf.hpp"
 #include "specimen/generator.hpp"
 #include "specimen/specimen_config.hpp"
@@ -39,6 +40,7 @@ void run_generate(const GenerateOptions& o) {
   if (o.config.empty() || o.output.empty())
     throw CLI::RequiredError("CONFIG and --output (give --keys alone to list the config keys)");
   check_writable_folder(o.output);  // fail now, not after the generation
+  const FileLock lock(o.output, "aerobpm generate " + o.config);  // a second run into the same file refuses at once
   std::string text;
   GeneratorSpec spec = load_generator_spec(o.config, &text);
   if (o.seed)

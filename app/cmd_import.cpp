@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "io/folder_lock.hpp"
 #include "io/xdmf.hpp"
 #include "specimen/specimen_import.hpp"
 #include "specimen/specimen_io.hpp"
@@ -32,6 +33,7 @@ void run_import(const ImportCommandOptions& o) {
   if (o.csv.empty() == o.lammps.empty())
     throw CLI::RequiredError("one source: --csv PARTICLES [BONDS] or --lammps FILE");
   check_writable_folder(o.output);  // fail now, not after reading the files
+  const FileLock lock(o.output, "aerobpm import " + o.config);  // a second run into the same file refuses at once
   ImportOptions options;
   const auto option = [&](const std::optional<double>& value, const char* key, const char* name, double& out) {
     if (value) out = option_value(declared(import_option_params(), key), *value, name);

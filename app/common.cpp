@@ -16,6 +16,33 @@ std::string experiment_keys_help(const std::string& experiment_keys) {
          experiment_keys + "\n" + describe_model_keys();
 }
 
+std::string printable(std::string_view s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c == '\n' || c == '\t' || (c >= 0x20 && c < 0x7f)) {
+      out += s[i++];
+      continue;
+    }
+    const std::size_t n = c >= 0xc2 && c < 0xe0 ? 2 : c >= 0xe0 && c < 0xf0 ? 3 : c >= 0xf0 && c < 0xf5 ? 4 : 0;
+    bool character = n > 0 && i + n <= s.size();
+    for (std::size_t k = 1; character && k < n; ++k) character = (static_cast<unsigned char>(s[i + k]) & 0xc0) == 0x80;
+    if (character) {
+      out += s.substr(i, n);
+      i += n;
+    } else {
+      out += fmt::format("\\x{:02x}", c);
+      ++i;
+    }
+  }
+  return out;
+}
+
+void add_version_flags(CLI::App& app, const std::string& version) {
+  app.set_version_flag("--version", version);
+  for (CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) sub->set_version_flag("--version", version);
+}
+
 std::string unknown_command(const CLI::App& app, int argc, char** argv) {
   if (argc < 2 || argv[1][0] == '-') return {};
   std::vector<std::string> known;

@@ -4,12 +4,22 @@
 #include <spdlog/sinks/base_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
+#include <cstdlib>
 #include <memory>
 #include <mutex>
 
 namespace aerobpm::cli {
 
+// Colours only on a colour terminal (spdlog's automatic mode: never in a pipe or a file), and never with NO_COLOR
+// set (no-color.org).
 class SplitSink : public spdlog::sinks::base_sink<std::mutex> {
+ public:
+  SplitSink() {
+    const auto mode = std::getenv("NO_COLOR") ? spdlog::color_mode::never : spdlog::color_mode::automatic;
+    out_.set_color_mode(mode);
+    err_.set_color_mode(mode);
+  }
+
  protected:
   void sink_it_(const spdlog::details::log_msg& msg) override {
     if (msg.level >= spdlog::level::warn)

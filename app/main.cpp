@@ -43,8 +43,6 @@ int main(int argc, char** argv) {
   CLI::App app{"aerobpm " AEROBPM_VERSION
                ": bonded-particle model of biopolymer aerogels - generate specimens, run virtual experiments, "
                "calibrate and predict"};
-  app.set_version_flag("--version", std::string(AEROBPM_VERSION) +
-                                        (aerobpm::built_with_mpi() ? " (with MPI)" : " (without MPI)"));
   app.require_subcommand(1);
   aerobpm::cli::add_generate_command(app);
   aerobpm::cli::add_import_command(app);
@@ -56,6 +54,8 @@ int main(int argc, char** argv) {
   aerobpm::cli::add_profile_command(app);
   aerobpm::cli::add_study_command(app);
   aerobpm::cli::add_distance_command(app);
+  aerobpm::cli::add_version_flags(app, std::string(AEROBPM_VERSION) +
+                                           (aerobpm::built_with_mpi() ? " (with MPI)" : " (without MPI)"));
   if (const std::string unknown = aerobpm::cli::unknown_command(app, argc, argv); !unknown.empty()) {
     spdlog::error("{}", unknown);
     return static_cast<int>(CLI::ExitCodes::ExtrasError);
@@ -70,7 +70,8 @@ int main(int argc, char** argv) {
     if (session->report_error(message)) spdlog::error("{}", message);
     return 1;
   } catch (const std::exception& e) {
-    if (session->report_error(e.what())) spdlog::error("{}", e.what());
+    const std::string message = aerobpm::cli::printable(e.what());
+    if (session->report_error(message)) spdlog::error("{}", message);
     return 1;
   }
   return 0;

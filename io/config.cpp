@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -12,7 +13,8 @@ namespace aerobpm {
 struct ConfigTable::State {
   std::string source;
   toml::table root;
-  std::set<std::string> used;  // "path.key" of every key read
+  std::set<std::string> used;   // "path.key" of every key read
+  std::set<std::string> asked;  // "path.key" of every key looked for, given or not: the keys the reader knows
   const toml::table empty;
 };
 
@@ -67,6 +69,7 @@ void ConfigTable::fail(std::string_view key, const std::string& message) const {
 }
 
 const toml::node* ConfigTable::get(std::string_view key) const {
+  state_->asked.insert(join(path_, key));
   const toml::node* n = table_->get(key);
   if (n) state_->used.insert(join(path_, key));
   return n;
@@ -74,7 +77,10 @@ const toml::node* ConfigTable::get(std::string_view key) const {
 
 const std::string& ConfigTable::source() const { return state_->source; }
 
-bool ConfigTable::has(std::string_view key) const { return table_->contains(key); }
+bool ConfigTable::has(std::string_view key) const {
+  state_->asked.insert(join(path_, key));
+  return table_->contains(key);
+}
 
 double ConfigTable::number(std::string_view key) const {
   const toml::node* n = get(key);
@@ -188,12 +194,44 @@ std::vector<ConfigTable> ConfigTable::tables(std::string_view key) const {
   return out;
 }
 
+namespace {
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// The known key of the same table nearest to an unknown one, if it is near enough to be a misspelling (at most a
+// third of its letters changed): " Did you mean 'seed'?".
+std::string suggestion(const std::set<std::string>& known, const std::string& table, std::string_view key) {
+  const std::string prefix = table.empty() ? "" : table + ".";
+  std::string best;
+  std::size_t best_distance = std::max<std::size_t>(1, key.size() / 3) + 1;
+  for (const std::string& k : known) {
+    if (!k.starts_with(prefix)) continue;
+    const std::string_view name = std::string_view(k).substr(prefix.size());
+    if (name.find('.') != std::string_view::npos) continue;  // a key of a table within
+    if (const std::size_t d = edit_distance(key, name); d < best_distance) best = name, best_distance = d;
+  }
+  return best.empty() ? "" : fmt::format(" Did you mean '{}'?", best);
+}
+}  // namespace
+
 void ConfigTable::finish() const {
   for (const auto& [k, v] : *table_) {
     const std::string full = join(path_, k.str());
     if (!state_->used.count(full))
-      throw ConfigError(fmt::format("{}: unknown key (check the spelling; see --help for the known keys)",
-                                    where(k.str())));
+      throw ConfigError(fmt::format("{}: unknown key.{} (See --help for the known keys.)", where(k.str()),
+                                    suggestion(state_->asked, path_, k.str())));
     if (const toml::table* t = v.as_table()) ConfigTable(state_, t, full).finish();
     if (const toml::array* a = v.as_array()) {
       std::size_t idx = 0;

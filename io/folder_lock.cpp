@@ -37,6 +37,31 @@ std::string read_holder(int fd) {
 }
 }  // namespace
 
+namespace {
+// Takes the exclusive lock of lock_path for a run described by `what`; a lock held by another process is an
+// error naming `shown` (the output) and the holder. Returns the descriptor that holds the lock.
+int take_lock(const std::string& lock_path, const std::string& shown, const std::string& what, const char* kind,
+              const char* other) {
+  const int fd = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw_system_error(shown, fmt::format("cannot write into the {}'s folder", kind));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const std::string holder = read_holder(fd);
+    ::close(fd);
+    throw std::runtime_error(
+        fmt::format("{}: the output {} is in use by {}; wait for it to finish or give {}", shown, kind, holder, other));
+  }
+  const std::time_t now = std::time(nullptr);
+  char when[32];
+  std::strftime(when, sizeof when, "%Y-%m-%d %H:%M:%S", std::localtime(&now));
+  const std::string me = fmt::format("{} (pid {}, since {})\n", what, static_cast<long>(::getpid()), when);
+  if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, me.data(), me.size(), 0) != static_cast<ssize_t>(me.size())) {
+    ::close(fd);
+    throw_system_error(shown, fmt::format("cannot write into the {}'s folder", kind));
+  }
+  return fd;
+}
+}  // namespace
+
 FolderLock::FolderLock(const std::string& folder, const std::string& what) : folder_(folder) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -44,29 +69,23 @@ FolderLock::FolderLock(const std::string& folder, const std::string& what) : fol
     throw std::runtime_error(fmt::format("{}: the output folder is a file, not a folder", folder));
   fs::create_directories(folder, ec);
   if (ec) throw std::runtime_error(fmt::format("{}: cannot create the output folder: {}", folder, ec.message()));
-  const std::string path = (fs::path(folder) / ".aerobpm.lock").string();
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw_system_error(folder, "cannot write into the output folder");
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    const std::string holder = read_holder(fd_);
-    ::close(fd_);
-    throw std::runtime_error(fmt::format("{}: the output folder is in use by {}; wait for it to finish or give "
-                                         "another output folder (-o)",
-                                         folder, holder));
-  }
-  const std::time_t now = std::time(nullptr);
-  char when[32];
-  std::strftime(when, sizeof when, "%Y-%m-%d %H:%M:%S", std::localtime(&now));
-  const std::string me = fmt::format("{} (pid {}, since {})\n", what, static_cast<long>(::getpid()), when);
-  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, me.data(), me.size(), 0) != static_cast<ssize_t>(me.size())) {
-    ::close(fd_);
-    throw_system_error(folder, "cannot write into the output folder");
-  }
+  fd_ = take_lock((fs::path(folder) / ".aerobpm.lock").string(), folder, what, "folder",
+                  "another output folder (-o)");
   remove_stale_temporaries(folder);
 }
 
 FolderLock::~FolderLock() {
   if (fd_ >= 0) ::close(fd_);  // releases the lock; the file stays for the next run
+}
+
+FileLock::FileLock(const std::string& path, const std::string& what) {
+  const std::filesystem::path p(path);
+  const std::string lock = (p.parent_path() / ("." + p.filename().string() + ".lock")).string();
+  fd_ = take_lock(lock, path, what, "file", "another output file (-o)");
+}
+
+FileLock::~FileLock() {
+  if (fd_ >= 0) ::close(fd_);
 }
 
 }  // namespace aerobpm

@@ -22,4 +22,17 @@ class FolderLock {
   int fd_ = -1;
 };
 
+// One run per output file, for the commands that write a file and not a folder (generate, import): the lock is
+// .<name>.lock beside the file, taken and reported as FolderLock's.
+class FileLock {
+ public:
+  FileLock(const std::string& path, const std::string& what);
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
+  ~FileLock();
+
+ private:
+  int fd_ = -1;
+};
+
 }  // namespace aerobpm

@@ -34,6 +34,7 @@ expect() {
   if [ "$rc" -ne "$rc_want" ]; then verdict="FAILED (exit $rc, wanted $rc_want)"
   elif ! grep -qiE -e "$pattern" $where; then verdict="FAILED (no /$pattern/ in the output)"
   elif [ "$rc_want" -ne 0 ] && grep -qiE "error" out.txt; then verdict="FAILED (an error on stdout, not stderr)"
+  elif grep -q $'\033' err.txt out.txt; then verdict="FAILED (ANSI escapes in output that is no terminal)"
   fi
   printf '| %s | %s | %s | %s |\n' "$cases" "$name" "$rc" "${message//|/\\|}"
   if [ "$verdict" != ok ]; then
@@ -102,6 +103,9 @@ specimen_with syntax.toml 's/^seed = 1/seed = = 1/'
 expect 1 "syntax.toml:5:8: TOML syntax error" "TOML syntax error" -- "$aerobpm" generate syntax.toml -o s.h5
 specimen_with unknown.toml 's/^seed = 1/seed = 1\nseeed = 2/'
 expect 1 "unknown.toml.*seeed" "misspelt key" -- "$aerobpm" generate unknown.toml -o s.h5
+specimen_with near.toml 's/^seed = 1/sead = 1/'
+expect 1 "near.toml: sead \(line [0-9]+\): unknown key. Did you mean 'seed'\?" "a misspelt key: the nearest declared one" -- \
+  "$aerobpm" generate near.toml -o s.h5
 specimen_with negative.toml 's/^diameter_mm = 12.2/diameter_mm = -12.2/'
 expect 1 "negative.toml.*diameter_mm.*\[0.01, 10000\]" "length out of range" -- "$aerobpm" generate negative.toml -o s.h5
 specimen_with string.toml 's/^length_mm = 27.8/length_mm = "long"/'
@@ -119,6 +123,7 @@ specimen_with float_seed.toml 's/^seed = 1/seed = 1.5/'
 expect 1 "float_seed.toml.*seed.*integer" "non-integer seed in the config" -- "$aerobpm" generate float_seed.toml -o s.h5
 expect 1 "--seed: '-1' is not an integer in the valid range \[0, " "--seed -1" -- "$aerobpm" generate spec_ok.toml --seed -1 -o s.h5
 expect 1 "--seed: '99999999999999999999' is not an integer" "--seed with 20 digits" -- "$aerobpm" generate spec_ok.toml --seed 99999999999999999999 -o s.h5
+expect 0 "^0\.1\.0 \(with(out)? MPI\)" "compress --version" -- "$aerobpm" compress --version
 expect 1 "a_file is a file, not a folder" "output inside a file" -- "$aerobpm" generate spec_ok.toml -o a_file/s.h5
 long=$(printf 'x%.0s' $(seq 300))
 expect 1 "x\.h5: cannot write the specimen: file name too long" "a 300-character file name" -- "$aerobpm" generate spec_ok.toml -o "$long.h5"
