@@ -173,13 +173,14 @@ PredictionJobResult run_prediction_job(const PredictionJob& job) {
   const std::vector<Specimen> specimens = make_specimens_logged(c.specimens);
 
   PredictionJobResult out;
+  OutputSet set;  // every target's files, the figure and the report replaced at once, or none
   std::vector<std::pair<std::string, std::string>> series;
   for (const auto& target : pc.targets) {
     Progress progress("predict " + target.name, specimens.size());
     PredictionItem item = predict_one(specimens, c.model, pc.law, pc.reference_density, target, job.compression,
                                       progress, pc.yield_stress_exponent);
     progress.finish();
-    out.paths.push_back(write_results(c.output.directory, "predicted_" + file_stem(target.name), item.run.mean,
+    out.paths.push_back(write_results(set, c.output.directory, "predicted_" + file_stem(target.name), item.run.mean,
                                       item.run.runs, {"prediction " + target.name, c.root.text(), c.specimens.seeds, {}}));
     if (!target.measured_curve.empty()) series.push_back({"measured " + target.name, target.measured_curve});
     series.push_back({"predicted " + target.name, out.paths.back().csv});
@@ -192,9 +193,10 @@ PredictionJobResult run_prediction_job(const PredictionJob& job) {
     out.items.push_back(std::move(item));
   }
   out.figure = (fs::path(c.output.directory) / "prediction.png").string();
-  plot_curves(out.figure, series, "prediction across crosslinking degrees (Eq. 1)");
+  plot_curves(set, out.figure, series, "prediction across crosslinking degrees (Eq. 1)");
   out.report = (fs::path(c.output.directory) / "prediction.md").string();
-  write_file_atomically(out.report, prediction_report(pc, out.items) + warnings_markdown(warnings.messages()));
+  set.write(out.report, prediction_report(pc, out.items) + warnings_markdown(warnings.messages()));
+  set.commit();
   return out;
 }
 

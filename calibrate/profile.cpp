@@ -112,8 +112,10 @@ ProfileJobResult run_profile_job(const ProfileJob& job, const Ranks& ranks) {
   ranks.on_root([&] {
     const std::filesystem::path dir(c.output.directory);
     out.csv = (dir / "profile.csv").string(), out.png = (dir / "profile.png").string();
-    write_file_atomically(out.csv, profile_csv(out.points, curve_area(measured.curve), job.optimum_file));
-    run_python_script("plot_profile.py", {out.csv, out.png});
+    OutputSet set;  // the table and its figure
+    set.write(out.csv, profile_csv(out.points, curve_area(measured.curve), job.optimum_file));
+    run_python_script("plot_profile.py", {set.staged(out.csv), set.external(out.png)});
+    set.commit();
   });
   return out;
 }

@@ -1,4 +1,5 @@
-# Files and formats: strict TOML configs, HDF5 datasets, XDMF descriptions, SHA-256, atomic files, folder locks.
+# Files and formats: strict TOML configs, HDF5 datasets, XDMF descriptions, SHA-256, atomic files and output sets,
+# folder and file locks, the handler of SIGINT / SIGTERM.
 # It reads the kernel's parameter declarations (kernel/params.hpp) and writes its Vec3 arrays (kernel/vec3.hpp).
 add_library(aerobpm_io
   atomic_file.cpp

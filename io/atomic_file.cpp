@@ -28,9 +28,7 @@ void sync_path(const std::string& path, int flags, const std::string& shown) {
   }
   ::close(fd);
 }
-}  // namespace
 
-namespace {
 // An output that is a symbolic link is written through to its target: renaming over the link itself would
 // replace the link by a plain file, and whatever the link stands for (a shared results folder) would keep the
 // old file. The temporary goes beside the target, so the rename stays within its file system.
@@ -39,6 +37,12 @@ std::string through_links(std::string path) {
   if (!std::filesystem::is_symlink(path, ec)) return path;
   const std::filesystem::path target = std::filesystem::weakly_canonical(path, ec);
   return ec ? path : target.string();
+}
+
+// Whether an output path (a link followed) is the file an AtomicFile writes.
+bool writes(const AtomicFile& f, const std::string& path) {
+  return std::filesystem::path(f.final_path()).lexically_normal() ==
+         std::filesystem::path(through_links(path)).lexically_normal();
 }
 }  // namespace
 
@@ -89,21 +93,15 @@ void write_file_atomically(const std::string& path, std::string_view text) {
   out.commit();
 }
 
-namespace {
-bool same_path(const std::string& a, const std::string& b) {
-  return std::filesystem::path(a).lexically_normal() == std::filesystem::path(b).lexically_normal();
-}
-}  // namespace
-
 std::string OutputSet::staged(const std::string& path) const {
   for (const auto& f : files_)
-    if (same_path(f->final_path(), path)) return f->temp_path();
+    if (writes(*f, path)) return f->temp_path();
   return path;
 }
 
 AtomicFile& OutputSet::add(const std::string& path) {
   for (const auto& f : files_)
-    if (same_path(f->final_path(), path))
+    if (writes(*f, path))
       throw std::invalid_argument(fmt::format("{}: named twice as an output of this run", path));
   files_.push_back(std::make_unique<AtomicFile>(path));
   return *files_.back();

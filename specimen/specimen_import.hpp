@@ -9,7 +9,9 @@
 // Every error names the file and the line: a malformed line, a non-finite coordinate, a non-finite or
 // non-positive radius, an unknown or duplicate id, a bond to a missing particle, a self-bond, a duplicate bond
 // (a-b twice, or a-b and b-a), a non-positive bond length, two particles that overlap by more than the tolerance
-// (found with a cell grid, O(N)).
+// (found with a cell grid, O(N)), a size outside the plausible range of a specimen config (a wrong length unit),
+// a bond that spans more than 2 (r_i + r_j), whose L0 is not within 0.5-2 times its centre distance or whose
+// radius exceeds its spheres'.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -49,7 +51,8 @@ struct ImportedPacking {
 };
 
 // CSV: '#' comment lines and blank lines are skipped, the first other line is the header naming the columns (any
-// order): particles id, x, y, z, radius; bonds id1, id2 and optionally radius, length0. bonds_csv may be empty
+// order, any case): particles id, x, y, z, radius; bonds id1, id2 and optionally radius, length0 (or L0); a length
+// column may name its unit (x_m, x_mm, x_um), which then wins over options.length_unit. bonds_csv may be empty
 // (no bonds file). Throws std::runtime_error "file:line: what".
 ImportedPacking read_csv_packing(const std::string& particles_csv, const std::string& bonds_csv,
                                  const ImportOptions& options);
