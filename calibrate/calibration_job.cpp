@@ -78,6 +78,8 @@ std::string calibration_fingerprint(const CalibrationJob& job) {
   // the evaluations with fewer restarts are the first ones of those with more).
   TomlDocument config = TomlDocument::parse(job.config.root.text(), job.config.path);
   for (const char* key : {"max_evaluations", "xtol_rel", "ftol_rel", "restarts"}) config.erase("calibration", key);
+  config.erase("compression", "max_steps");  // only whether a run may start, not what it computes
+  config.erase_if_empty("compression");
   std::string inputs;
   for (const LogInput& in : job.inputs) inputs += in.path + " " + in.sha256 + "\n";
   return fingerprint(config.text() + inputs + job.config.specimens.config_text + AEROBPM_VERSION + job.start_model_text +

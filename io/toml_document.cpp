@@ -58,6 +58,9 @@ void TomlDocument::erase(std::string_view t, std::string_view key) {
   if (toml::table* tab = t.empty() ? root_.get() : root_->get_as<toml::table>(t)) tab->erase(key);
 }
 void TomlDocument::erase_table(std::string_view t) { root_->erase(t); }
+void TomlDocument::erase_if_empty(std::string_view t) {
+  if (const toml::table* tab = root_->get_as<toml::table>(t); tab && tab->empty()) root_->erase(t);
+}
 
 std::string TomlDocument::text() const {
   std::stringstream s;

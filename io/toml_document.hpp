@@ -32,6 +32,7 @@ class TomlDocument {
   void set(std::string_view table, std::string_view key, const std::vector<long>& values);
   void erase(std::string_view table, std::string_view key);  // no-op when absent
   void erase_table(std::string_view table);
+  void erase_if_empty(std::string_view table);  // a top-level table that holds no key
   std::string text() const;
 
  private:

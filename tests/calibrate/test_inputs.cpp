@@ -70,16 +70,18 @@ TEST_CASE("calibration configs: a simulated test shorter than the curve and a ti
   fs::remove_all(d);
 }
 
-TEST_CASE("the stop criteria are not part of the log's fingerprint: raising the budget or the restarts resumes", "[calibration]") {
+TEST_CASE("the stop criteria are not part of the log's fingerprint: raising the budget, the restarts or max_steps resumes", "[calibration]") {
   const fs::path d = scratch("fingerprint_budget");
   const std::string base = "[specimen]\nconfig = \"" + kSource + "/configs/specimens/cg_300.toml\"\nseeds = [1]\n"
                            "[calibration]\nmeasured_curve = \"" + kSource + "/configs/curves/alginate_5gL.csv\"\n";
   write(d / "a.toml", base + "max_evaluations = 20\nxtol_rel = 1e-3\n");
   write(d / "b.toml", base + "max_evaluations = 60\nftol_rel = 1e-5\nrestarts = 0\n");
   write(d / "c.toml", base + "max_evaluations = 20\ninitial_step = 0.1\n");
+  write(d / "e.toml", base + "max_evaluations = 20\nxtol_rel = 1e-3\n[compression]\nmax_steps = 1e10\n");
   const std::string a = calibration_fingerprint(read_calibration_job((d / "a.toml").string()));
   CHECK(a == calibration_fingerprint(read_calibration_job((d / "b.toml").string())));
   CHECK(a != calibration_fingerprint(read_calibration_job((d / "c.toml").string())));
+  CHECK(a == calibration_fingerprint(read_calibration_job((d / "e.toml").string())));  // max_steps: whether, not what
   fs::remove_all(d);
 }
 
