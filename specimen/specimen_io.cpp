@@ -11,6 +11,8 @@
 
 #include <unistd.h>
 
+#include "io/atomic_file.hpp"
+
 namespace aerobpm {
 
 namespace {
@@ -249,6 +251,8 @@ void check_writable_folder(const std::string& path, const std::string& what) {
   const auto refuse = [&](const std::string& why) {
     throw std::runtime_error(fmt::format("{}: cannot write {}: {}", path, what, why));
   };
+  // "-" is stdout to many tools; aerobpm writes its files atomically, which a stream cannot be.
+  if (path == "-") refuse("'-' would be a file named '-' (aerobpm writes no files to stdout); give a file name");
   std::error_code error;  // a name too long, a folder that is a file: the system's reason, not an exception
   const fs::file_status status = fs::status(path, error);
   if (error && error != std::errc::no_such_file_or_directory && error != std::errc::not_a_directory)
@@ -273,9 +277,11 @@ void save_specimen(const std::string& path, const Specimen& s) {
   write_particles(f, s.particles);
   write_bonds(f, s.bonds);
   if (!s.provenance.empty()) write_provenance(f, s.provenance);
-  f.close();
+  OutputSet set;  // the .h5 and the .xdmf that refers to it
+  f.close(set);
   const auto grids = xdmf_grids(s.particles.size(), s.bonds.size());
-  xdmf::write(xdmf::path_beside(path), std::filesystem::path(path).filename().string(), grids);
+  xdmf::write(set, xdmf::path_beside(path), std::filesystem::path(path).filename().string(), grids);
+  set.commit();
 }
 
 Specimen load_specimen(const std::string& path) {

@@ -34,6 +34,7 @@ expect() {
   if [ "$rc" -ne "$rc_want" ]; then verdict="FAILED (exit $rc, wanted $rc_want)"
   elif ! grep -qiE -e "$pattern" $where; then verdict="FAILED (no /$pattern/ in the output)"
   elif [ "$rc_want" -ne 0 ] && grep -qiE "error" out.txt; then verdict="FAILED (an error on stdout, not stderr)"
+  elif grep -q $'\033' err.txt out.txt; then verdict="FAILED (ANSI escapes in output that is no terminal)"
   fi
   printf '| %s | %s | %s | %s |\n' "$cases" "$name" "$rc" "${message//|/\\|}"
   if [ "$verdict" != ok ]; then
@@ -102,6 +103,9 @@ specimen_with syntax.toml 's/^seed = 1/seed = = 1/'
 expect 1 "syntax.toml:5:8: TOML syntax error" "TOML syntax error" -- "$aerobpm" generate syntax.toml -o s.h5
 specimen_with unknown.toml 's/^seed = 1/seed = 1\nseeed = 2/'
 expect 1 "unknown.toml.*seeed" "misspelt key" -- "$aerobpm" generate unknown.toml -o s.h5
+specimen_with near.toml 's/^seed = 1/sead = 1/'
+expect 1 "near.toml: sead \(line [0-9]+\): unknown key. Did you mean 'seed'\?" "a misspelt key: the nearest declared one" -- \
+  "$aerobpm" generate near.toml -o s.h5
 specimen_with negative.toml 's/^diameter_mm = 12.2/diameter_mm = -12.2/'
 expect 1 "negative.toml.*diameter_mm.*\[0.01, 10000\]" "length out of range" -- "$aerobpm" generate negative.toml -o s.h5
 specimen_with string.toml 's/^length_mm = 27.8/length_mm = "long"/'
@@ -119,6 +123,7 @@ specimen_with float_seed.toml 's/^seed = 1/seed = 1.5/'
 expect 1 "float_seed.toml.*seed.*integer" "non-integer seed in the config" -- "$aerobpm" generate float_seed.toml -o s.h5
 expect 1 "--seed: '-1' is not an integer in the valid range \[0, " "--seed -1" -- "$aerobpm" generate spec_ok.toml --seed -1 -o s.h5
 expect 1 "--seed: '99999999999999999999' is not an integer" "--seed with 20 digits" -- "$aerobpm" generate spec_ok.toml --seed 99999999999999999999 -o s.h5
+expect 0 "^0\.1\.0 \(with(out)? MPI\)" "compress --version" -- "$aerobpm" compress --version
 expect 1 "a_file is a file, not a folder" "output inside a file" -- "$aerobpm" generate spec_ok.toml -o a_file/s.h5
 long=$(printf 'x%.0s' $(seq 300))
 expect 1 "x\.h5: cannot write the specimen: file name too long" "a 300-character file name" -- "$aerobpm" generate spec_ok.toml -o "$long.h5"
@@ -135,6 +140,11 @@ expect 1 "fast.toml.*punch_speed_mm_s.*no sample at all; at most" "a punch so fa
 compress_with coarse.toml '[compression]' 'max_strain = 0.03' 'punch_speed_mm_s = 20000.0'
 expect 0 "coarse.toml.*punch_speed_mm_s.*far from quasi-static; at most" "a fast punch: run, with a warning" -- \
   "$aerobpm" compress coarse.toml -o run_coarse
+expect 1 "--speed: at 1e-06 mm/s the test would take about [0-9.e+]+ time steps per specimen, .* days of wall time .*more than \[compression\] max_steps = 1e\+09; give a faster punch, or raise max_steps" \
+  "--speed 1e-6: a run of days" -- "$aerobpm" compress coarse.toml --speed 1e-6 -o run
+compress_with crawl.toml '[compression]' 'punch_speed_mm_s = 0.0167'
+expect 1 "crawl.toml: \[compression\] punch_speed_mm_s \(line 5\): at 0.0167 mm/s the test would take about .*max_steps = 1e\+09" \
+  "a punch of 0.0167 mm/s" -- "$aerobpm" compress crawl.toml -o run
 compress_with strain.toml '[compression]' 'max_strain = 1.2'
 expect 1 "strain.toml.*max_strain.*\[0.0001, 0.95\]" "strain beyond the range" -- "$aerobpm" compress strain.toml -o run
 compress_with seeds.toml
@@ -199,6 +209,8 @@ calibrate_with unused.toml 's/^global_points = .*/global_points = 5\nstarts = 1/
 expect 1 "unused.toml.*global_points.*would not be used with starts = 1" "a global design no start uses" -- \
   "$aerobpm" calibrate unused.toml -o "cal$cases"
 calibrate_with ok_cal.toml 's/x/x/'
+calibrate_with foldercurve.toml "s|^measured_curve = .*|measured_curve = \"$work\"|"
+expect 1 "$work: is a folder, not a curve file" "a measured curve that is a folder" -- "$aerobpm" calibrate foldercurve.toml -o "cal$cases"
 expect 1 "no_model.toml.*\[model\]" "--start file without [model]" -- "$aerobpm" calibrate ok_cal.toml --start no_model.toml -o "cal$cases"
 expect 1 "--initial-step: nan is outside the valid range \[1e-06, 10\]" "--initial-step nan" -- \
   "$aerobpm" calibrate ok_cal.toml --initial-step nan -o "cal$cases"
@@ -259,11 +271,57 @@ expect 1 "nowhere/imp.h5: cannot write the specimen: folder nowhere does not exi
   "$aerobpm" import spec_ok.toml --csv particles.csv bonds.csv -o nowhere/imp.h5
 expect 106 "one source" "import without a source" -- "$aerobpm" import spec_ok.toml -o imp.h5
 expect 0 "wrote imp.h5" "import of two bonded particles" -- "$aerobpm" import spec_ok.toml --csv particles.csv bonds.csv -o imp.h5
+# Geometry no specimen has: sizes beyond the plausible range (a wrong length unit), bonds that cannot join their
+# spheres, a header count that does not match its section.
+printf 'id,x,y,z,radius\n1,0,0,5e297,4e296\n2,1e300,0,5e297,4e296\n' > far.csv
+expect 1 "far.csv:2: z = 5e297 is 5e\+297 m with --length-unit 1, outside the plausible range \[-10, 10\] m" \
+  "coordinates times 1e300" -- "$aerobpm" import spec_ok.toml --csv far.csv bonds.csv -o imp.h5
+expect 1 "particles.csv:2: radius = 4e-4 is 4e-10 m with --length-unit 1e-06, outside the plausible range \[1e-08, 1\] m" \
+  "a file in metres read as micrometres" -- "$aerobpm" import spec_ok.toml --csv particles.csv bonds.csv --length-unit 1e-6 -o imp.h5
+printf 'id1,id2,length0\n1,2,1\n' > l0.csv
+expect 1 "l0.csv:2: bond between particles id 1 and id 2: length0 1 m is 1000 times their centre distance 0.001 m; it must be between 0.5 and 2" \
+  "a bond length0 times 1000" -- "$aerobpm" import spec_ok.toml --csv particles.csv l0.csv -o imp.h5
+printf 'id,x,y,z,radius\n1,0,0,0.005,5e-4\n2,5e-3,0,0.005,5e-4\n' > apart.csv
+expect 1 "bonds.csv:2: bond between particles id 1 and id 2: their centres are 0.005 m apart, 5 times the sum of their radii 0.001 m; a bond joins spheres at most 2 times" \
+  "a bond 5 mm long between 1 mm spheres" -- "$aerobpm" import spec_ok.toml --csv apart.csv bonds.csv -o imp.h5
+printf 'id1,id2,radius\n1,2,0.4\n' > wide.csv
+expect 1 "wide.csv:2: bond between particles id 1 and id 2: radius 0.4 m is larger than the smaller particle radius 0.0004 m" \
+  "a bond radius times 1000" -- "$aerobpm" import spec_ok.toml --csv particles.csv wide.csv -o imp.h5
+lammps_three() {  # lammps_three ATOMS: three atoms (ids 1, 5, 51; 1 and 51 1 mm apart, 5 20 mm away), bond 1-51
+  printf 't\n\n%s atoms\n1 bonds\n1 atom types\n1 bond types\n\n-0.01 0.03 xlo xhi\n-0.01 0.01 ylo yhi\n' "$1"
+  printf -- '-0.01 0.02 zlo zhi\n\nAtoms # bpm/sphere\n\n1 1 1 0.0008 147 0 0 0.005\n5 1 1 0.0008 147 0.02 0 0.005\n'
+  printf '51 1 1 0.0008 147 0.001 0 0.005\n\nBonds\n\n1 1 1 51\n'
+}
+lammps_three 3 | head -c -2 > cut.data
+expect 1 "cut.data:20: bond between particles id 1 and id 5: their centres are 0.02 m apart, 25 times the sum" \
+  "a LAMMPS file cut two bytes short" -- "$aerobpm" import spec_ok.toml --lammps cut.data -o imp.h5
+lammps_three 4 > count.data
+expect 1 "count.data:18: 'Bonds' begins a section after 3 of the 4 entries of section 'Atoms' \(line 12\) that the header declares on line 3: correct the count '4 atoms'" \
+  "a LAMMPS header with a wrong atom count" -- "$aerobpm" import spec_ok.toml --lammps count.data -o imp.h5
+printf 'id,x_in,y_in,z_in,radius_in\n1,0,0,0.2,0.016\n' > inches.csv
+expect 1 "inches.csv:1: unknown column 'x_in' .*id, x, y, z, radius, any order; a length column may name its unit: x_m, x_mm, x_um" \
+  "a column with an unknown unit suffix" -- "$aerobpm" import spec_ok.toml --csv inches.csv bonds.csv -o imp.h5
+printf 'id,x\x89\x01,y,z,radius\n' > binary.csv
+expect 1 "binary.csv:1: unknown column 'x\\\\x89\\\\x01'" "binary bytes in a header, escaped" -- \
+  "$aerobpm" import spec_ok.toml --csv binary.csv bonds.csv -o imp.h5
 expect 1 "nowhere/x.data: cannot write the export" "export into a missing folder" -- \
   "$aerobpm" export imp.h5 --lammps nowhere/x.data
 expect 1 "particles.csv: .*not an HDF5|particles.csv" "export of a file that is no specimen" -- \
   "$aerobpm" export particles.csv --lammps x.data
 expect 114 "--csv: At least 2 required" "export --csv with one file" -- "$aerobpm" export imp.h5 --csv only.csv
+expect 1 "--csv \(particles\) and --csv \(bonds\) name the same file same.csv" "export --csv same.csv same.csv" -- \
+  "$aerobpm" export imp.h5 --csv same.csv same.csv
+expect 1 "the input and --lammps name the same file imp.h5" "an export over its own input" -- "$aerobpm" export imp.h5 --lammps imp.h5
+expect 1 "\] -: cannot write the export: '-' would be a file named '-'" "export --lammps -" -- "$aerobpm" export imp.h5 --lammps -
+expect 1 "run_coarse/compression.h5 holds the final states of 1 specimen\(s\); give 1 to 1 \(counted from 1" \
+  "export --specimen 2 of a one-specimen result" -- "$aerobpm" export run_coarse/compression.h5 --specimen 2 --lammps k.data
+expect 1 "--specimen -1: .*give 1 to 1" "export --specimen -1" -- "$aerobpm" export run_coarse/compression.h5 --specimen -1 --lammps k.data
+expect 0 "final state of specimen 1 of the compression result" "export --specimen 1: the first, as the log counts" -- \
+  "$aerobpm" export run_coarse/compression.h5 --specimen 1 --lammps k.data
+expect 0 "wrote R&D <v2>.h5" "import into a file named 'R&D <v2>.h5'" -- \
+  "$aerobpm" import spec_ok.toml --csv particles.csv bonds.csv -o "R&D <v2>.h5"
+expect 0 "well-formed: R&D <v2>.h5:/" "its XDMF is well-formed XML naming the file" -- \
+  python3 -c 'import sys, xml.etree.ElementTree as E; t = E.parse(sys.argv[1]); print("well-formed:", t.find(".//DataItem").text)' "R&D <v2>.xdmf"
 
 echo
 echo "$cases cases, $failures failed"

@@ -70,16 +70,18 @@ TEST_CASE("calibration configs: a simulated test shorter than the curve and a ti
   fs::remove_all(d);
 }
 
-TEST_CASE("the stop criteria are not part of the log's fingerprint: raising the budget or the restarts resumes", "[calibration]") {
+TEST_CASE("the stop criteria are not part of the log's fingerprint: raising the budget, the restarts or max_steps resumes", "[calibration]") {
   const fs::path d = scratch("fingerprint_budget");
   const std::string base = "[specimen]\nconfig = \"" + kSource + "/configs/specimens/cg_300.toml\"\nseeds = [1]\n"
                            "[calibration]\nmeasured_curve = \"" + kSource + "/configs/curves/alginate_5gL.csv\"\n";
   write(d / "a.toml", base + "max_evaluations = 20\nxtol_rel = 1e-3\n");
   write(d / "b.toml", base + "max_evaluations = 60\nftol_rel = 1e-5\nrestarts = 0\n");
   write(d / "c.toml", base + "max_evaluations = 20\ninitial_step = 0.1\n");
+  write(d / "e.toml", base + "max_evaluations = 20\nxtol_rel = 1e-3\n[compression]\nmax_steps = 1e10\n");
   const std::string a = calibration_fingerprint(read_calibration_job((d / "a.toml").string()));
   CHECK(a == calibration_fingerprint(read_calibration_job((d / "b.toml").string())));
   CHECK(a != calibration_fingerprint(read_calibration_job((d / "c.toml").string())));
+  CHECK(a == calibration_fingerprint(read_calibration_job((d / "e.toml").string())));  // max_steps: whether, not what
   fs::remove_all(d);
 }
 
@@ -91,5 +93,26 @@ TEST_CASE("two prediction targets that would write the same files are refused", 
                       "[[prediction.target]]\nname = \"1 g_L\"\ndensity_kg_m3 = 50.0\n");
   CHECK_THROWS_WITH(read_prediction_config(ConfigTable::load((d / "p.toml").string()), d.string(), ""),
                     Catch::Contains("p.toml") && Catch::Contains("same files"));
+  fs::remove_all(d);
+}
+
+TEST_CASE("a specimen file changed since the log began is refused naming it and resumes once restored",
+          "[calibration]") {
+  const fs::path d = scratch("specimen_changed");
+  write(d / "c.toml", "[specimen]\nfiles = [\"calspec.h5\"]\n[calibration]\nmeasured_curve = \"" + kSource +
+                          "/configs/curves/alginate_5gL.csv\"\n");
+  const std::string config = (d / "c.toml").string(), log_path = (d / "log.csv").string();
+  const auto open_log = [&] {
+    const CalibrationJob job = read_calibration_job(config);
+    return EvaluationLog(log_path, calibration_fingerprint(job), {"a"}, job.inputs);
+  };
+  write(d / "calspec.h5", "the first specimen");
+  open_log().append({"simplex", 1, {0.5}, 3.0, 1.0, 2.0, 0.1});
+  write(d / "calspec.h5", "another specimen");
+  CHECK_THROWS_WITH(open_log(), Catch::Contains("log.csv: specimen " + (d / "calspec.h5").string() +
+                                                " has changed since this calibration began") &&
+                                    Catch::Contains("Restore the file, or remove " + log_path));
+  write(d / "calspec.h5", "the first specimen");
+  CHECK(open_log().entries().size() == 1);
   fs::remove_all(d);
 }
