@@ -17,6 +17,12 @@ option(AEROBPM_FUZZ "Build the libFuzzer harnesses of the parsers (tests/fuzz/; 
 if(AEROBPM_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "AEROBPM_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14")
 endif()
+option(AEROBPM_TSAN "Build with ThreadSanitizer (clang, LLVM's libomp; docs/testing.md)" OFF)
+if(AEROBPM_TSAN AND (NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR AEROBPM_SANITIZE OR AEROBPM_FUZZ))
+  # GCC's libgomp synchronises in ways ThreadSanitizer does not see, and TSan excludes ASan.
+  message(FATAL_ERROR "AEROBPM_TSAN needs clang (-DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14) and "
+                      "neither AEROBPM_SANITIZE nor AEROBPM_FUZZ")
+endif()
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(OpenMP REQUIRED)
@@ -51,7 +57,7 @@ target_compile_options(aerobpm_flags INTERFACE -Wno-psabi)
 target_compile_options(aerobpm_flags INTERFACE -ffp-contract=off)
 # A target with the property AEROBPM_BASELINE_ISA keeps the distribution's instruction set (calibrate/CMakeLists.txt
 # says which one and why).
-if(AEROBPM_NATIVE AND NOT AEROBPM_SANITIZE AND NOT AEROBPM_FUZZ)
+if(AEROBPM_NATIVE AND NOT AEROBPM_SANITIZE AND NOT AEROBPM_FUZZ AND NOT AEROBPM_TSAN)
   target_compile_options(aerobpm_flags INTERFACE
     $<$<AND:$<CONFIG:Release>,$<NOT:$<BOOL:$<TARGET_PROPERTY:AEROBPM_BASELINE_ISA>>>>:-march=native>)
 endif()
@@ -59,6 +65,10 @@ if(AEROBPM_SANITIZE OR AEROBPM_FUZZ)
   target_compile_options(aerobpm_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                   -fno-sanitize-recover=undefined)
   target_link_options(aerobpm_flags INTERFACE -fsanitize=address,undefined)
+endif()
+if(AEROBPM_TSAN)
+  target_compile_options(aerobpm_flags INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(aerobpm_flags INTERFACE -fsanitize=thread)
 endif()
 if(AEROBPM_FUZZ)
   # Coverage feedback for libFuzzer in every library a harness links; the harnesses add the fuzzer's main.

@@ -3,8 +3,8 @@
 # them one after the other, each on a scratch copy of its seed corpus (the repository's corpus is not changed).
 # Prints per harness the executions done and the result; exits non-zero if any harness found something.
 # Usage: scripts/fuzz.sh [-runs N | -seconds S] [name ...]
-#   names: config curve evaluation_log specimen_content (the default set) and specimen (raw HDF5 bytes, which
-#   soon reach bugs of libhdf5 itself: docs/fuzzing.md). Default -seconds 60.
+#   names: config curve evaluation_log import_csv import_lammps specimen_content (the default set) and specimen
+#   (raw HDF5 bytes, which soon reach bugs of libhdf5 itself: docs/fuzzing.md). Default -seconds 60.
 #   AEROBPM_FUZZ_BUILD_DIR: build folder (default build-fuzz).
 # Findings (crash-*, leak-*, timeout-*, oom-* inputs) and each harness's log are kept in $build/fuzz-runs/<name>/.
 set -euo pipefail
@@ -20,22 +20,10 @@ while (($#)); do
     *) names+=("$1"); shift ;;
   esac
 done
-((${#names[@]})) || names=(config curve evaluation_log specimen_content)
+((${#names[@]})) || names=(config curve evaluation_log import_csv import_lammps specimen_content)
 
-# The project's packages (setup.sh), then clang and libFuzzer, which only the fuzz build needs.
-packages=(clang-14 libfuzzer-14-dev libomp-14-dev)
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if ((${#missing[@]})); then
-  echo "fuzz: installing ${missing[*]}"
-  sudo_cmd=()
-  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
-  export DEBIAN_FRONTEND=noninteractive
-  "${sudo_cmd[@]}" apt-get update -qq
-  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
+# clang and libFuzzer, which only the fuzz build needs, installed by setup.sh with the project's packages.
+AEROBPM_EXTRA_PACKAGES="clang-14 libfuzzer-14-dev libomp-14-dev ${AEROBPM_EXTRA_PACKAGES:-}" \
 AEROBPM_CMAKE_ARGS="-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14 \
   -DAEROBPM_FUZZ=ON -DAEROBPM_TESTS=OFF -DAEROBPM_BENCHMARKS=OFF ${AEROBPM_CMAKE_ARGS:-}" \
   nice -n 10 "$root/scripts/setup.sh" "$build" "${names[@]/#/fuzz_}"

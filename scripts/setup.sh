@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages aerobpm needs (idempotent, non-interactive) and builds it in Release.
 # Usage: scripts/setup.sh [build-dir [target ...]]   (default: build, every target)
+#   AEROBPM_EXTRA_PACKAGES: more Debian packages a build needs (the clang builds: scripts/fuzz.sh, scripts/test.sh)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-"$root/build"}
@@ -12,6 +13,7 @@ packages=(
   libeigen3-dev libnlopt-dev libnlopt-cxx-dev libpagmo-dev libhdf5-dev hdf5-tools catch2 libopenmpi-dev openmpi-bin
   libtomlplusplus-dev libcli11-dev libspdlog-dev libfmt-dev libbenchmark-dev
   python3-matplotlib python3-numpy python3-h5py
+  ${AEROBPM_EXTRA_PACKAGES:-}
 )
 missing=()
 for p in "${packages[@]}"; do

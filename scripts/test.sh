@@ -1,19 +1,38 @@
 #!/usr/bin/env bash
 # Sets everything up (Debian packages, Release build) and runs the default test suite: every test except those
-# labelled "slow". Extra arguments go to ctest (e.g. -L slow to run only the slow ones, -R bond to filter).
-#   AEROBPM_BUILD_DIR   build folder (default: build)
-#   AEROBPM_SANITIZE=1  build and test with AddressSanitizer + UndefinedBehaviorSanitizer (in build-asan)
+# labelled "slow". Extra arguments go to ctest (e.g. -L slow to run only the slow ones, -R bond to filter, -L
+# kernel_tests for one test program's tests).
+#   AEROBPM_BUILD_DIR        build folder (default: build)
+#   AEROBPM_SANITIZE=1       build and test with AddressSanitizer + UndefinedBehaviorSanitizer (GCC, in build-asan)
+#   AEROBPM_SANITIZE=thread  build and test with ThreadSanitizer (clang-14 with LLVM's libomp and its Archer tool,
+#                            in build-tsan), OpenMP loops on two threads: docs/testing.md
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${AEROBPM_BUILD_DIR:-"$root/build"}
-if [ "${AEROBPM_SANITIZE:-0}" = 1 ]; then
-  build=${AEROBPM_BUILD_DIR:-"$root/build-asan"}
-  export AEROBPM_CMAKE_ARGS="-DAEROBPM_SANITIZE=ON -DAEROBPM_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo ${AEROBPM_CMAKE_ARGS:-}"
-fi
+threads=1
+case "${AEROBPM_SANITIZE:-0}" in
+  0) ;;
+  1)
+    build=${AEROBPM_BUILD_DIR:-"$root/build-asan"}
+    export AEROBPM_CMAKE_ARGS="-DAEROBPM_SANITIZE=ON -DAEROBPM_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo ${AEROBPM_CMAKE_ARGS:-}"
+    ;;
+  thread)
+    build=${AEROBPM_BUILD_DIR:-"$root/build-tsan"}
+    export AEROBPM_EXTRA_PACKAGES="clang-14 libomp-14-dev ${AEROBPM_EXTRA_PACKAGES:-}"
+    export AEROBPM_CMAKE_ARGS="-DAEROBPM_TSAN=ON -DAEROBPM_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14 ${AEROBPM_CMAKE_ARGS:-}"
+    # libomp's barriers, locks and reductions are invisible to TSan; Archer (an OpenMP tool libomp loads) reports
+    # them to it. Without it every parallel loop is a false race. A report fails the test (exit code 66).
+    export OMP_TOOL_LIBRARIES=/usr/lib/llvm-14/lib/libarcher.so
+    export TSAN_OPTIONS="exitcode=66 halt_on_error=1 second_deadlock_stack=1 ${TSAN_OPTIONS:-}"
+    threads=2  # a parallel loop on one thread has no race to find
+    ;;
+  *) echo "test.sh: AEROBPM_SANITIZE=${AEROBPM_SANITIZE} (use 1: ASan + UBSan, or thread: TSan)" >&2; exit 2 ;;
+esac
 "$root/scripts/setup.sh" "$build"
 cd "$build"
 # Two tests at a time, one OpenMP thread each: on two cores this keeps every core busy without oversubscribing
 # (tests that need several threads set them themselves).
 label_args=(-LE slow)
-for a in "$@"; do [[ "$a" == -L* ]] && label_args=(); done
-OMP_NUM_THREADS=1 ctest --output-on-failure -j2 "${label_args[@]}" "$@"
+for a in "$@"; do [[ "$a" == *slow* ]] && label_args=(); done  # the arguments choose about the slow ones
+OMP_NUM_THREADS=$threads ctest --output-on-failure -j2 "${label_args[@]}" "$@"

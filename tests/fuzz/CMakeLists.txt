@@ -1,6 +1,6 @@
 # libFuzzer harnesses of the parsers (built with AEROBPM_FUZZ=ON, clang): fuzz_<name>.cpp with its seed corpus in
 # corpus/<name>/. scripts/fuzz.sh builds and runs them; the smoke tests below (label slow) run each for 5 s.
-foreach(name config curve evaluation_log specimen specimen_content)
+foreach(name config curve evaluation_log import_csv import_lammps specimen specimen_content)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE aerobpm_calibrate)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)

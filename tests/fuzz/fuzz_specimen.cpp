@@ -4,33 +4,20 @@
 // fuzz_specimen_content.cpp for the loader's own checks, and docs/fuzzing.md.
 #include <H5Epublic.h>
 #include <H5public.h>
-#include <fcntl.h>
-#include <unistd.h>
 
 #include <cstddef>
 #include <cstdint>
-#include <string>
 
 #include "specimen/specimen_io.hpp"
+#include "tests/fuzz/input_file.hpp"
 #include "tests/fuzz/specimen_check.hpp"
 
 using namespace aerobpm;
-using aerobpm::fuzz::check;
 using aerobpm::fuzz::check_specimen;
 using aerobpm::fuzz::refused_or_ok;
 
 namespace {
-const std::string& input_path() {
-  static const std::string path = "/dev/shm/aerobpm_fuzz_specimen_" + std::to_string(::getpid()) + ".h5";
-  return path;
-}
-
-void write_input(const std::uint8_t* data, std::size_t size) {
-  const int fd = ::open(input_path().c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  check(fd >= 0, "cannot create the input file in /dev/shm");
-  check(::write(fd, data, size) == static_cast<ssize_t>(size), "cannot write the input file");
-  ::close(fd);
-}
+const aerobpm::fuzz::InputFile input("specimen.h5");
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
@@ -38,12 +25,11 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   // HDF5 frees blocks larger than its free lists' limits (each file's metadata cache) to the system, and under
   // ASan every new block costs page faults: kept for reuse, an execution runs several times faster.
   H5set_free_list_limits(-1, -1, -1, -1, -1, -1);
-  std::atexit([] { ::unlink(input_path().c_str()); });
   return 0;
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  write_input(data, size);
-  refused_or_ok([] { check_specimen(load_specimen(input_path())); });
+  input.write(data, size);
+  refused_or_ok([] { check_specimen(load_specimen(input.path())); });
   return 0;
 }
