@@ -108,7 +108,8 @@ PredictionJob read_prediction_job(const std::string& path, const ExperimentOverr
 std::vector<std::string> extrapolated_densities(const PredictionConfig& c) {
   std::vector<std::string> out;
   if (!c.data_densities) return out;
-  const auto [lo, hi] = *c.data_densities;
+  // Not a structured binding: clang 14 cannot capture one in a lambda (the fuzz and TSan builds use it).
+  const double lo = c.data_densities->first, hi = c.data_densities->second;
   const auto outside = [&](double rho) { return rho < lo || rho > hi; };
   if (outside(c.reference_density)) out.push_back(fmt::format("the reference ({:.4g} kg/m^3)", c.reference_density));
   for (const PredictionTarget& t : c.targets)

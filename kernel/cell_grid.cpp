@@ -15,13 +15,15 @@ void CellGrid::build(std::span<const Vec3> points, double cell_size, std::size_t
     hi = hi.cwiseMax(p);
   }
   if (!lo.allFinite() || !hi.allFinite()) throw std::runtime_error("CellGrid: non-finite point");
+  const Vec3 extent = hi - lo;
+  if (!extent.allFinite()) throw std::runtime_error("CellGrid: the points span more than the largest double");
   if (max_cells == 0) max_cells = std::max<std::size_t>(64, 4 * points.size());
   size_ = cell_size;
-  for (;;) {
-    for (int k = 0; k < 3; ++k) dims_[k] = std::max(1, static_cast<int>(std::floor((hi[k] - lo[k]) / size_)) + 1);
-    if (static_cast<double>(dims_[0]) * dims_[1] * dims_[2] <= static_cast<double>(max_cells)) break;
+  // Counted in double: a fine grid over a wide box has more cells per axis than an int holds.
+  const auto cells = [&](int k) { return std::floor(extent[k] / size_) + 1.0; };
+  while (cells(0) * cells(1) * cells(2) > static_cast<double>(max_cells))
     size_ *= 1.5;  // a few far-flung points must not blow up the memory
-  }
+  for (int k = 0; k < 3; ++k) dims_[k] = static_cast<int>(cells(k));
   origin_ = lo;
   const std::size_t ncell = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
   start_.assign(ncell + 1, 0);

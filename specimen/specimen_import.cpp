@@ -27,6 +27,11 @@ namespace aerobpm {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// The lengths an import accepts, in metres. Far beyond any packing of spheres, and within them sphere volumes,
+// masses and squared distances neither overflow nor vanish, and the cell grid of the overlap search stays finite.
+constexpr double kLengthMin = 1e-12;      // radii of particles and bonds, bond lengths
+constexpr double kRadiusMax = 1e3;        // radii of particles and bonds
+constexpr double kCoordinateMax = 1e6;    // |x|, |y|, |z|; bond lengths
 
 constexpr std::array<Field<ImportOptions>, 3> kOptions{{
     {{"length_unit_m", 1.0, 1e-12, 1e3, "metres per length unit of the files (1e-6: micrometres)"},
@@ -140,6 +145,22 @@ struct LineReader {
     const std::optional<std::int64_t> v = to_integer(text);
     if (!v) fail_at(file, line, fmt::format("{} '{}' is not an integer", column, text));
     return *v;
+  }
+  // A radius or length in metres (the file's value times the length unit), within [least, most].
+  double length(std::string_view text, std::string_view column, double unit, double least, double most) const {
+    const double v = positive(text, column) * unit;
+    if (!(v >= least && v <= most))
+      fail_at(file, line, fmt::format("{} = {} is {:g} m, outside [{:g}, {:g}] m (length unit {:g} m)", column, text,
+                                      v, least, most, unit));
+    return v;
+  }
+  // A coordinate in metres, within +-kCoordinateMax.
+  double coordinate(std::string_view text, std::string_view column, double unit) const {
+    const double v = finite(text, column) * unit;
+    if (!(std::abs(v) <= kCoordinateMax))
+      fail_at(file, line, fmt::format("{} = {} is {:g} m, outside [-{:g}, {:g}] m (length unit {:g} m)", column, text,
+                                      v, kCoordinateMax, kCoordinateMax, unit));
+    return v;
   }
 };
 
@@ -284,6 +305,13 @@ void read_header_line(const std::string& file, std::size_t line, std::string_vie
     out = r.integer(words[0], keyword);
     if (out < 0) fail_at(file, line, fmt::format("{} = {} must be >= 0", keyword, out));
   };
+  // LAMMPS counts types in an int; within it, the N (N + 1) / 2 entries of PairIJ Coeffs fit an int64_t.
+  const auto types = [&](std::int64_t& out) {
+    count(out);
+    if (out > std::numeric_limits<std::int32_t>::max())
+      fail_at(file, line, fmt::format("{} = {}: LAMMPS allows at most {}", keyword, out,
+                                      std::numeric_limits<std::int32_t>::max()));
+  };
   std::int64_t ignored = 0;
   const auto bounds = [&](int axis) {
     if (numbers != 2) fail_at(file, line, fmt::format("'{}' needs two numbers before it", keyword));
@@ -293,14 +321,14 @@ void read_header_line(const std::string& file, std::size_t line, std::string_vie
   };
   if (keyword == "atoms") count(h.atoms);
   else if (keyword == "bonds") count(h.bonds);
-  else if (keyword == "atom types") count(h.atom_types);
-  else if (keyword == "bond types") count(h.bond_types);
+  else if (keyword == "atom types") types(h.atom_types);
+  else if (keyword == "bond types") types(h.bond_types);
   else if (keyword == "angles") count(h.angles);
   else if (keyword == "dihedrals") count(h.dihedrals);
   else if (keyword == "impropers") count(h.impropers);
-  else if (keyword == "angle types") count(h.angle_types);
-  else if (keyword == "dihedral types") count(h.dihedral_types);
-  else if (keyword == "improper types") count(h.improper_types);
+  else if (keyword == "angle types") types(h.angle_types);
+  else if (keyword == "dihedral types") types(h.dihedral_types);
+  else if (keyword == "improper types") types(h.improper_types);
   else if (keyword.starts_with("extra") && (keyword.ends_with("per atom") || keyword.ends_with("per/atom")))
     count(ignored);
   else if (keyword == "xlo xhi") bounds(0);
@@ -334,10 +362,10 @@ ImportedPacking read_csv_packing(const std::string& particles_csv, const std::st
   for_each_csv_row(pf, {"id", "x", "y", "z", "radius"}, {}, "particles",
                    [&](const LineReader& r, const auto& fields, const std::vector<int>& col) {
                      p.id.push_back(r.integer(fields[col[0]], "id"));
-                     p.position.push_back(Vec3(r.finite(fields[col[1]], "x") * o.length_unit,
-                                               r.finite(fields[col[2]], "y") * o.length_unit,
-                                               r.finite(fields[col[3]], "z") * o.length_unit));
-                     p.radius.push_back(r.positive(fields[col[4]], "radius") * o.length_unit);
+                     p.position.push_back(Vec3(r.coordinate(fields[col[1]], "x", o.length_unit),
+                                               r.coordinate(fields[col[2]], "y", o.length_unit),
+                                               r.coordinate(fields[col[3]], "z", o.length_unit)));
+                     p.radius.push_back(r.length(fields[col[4]], "radius", o.length_unit, kLengthMin, kRadiusMax));
                      p.line.push_back(r.line);
                    });
   if (bonds_csv.empty()) return p;
@@ -347,9 +375,11 @@ ImportedPacking read_csv_packing(const std::string& particles_csv, const std::st
                    [&](const LineReader& r, const auto& fields, const std::vector<int>& col) {
                      p.bond_a.push_back(r.integer(fields[col[0]], "id1"));
                      p.bond_b.push_back(r.integer(fields[col[1]], "id2"));
-                     p.bond_radius.push_back(col[2] >= 0 ? r.positive(fields[col[2]], "radius") * o.length_unit : kNaN);
-                     p.bond_length0.push_back(
-                         col[3] >= 0 ? r.positive(fields[col[3]], "bond length length0") * o.length_unit : kNaN);
+                     const auto length = [&](int c, std::string_view name, double most) {
+                       return c >= 0 ? r.length(fields[c], name, o.length_unit, kLengthMin, most) : kNaN;
+                     };
+                     p.bond_radius.push_back(length(col[2], "radius", kRadiusMax));
+                     p.bond_length0.push_back(length(col[3], "bond length length0", kCoordinateMax));
                      p.bond_line.push_back(r.line);
                    });
   return p;
@@ -446,11 +476,13 @@ ImportedPacking read_lammps_data(const std::string& path, const ImportOptions& o
             case AtomColumn::id: id = r.integer(w[c], "atom-ID"); break;
             case AtomColumn::type: r.integer(w[c], "atom-type"); break;
             case AtomColumn::molecule: r.integer(w[c], "molecule-ID"); break;
-            case AtomColumn::diameter: radius = 0.5 * r.positive(w[c], "diameter") * o.length_unit; break;
+            case AtomColumn::diameter:
+              radius = 0.5 * r.length(w[c], "diameter", o.length_unit, 2 * kLengthMin, 2 * kRadiusMax);
+              break;
             case AtomColumn::density: density = r.positive(w[c], "density") * o.density_unit; break;
-            case AtomColumn::x: x.x() = r.finite(w[c], "x") * o.length_unit; break;
-            case AtomColumn::y: x.y() = r.finite(w[c], "y") * o.length_unit; break;
-            case AtomColumn::z: x.z() = r.finite(w[c], "z") * o.length_unit; break;
+            case AtomColumn::x: x.x() = r.coordinate(w[c], "x", o.length_unit); break;
+            case AtomColumn::y: x.y() = r.coordinate(w[c], "y", o.length_unit); break;
+            case AtomColumn::z: x.z() = r.coordinate(w[c], "z", o.length_unit); break;
             case AtomColumn::charge: r.finite(w[c], "q"); break;
           }
         }
@@ -461,6 +493,9 @@ ImportedPacking read_lammps_data(const std::string& path, const ImportOptions& o
             if (h.triclinic)
               fail_at(path, k + 1, "non-zero image flags in a triclinic box: unwrap the positions first");
             x[a] += static_cast<double>(image) * (h.hi[a] - h.lo[a]) * o.length_unit;
+            if (!(std::abs(x[a]) <= kCoordinateMax))
+              fail_at(path, k + 1, fmt::format("image flag {} unwraps {} to {:g} m, outside [-{:g}, {:g}] m", image,
+                                               "xyz"[a], x[a], kCoordinateMax, kCoordinateMax));
           }
         }
         p.id.push_back(id);

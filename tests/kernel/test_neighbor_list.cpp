@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <random>
 #include <set>
+#include <vector>
 
+#include "kernel/cell_grid.hpp"
 #include "kernel/simulation.hpp"
 #include "tests/kernel/scenes.hpp"
 
@@ -72,6 +74,20 @@ TEST_CASE("Verlet pair list equals a brute-force search on random packings", "[n
       check_transpose(list, x.size());
     }
   }
+}
+
+// A box 2 * 10^18 cells wide per axis, more than an int counts: the cells grow to the default limit (64 cells for a
+// few points) and the near pair is still found.
+TEST_CASE("a cell grid over a box far wider than its cells grows its cells and finds the near pairs", "[neighbors]") {
+  const std::vector<Vec3> x{Vec3(0, 0, 0), Vec3(5e-13, 0, 0), Vec3(1e6, 1e6, 1e6), Vec3(-1e6, -1e6, -1e6)};
+  CellGrid grid;
+  grid.build(x, 1e-12);
+  CHECK(grid.cell_size() > 2e6 / 4.0);  // at most 4 cells per axis over the 2e6 m of each axis
+  std::vector<std::uint32_t> near;
+  grid.for_each_near(x[0], [&](std::uint32_t j) { near.push_back(j); });
+  CHECK(std::count(near.begin(), near.end(), 1u) == 1);
+  const std::vector<Vec3> beyond{Vec3(-1e308, 0, 0), Vec3(1e308, 0, 0)};  // a span of 2e308 is not a double
+  CHECK_THROWS_WITH(grid.build(beyond, 1.0), Catch::Contains("span more than the largest double"));
 }
 
 TEST_CASE("the contact list is the part of the Verlet list within its gap", "[neighbors]") {
