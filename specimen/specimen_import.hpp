@@ -7,9 +7,9 @@
 // generator, and the provenance (the source files and their SHA-256).
 //
 // Every error names the file and the line: a malformed line, a non-finite coordinate, a non-finite or
-// non-positive radius, an unknown or duplicate id, a bond to a missing particle, a self-bond, a duplicate bond
-// (a-b twice, or a-b and b-a), a non-positive bond length, two particles that overlap by more than the tolerance
-// (found with a cell grid, O(N)).
+// non-positive radius, a length beyond the limits (radii in [1e-12, 1e3] m, coordinates within 1e6 m), an unknown
+// or duplicate id, a bond to a missing particle, a self-bond, a duplicate bond (a-b twice, or a-b and b-a), a
+// non-positive bond length, two particles that overlap by more than the tolerance (found with a cell grid, O(N)).
 #include <cstdint>
 #include <string>
 #include <vector>
