@@ -10,6 +10,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${AEROBPM_BUILD_DIR:-"$root/build"}
 threads=1
+targets=()
 case "${AEROBPM_SANITIZE:-0}" in
   0) ;;
   1)
@@ -26,13 +27,23 @@ case "${AEROBPM_SANITIZE:-0}" in
     export OMP_TOOL_LIBRARIES=/usr/lib/llvm-14/lib/libarcher.so
     export TSAN_OPTIONS="exitcode=66 halt_on_error=1 second_deadlock_stack=1 ${TSAN_OPTIONS:-}"
     threads=2  # a parallel loop on one thread has no race to find
+    # What TSan checks unless told otherwise: the programs that run threads of their own (docs/testing.md).
+    targets=(kernel_tests specimen_tests experiment_tests)
     ;;
   *) echo "test.sh: AEROBPM_SANITIZE=${AEROBPM_SANITIZE} (use 1: ASan + UBSan, or thread: TSan)" >&2; exit 2 ;;
 esac
-"$root/scripts/setup.sh" "$build"
+"$root/scripts/setup.sh" "$build" "${targets[@]}"
 cd "$build"
 # Two tests at a time, one OpenMP thread each: on two cores this keeps every core busy without oversubscribing
 # (tests that need several threads set them themselves).
+export OMP_NUM_THREADS=$threads
+if [ "${AEROBPM_SANITIZE:-0}" = thread ] && (($# == 0)); then
+  # The kernel's tests, then the thread-count tests of the generator and of the ensembles.
+  status=0
+  ctest --output-on-failure -j2 -L kernel_tests || status=$?
+  ctest --output-on-failure -j2 -L 'specimen_tests|experiment_tests' -R 'thread|ensemble' || status=$?
+  exit $status
+fi
 label_args=(-LE slow)
 for a in "$@"; do [[ "$a" == *slow* ]] && label_args=(); done  # the arguments choose about the slow ones
-OMP_NUM_THREADS=$threads ctest --output-on-failure -j2 "${label_args[@]}" "$@"
+ctest --output-on-failure -j2 "${label_args[@]}" "$@"
