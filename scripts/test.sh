@@ -23,10 +23,12 @@ case "${AEROBPM_SANITIZE:-0}" in
     export AEROBPM_CMAKE_ARGS="-DAEROBPM_TSAN=ON -DAEROBPM_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14 ${AEROBPM_CMAKE_ARGS:-}"
     # libomp's barriers, locks and reductions are invisible to TSan; Archer (an OpenMP tool libomp loads) reports
-    # them to it. Without it every parallel loop is a false race. A report fails the test (exit code 66).
+    # them to it. Without it every parallel loop is a false race; the accesses inside libomp itself, which is not
+    # instrumented, are ignored. A report fails the test (exit code 66).
     export OMP_TOOL_LIBRARIES=/usr/lib/llvm-14/lib/libarcher.so
-    export TSAN_OPTIONS="exitcode=66 halt_on_error=1 second_deadlock_stack=1 ${TSAN_OPTIONS:-}"
+    export TSAN_OPTIONS="exitcode=66 halt_on_error=1 ignore_noninstrumented_modules=1 ${TSAN_OPTIONS:-}"
     threads=2  # a parallel loop on one thread has no race to find
+    export AEROBPM_PARALLEL_THRESHOLD=0  # nor one that runs serially because it is short (tests/test_environment.cpp)
     # What TSan checks unless told otherwise: the programs that run threads of their own (docs/testing.md).
     targets=(kernel_tests specimen_tests experiment_tests)
     ;;

@@ -4,7 +4,7 @@ include(Catch)
 # One test program per library; tests tagged [slow] get the CTest label "slow" and stay out of the default run, the
 # others the program's name (ctest -L kernel_tests).
 function(aerobpm_test_program name)
-  add_executable(${name} ${ARGN})
+  add_executable(${name} ${ARGN} test_environment.cpp)
   target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain aerobpm_calibrate)
   catch_discover_tests(${name} TEST_SPEC "~[slow]" PROPERTIES LABELS ${name} TIMEOUT 900)
   catch_discover_tests(${name} TEST_SPEC "[slow]" TEST_SUFFIX " (slow)" PROPERTIES LABELS slow TIMEOUT 7200)
