@@ -32,6 +32,9 @@ namespace aerobpm {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A LAMMPS coordinate after unwrapping by its image flags, in metres: within it squared distances do not overflow
+// and the cell grid of the overlap search stays finite (the coordinates as read are held to max_coordinate()).
+constexpr double kCoordinateMax = 1e6;
 
 constexpr std::array<Field<ImportOptions>, 3> kOptions{{
     {{"length_unit_m", 1.0, 1e-12, 1e3, "metres per length unit of the files (1e-6: micrometres)"},
@@ -377,6 +380,13 @@ void read_header_line(const std::string& file, std::size_t line, std::string_vie
     h.line_of[keyword] = line;
     if (out < 0) fail_at(file, line, fmt::format("{} = {} must be >= 0", keyword, out));
   };
+  // LAMMPS counts types in an int; within it, the N (N + 1) / 2 entries of PairIJ Coeffs fit an int64_t.
+  const auto types = [&](std::int64_t& out) {
+    count(out);
+    if (out > std::numeric_limits<std::int32_t>::max())
+      fail_at(file, line, fmt::format("{} = {}: LAMMPS allows at most {}", keyword, out,
+                                      std::numeric_limits<std::int32_t>::max()));
+  };
   std::int64_t ignored = 0;
   const auto bounds = [&](int axis) {
     if (numbers != 2) fail_at(file, line, fmt::format("'{}' needs two numbers before it", keyword));
@@ -386,14 +396,14 @@ void read_header_line(const std::string& file, std::size_t line, std::string_vie
   };
   if (keyword == "atoms") count(h.atoms);
   else if (keyword == "bonds") count(h.bonds);
-  else if (keyword == "atom types") count(h.atom_types);
-  else if (keyword == "bond types") count(h.bond_types);
+  else if (keyword == "atom types") types(h.atom_types);
+  else if (keyword == "bond types") types(h.bond_types);
   else if (keyword == "angles") count(h.angles);
   else if (keyword == "dihedrals") count(h.dihedrals);
   else if (keyword == "impropers") count(h.impropers);
-  else if (keyword == "angle types") count(h.angle_types);
-  else if (keyword == "dihedral types") count(h.dihedral_types);
-  else if (keyword == "improper types") count(h.improper_types);
+  else if (keyword == "angle types") types(h.angle_types);
+  else if (keyword == "dihedral types") types(h.dihedral_types);
+  else if (keyword == "improper types") types(h.improper_types);
   else if (keyword.starts_with("extra") && (keyword.ends_with("per atom") || keyword.ends_with("per/atom")))
     count(ignored);
   else if (keyword == "xlo xhi") bounds(0);
@@ -585,6 +595,9 @@ ImportedPacking read_lammps_data(const std::string& path, const ImportOptions& o
             if (h.triclinic)
               fail_at(path, k + 1, "non-zero image flags in a triclinic box: unwrap the positions first");
             x[a] += static_cast<double>(image) * (h.hi[a] - h.lo[a]) * o.length_unit;
+            if (!(std::abs(x[a]) <= kCoordinateMax))
+              fail_at(path, k + 1, fmt::format("image flag {} unwraps {} to {:g} m, outside [-{:g}, {:g}] m", image,
+                                               "xyz"[a], x[a], kCoordinateMax, kCoordinateMax));
           }
           if (!(x.cwiseAbs().maxCoeff() <= max_coordinate()))
             fail_at(path, k + 1, fmt::format("the image flags move the centre to ({:.6g}, {:.6g}, {:.6g}) m, outside "
