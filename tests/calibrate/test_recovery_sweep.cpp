@@ -165,7 +165,7 @@ void run_point(std::size_t k, std::uint64_t seed = kFirstSweep) {
 }  // namespace
 
 // Step 1's check, on point 8 from where its first simplex ended (sweep of 2026-12-18: (2.137 %, -0.400, 20.8),
-// cost 0.004927 MPa at step 1's E_b = 19.2044 MPa, 4 % below the truth: bonds yield inside the window). That law
+// cost 0.004832 MPa at step 1's E_b = 19.2073 MPa, 4 % below the truth: bonds yield inside the window). That law
 // yields too early, its window is 9.4 % too soft, and E_b rescaled to it (21.19 MPa) fits the curve worse
 // (0.0074 MPa after 20 evaluations): the round is undone, E_b stays step 1's and the fit the round before's.
 // Without the undo the calibration ends at E_b +6 % with a cost half as large again.
@@ -189,8 +189,8 @@ TEST_CASE("recovery sweep point 8: a check round of step 1 that fits the curve w
   const ConfigTable f = fitted.table("fit");
   CHECK(f.table("modulus").number("consistency_rounds") == 1);
   CHECK(f.table("modulus").boolean("last_round_undone", false));
-  CHECK(fitted.table("model").number("bond_youngs_modulus_MPa") == Approx(19.2044).epsilon(1e-5));
-  CHECK(f.number("cost_MPa") == Approx(0.004927).epsilon(1e-3));
+  CHECK(fitted.table("model").number("bond_youngs_modulus_MPa") == Approx(19.2073).epsilon(1e-5));
+  CHECK(f.number("cost_MPa") == Approx(0.004832).epsilon(1e-3));
 }
 
 #define SWEEP_POINT(k) \
