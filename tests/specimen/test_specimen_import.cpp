@@ -221,15 +221,15 @@ TEST_CASE("CSV errors name the file, the line and the culprit", "[import]") {
   fails(kParticles, "id1,id2,length0\n10,20,-1e-3\n", "b.csv:2", "must be > 0");
   fails(kParticles, "id1,id2,radius\n10,20,1e-3\n10,x,1e-3\n", "b.csv:3", "id2 'x' is not an integer");
   // Lengths beyond any packing, whose volumes, masses or distances would overflow or vanish.
-  fails(header + "1,0,0,0,2e3\n", kBonds, "p.csv:2", "radius = 2e3 is 2000 m, outside [1e-12, 1000] m");
-  fails(header + "1,0,0,5e9,4e-4\n", kBonds, "p.csv:2", "z = 5e9 is 5e+09 m, outside [-1e+06, 1e+06] m");
-  fails(header + "1,-1e300,0,0,1e-3\n", kBonds, "p.csv:2", "x = -1e300 is -1e+300 m, outside");
+  fails(header + "1,0,0,0,2e3\n", kBonds, "p.csv:2", "radius = 2e3 is 2000 m with --length-unit 1, outside the plausible range [1e-08, 1] m");
+  fails(header + "1,0,0,5e9,4e-4\n", kBonds, "p.csv:2", "z = 5e9 is 5e+09 m with --length-unit 1, outside the plausible range [-10, 10] m");
+  fails(header + "1,-1e300,0,0,1e-3\n", kBonds, "p.csv:2", "x = -1e300 is -1e+300 m with --length-unit 1, outside");
   ImportOptions um;
   um.length_unit = 1e-6;
-  fails(header + "1,0,0,0,1e-7\n", kBonds, "p.csv:2", "radius = 1e-7 is 1e-13 m, outside [1e-12, 1000] m (length unit "
-        "1e-06 m)", um);
-  fails(kParticles, "id1,id2,radius\n10,20,1e4\n", "b.csv:2", "radius = 1e4 is 10000 m, outside");
-  fails(kParticles, "id1,id2,length0\n10,20,1e-300\n", "b.csv:2", "bond length length0 = 1e-300 is 1e-300 m, outside");
+  fails(header + "1,0,0,0,1e-7\n", kBonds, "p.csv:2", "radius = 1e-7 is 1e-13 m with --length-unit 1e-06, outside the "
+        "plausible range [1e-08, 1] m", um);
+  fails(kParticles, "id1,id2,radius\n10,20,1e4\n", "b.csv:2", "radius = 1e4 is 10000 m with --length-unit 1, outside");
+  fails(kParticles, "id1,id2,length0\n10,20,1e-300\n", "b.csv:2", "length0 1e-300 m is 1e-297 times their centre distance 0.001 m");
   // Within the tolerance an overlap is accepted and recorded.
   ImportOptions loose;
   loose.overlap_tolerance = 0.3;
@@ -340,7 +340,7 @@ Bonds
   fails("t\n\n1 atoms\n0 1e6 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms # sphere\n\n1 1 0.0008 1 0 0 0 2 0 0\n",
         "d.data:10", "image flag 2 unwraps x to 2e+06 m, outside [-1e+06, 1e+06] m");
   fails("t\n\n1 atoms\n\nAtoms # sphere\n\n1 1 1e300 1 0 0 0\n", "d.data:7",
-        "diameter = 1e300 is 1e+300 m, outside [2e-12, 2000] m");
+        "diameter = 1e300 is 1e+300 m with --length-unit 1, outside the plausible range [2e-08, 2] m");
   // Type counts are LAMMPS's ints: the PairIJ entries of the largest, N (N + 1) / 2, are counted without overflow.
   fails("t\n\n1 atoms\n9000000000 atom types\n\nPairIJ Coeffs\n\n1 1 1\n", "d.data:4",
         "atom types = 9000000000: LAMMPS allows at most 2147483647");
