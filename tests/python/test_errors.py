@@ -17,7 +17,7 @@ def test_unknown_key_in_a_file_has_the_cli_message(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text(CG300.read_text().replace("[particles]\n", "[particles]\nradius_mm = 1.0\n"))
     expected = cli_error("generate", bad, "-o", tmp_path / "s.h5")
-    assert expected == f"{bad}: [particles] radius_mm (line 13): unknown key (check the spelling; see --help for the known keys)"
+    assert expected == f"{bad}: [particles] radius_mm (line 13): unknown key. Did you mean 'radius_um'? (See --help for the known keys.)"
     with pytest.raises(aerobpm.ConfigError) as e:
         aerobpm.generate(bad)
     assert str(e.value) == expected
