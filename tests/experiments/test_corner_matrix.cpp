@@ -33,8 +33,8 @@ std::vector<Corner> box_points() {
   return out;
 }
 
-// Runs every point `realisations` times (alpha perturbed by k * 1e-9 relative: each a new realisation of the
-// chaotic run) and checks that none goes unstable and that none makes energy from nowhere beyond 2 % of the work.
+// Runs every point `realisations` times (E_b perturbed by k * 1e-9 relative: each a new realisation of the
+// chaotic run; alpha alone would change nothing where no collapsed bond is pulled back) and checks that none goes unstable and that none makes energy from nowhere beyond 2 % of the work.
 void run_matrix(const std::string& specimen_config, int realisations) {
   GeneratorSpec g = load_generator_spec(std::string(AEROBPM_SOURCE_DIR) + "/configs/specimens/" + specimen_config);
   g.seed = 171;
@@ -47,9 +47,9 @@ void run_matrix(const std::string& specimen_config, int realisations) {
   for (const Corner& c : box_points()) {
     for (int k = 0; k < realisations; ++k) {
       ModelSpec m;
-      m.bond_youngs = 20e6;
+      m.bond_youngs = 20e6 * (1.0 + 1e-9 * k);
       m.particle_youngs_ratio = 0.3;  // the shipped configs' (contacts: their defaults, as the configs set them)
-      m.bond_law = AerogelLaw{c.eps_y, c.beta, c.alpha * (1.0 + 1e-9 * k)};
+      m.bond_law = AerogelLaw{c.eps_y, c.beta, c.alpha};
       ++runs;
       try {
         const CompressionRun r = run_compression(specimen, m, spec);
