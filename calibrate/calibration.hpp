@@ -85,9 +85,9 @@ struct CalibrationSpec {
   // measurement, the simplex stops by ftol_rel, xtol_rel or the budget only. Not counted in max_evaluations.
   int noise_samples = 3;
   // A compression that goes unstable is run again at half the time step safety, up to this many times
-  // (CompressionSpec::unstable_retries): the global phase explores corners of the box (a huge alpha, a tiny
-  // beta) where the default safety is not always enough (docs/kernel.md, "The time step").
-  int unstable_retries = 2;
+  // (CompressionSpec::unstable_retries). 0: the corners and centre of the shipped box run stable at the default
+  // safety (tests/experiments/test_corner_matrix.cpp); kept for boxes beyond it.
+  int unstable_retries = 0;
   // After the simplex: the cost's noise at the optimum, a local quadratic model and an interval and verdict per
   // parameter (uncertainty.hpp): 1 + 2n + n(n-1)/2 design points and max(noise_samples, 3) noise points.
   bool assess_uncertainty = true;
