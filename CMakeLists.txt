@@ -41,6 +41,9 @@ find_package(tomlplusplus REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(spdlog REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
+# SHA-256 of the files a result depends on (io/sha256.cpp): Debian nettle-dev.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
 # MPI is optional: with it, `mpirun -np R aerobpm ...` spreads a command's independent work over R ranks
 # (kernel/ranks.hpp, docs/cluster.md); without it the same commands run in one process, with the same results.
 if(NOT DEFINED AEROBPM_MPI OR AEROBPM_MPI)

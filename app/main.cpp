@@ -1,4 +1,4 @@
-// aerobpm: command-line driver. Each subcommand lives in its own file and registers itself in commands.hpp.
+// aerobpm: command-line driver. Each subcommand lives in its own file (app/cmd_*.cpp); commands.hpp lists them.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 

@@ -1,4 +1,4 @@
-# Files and formats: strict TOML configs, HDF5 datasets, XDMF descriptions, SHA-256, atomic files and output sets,
+# Files and formats: strict TOML configs, HDF5 datasets, XDMF descriptions, SHA-256 (nettle), atomic files and output sets,
 # folder and file locks, the handler of SIGINT / SIGTERM.
 # It reads the kernel's parameter declarations (kernel/params.hpp) and writes its Vec3 arrays (kernel/vec3.hpp).
 add_library(aerobpm_io
@@ -12,4 +12,4 @@ add_library(aerobpm_io
   xdmf.cpp
 )
 target_link_libraries(aerobpm_io PUBLIC aerobpm_flags aerobpm_kernel fmt::fmt
-                      PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5_cpp hdf5::hdf5)
+                      PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5_cpp hdf5::hdf5 PkgConfig::NETTLE)

@@ -162,7 +162,7 @@ inline void break_bond(Bonds& bonds, BondSlots& out, std::size_t b) {
 // The bonds are processed simd::kLanes at a time: the geometry and the beam run on packs (one bond per lane),
 // the branchy law runs lane by lane in between. Blocks start at multiples of kLanes whatever the thread count,
 // and lanes past the last bond repeat it without storing anything, so the result does not depend on threads.
-// Bitwise equal to compute_bond_forces_one_by_one (tests/kernel/test_determinism.cpp).
+// Bitwise equal to compute_bond_forces_one_by_one (tests/kernel/reference_forces.hpp).
 template <class Law, bool Breakage>
 BondPassResult compute_bond_forces(const Law& law, Bonds& bonds, const BondStiffness& k,
                                    const Particles& p, double dt, double break_strain,
@@ -265,47 +265,6 @@ BondPassResult compute_bond_forces(const Law& law, Bonds& bonds, const BondStiff
       put(u.moment_first, out.moment_first[b]);
       put(u.moment_second, out.moment_second[b]);
     }
-  }
-  return {changes, max_eig};
-}
-
-// The same pass one bond at a time: the reference the pack loop is tested against, and the plain reading of
-// the algorithm.
-template <class Law, bool Breakage>
-BondPassResult compute_bond_forces_one_by_one(const Law& law, Bonds& bonds, const BondStiffness& k,
-                                              const Particles& p, double dt, double break_strain,
-                                              const double* axial_weight, BondSlots& out) {
-  using detail::V3, detail::load, detail::store;
-  std::uint32_t changes = 0;
-  double max_eig = 0.0;
-  for (std::size_t b = 0; b < bonds.size(); ++b) {
-    BondStatus status = bonds.status[b];
-    if (status == BondStatus::broken) {
-      detail::clear_slot(out, b);
-      continue;
-    }
-    const std::uint32_t i = bonds.first[b], j = bonds.second[b];
-    const detail::BondMotion<double> m(load(p.position[j]) - load(p.position[i]),
-                                       dt * (load(p.velocity[j]) - load(p.velocity[i])), load(p.angular_velocity[i]),
-                                       load(p.angular_velocity[j]), load(bonds.tangential_force[b]),
-                                       load(bonds.bending_moment[b]), bonds.length0[b], dt);
-    double c_max = bonds.max_compression[b];
-    const double sigma = detail::law_step<Law, Breakage>(law, m.c, bonds.youngs_modulus[b], break_strain,
-                                                         k.normal[b], axial_weight, b, status, c_max, changes, max_eig);
-    if (status == BondStatus::broken) {
-      detail::break_bond(bonds, out, b);
-      continue;
-    }
-    bonds.status[b] = status;
-    bonds.max_compression[b] = c_max;
-    const detail::BeamUpdate<double> u(m, sigma, k.area[b], k.shear[b], k.bending[b], k.torsion[b],
-                                       bonds.torsion_moment[b], dt);
-    store(u.ft, bonds.tangential_force[b]);
-    store(u.mb, bonds.bending_moment[b]);
-    bonds.torsion_moment[b] = u.mt;
-    store(u.force, out.force[b]);
-    store(u.moment_first, out.moment_first[b]);
-    store(u.moment_second, out.moment_second[b]);
   }
   return {changes, max_eig};
 }

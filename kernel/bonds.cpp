@@ -57,16 +57,6 @@ void Bonds::remap_particles(const std::vector<std::uint32_t>& new_of_old) {
   }
 }
 
-void Bonds::reset_state() {
-  for (std::size_t b = 0; b < size(); ++b) {
-    status[b] = BondStatus::intact;
-    max_compression[b] = 0.0;
-    tangential_force[b].setZero();
-    bending_moment[b].setZero();
-    torsion_moment[b] = 0.0;
-  }
-}
-
 BeamSection beam_section(double r) {
   const double a = std::numbers::pi * r * r;
   const double i = 0.25 * std::numbers::pi * r * r * r * r;

@@ -38,8 +38,6 @@ struct Bonds {
   void permute(const std::vector<std::uint32_t>& order);
   // Renames particle indices after the particles were permuted (new_of_old[old] = new), keeping first < second.
   void remap_particles(const std::vector<std::uint32_t>& new_of_old);
-  // Back to the state of a freshly created bond (intact, no stored beam load).
-  void reset_state();
 };
 
 // Cross-section quantities of a circular beam.

@@ -111,7 +111,7 @@ inline void clear_pair_slot(ContactSlots& out, std::vector<Vec3>& spring, std::s
 // The pairs are processed simd::kLanes at a time, as the bonds (bond_forces.hpp): blocks start at multiples of
 // kLanes whatever the thread count, a block without a touching pair only clears its slots, and lanes past the
 // last pair repeat it without storing anything. Bitwise equal to compute_pair_forces_one_by_one
-// (tests/kernel/test_determinism.cpp).
+// (tests/kernel/reference_forces.hpp).
 template <bool Rolling>
 void compute_pair_forces(const ContactLaw& law, const PairList& pairs, const PairConstants& pc, const Particles& p,
                          double dt, std::vector<Vec3>& spring, ContactSlots& out) {
@@ -192,29 +192,6 @@ void compute_pair_forces(const ContactLaw& law, const PairList& pairs, const Pai
       put(sp, spring[k0 + l]);
       out.stiffness[k0 + l] = kn[l];
     }
-  }
-}
-
-// The same pass one pair at a time: the reference the pack loop is tested against, and the plain reading of the
-// algorithm. Candidates that do not touch write zeros and forget their history.
-template <bool Rolling>
-void compute_pair_forces_one_by_one(const ContactLaw& law, const PairList& pairs, const PairConstants& pc,
-                                    const Particles& p, double dt, std::vector<Vec3>& spring, ContactSlots& out) {
-  using detail::load, detail::store;
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    const std::uint32_t i = pairs.first[k], j = pairs.second[k];
-    const ContactPair<double> constants{{}, 0.0, pc.radius[k], pc.mass[k], pc.e_star[k], pc.g_star[k]};
-    const detail::PairUpdate<double> u(law, load(p.position[i]), load(p.position[j]), p.radius[i], p.radius[j],
-                                       load(p.velocity[i]), load(p.velocity[j]), load(p.angular_velocity[i]),
-                                       load(p.angular_velocity[j]), constants, pc.inertia[k], load(spring[k]), dt,
-                                       std::bool_constant<Rolling>{});
-    if (!u.touch) {
-      detail::clear_pair_slot(out, spring, k);
-      continue;
-    }
-    store(u.force, out.force[k]), store(u.moment_first, out.moment_first[k]);
-    store(u.moment_second, out.moment_second[k]), store(u.spring, spring[k]);
-    out.stiffness[k] = u.stiffness;
   }
 }
 

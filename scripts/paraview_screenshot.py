@@ -34,12 +34,15 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("xdmf")
     parser.add_argument("png")
-    parser.add_argument("--specimen", type=int, default=0, help="which final state (K of specimen_K), default 0")
+    parser.add_argument("--specimen", type=int, default=1,
+                        help="which specimen's final state, 1 to N as the run's log and `aerobpm export` count them")
     parser.add_argument("--size", type=int, nargs=2, default=[800, 600], metavar=("W", "H"))
     parser.add_argument("--half", action="store_true", help="cut the specimen open: only the spheres with y > centre")
     parser.add_argument("--title", default=None, help="text at the top left (default: the file and specimen)")
     parser.add_argument("--colours", type=int, default=256, help="palette size of the PNG (0: full colour)")
     args = parser.parse_args()
+    if args.specimen < 1:
+        sys.exit(f"--specimen {args.specimen}: specimens are counted from 1")
     if not os.path.isfile(args.xdmf):
         sys.exit(f"{args.xdmf}: no such file")
     if not os.environ.get("DISPLAY"):
@@ -53,11 +56,12 @@ def main():
     reader.UpdatePipelineInformation()
     reader.UpdatePipeline()
     blocks = block_selectors(reader)
-    prefix = f"/final_state/specimen_{args.specimen} "
+    group = f"/final_state/specimen_{args.specimen - 1}"  # the HDF5 groups count from 0
+    prefix = group + " "
     if prefix + "particles" not in blocks:
         prefix = ""  # a specimen file: "particles", "bonds"
     if prefix + "particles" not in blocks:
-        sys.exit(f"{args.xdmf}: no grid {f'/final_state/specimen_{args.specimen} particles'!r} or 'particles' "
+        sys.exit(f"{args.xdmf}: no grid {group + ' particles'!r} (specimen {args.specimen}) or 'particles' "
                  f"(grids: {sorted(blocks)})")
     particles = pv.MergeBlocks(Input=pv.ExtractBlock(Input=reader, Selectors=[blocks[prefix + "particles"]]))
     bonds = pv.MergeBlocks(Input=pv.ExtractBlock(Input=reader, Selectors=[blocks[prefix + "bonds"]]))

@@ -11,7 +11,7 @@ targets=("$@")
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev libnlopt-dev libnlopt-cxx-dev libpagmo-dev libhdf5-dev hdf5-tools catch2 libopenmpi-dev openmpi-bin
-  libtomlplusplus-dev libcli11-dev libspdlog-dev libfmt-dev libbenchmark-dev
+  libtomlplusplus-dev libcli11-dev nettle-dev libspdlog-dev libfmt-dev libbenchmark-dev
   python3-matplotlib python3-numpy python3-h5py python3-dev pybind11-dev python3-pytest python3-scipy
   ${AEROBPM_EXTRA_PACKAGES:-}
 )

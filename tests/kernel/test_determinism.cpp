@@ -9,6 +9,7 @@
 
 #include "kernel/parallel.hpp"
 #include "kernel/simulation.hpp"
+#include "tests/kernel/reference_forces.hpp"
 #include "tests/kernel/scenes.hpp"
 
 using namespace aerobpm;
