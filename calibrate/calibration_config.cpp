@@ -65,8 +65,8 @@ struct KeyDoc {
 };
 constexpr KeyDoc kMeasuredCurve{"measured_curve", "path", "the curve to fit (CSV, see configs/curves/)"};
 constexpr KeyDoc kFit{"fit", "keys", "which bond law parameters the simplex varies"};
-constexpr KeyDoc kLower{"lower", "one per fitted parameter", "lower bounds of the simplex"};
-constexpr KeyDoc kUpper{"upper", "one per fitted parameter", "upper bounds of the simplex"};
+constexpr KeyDoc kBounds{"bounds", "table: parameter = [lower, upper]",
+                         "the box of step 2's search, per fitted parameter by its key"};
 constexpr KeyDoc kMethod{"method", "name", "the search of step 2 (calibrate/optimizer.hpp)"};
 constexpr KeyDoc kModulusWindow{"modulus_window", "strains", "where the modulus is the least-squares slope"};
 
@@ -104,29 +104,47 @@ std::vector<std::size_t> read_fit(const ConfigTable& t, const BondLaw& law) {
   return fit;
 }
 
-// One bound (SI) per fitted parameter, inside the parameter's declared range; the ends of the declared ranges
-// when the key is absent.
-std::vector<double> read_bounds(const ConfigTable& t, const KeyDoc& d, const BondLaw& law,
-                                const std::vector<std::size_t>& fit, bool lower) {
-  std::vector<double> out;
-  if (!t.has(d.key)) {
-    for (std::size_t k : fit) {
-      const ParamSpec& p = parameter_spec(law, k);
-      out.push_back((lower ? p.min : p.max) * p.to_si);
+// The form of the bounds before they were named: values in the order of `fit`. Refused with the table that
+// says the same, so that an old config can be rewritten by copying the message.
+void refuse_positional_bounds(const ConfigTable& t, const BondLaw& law, const std::vector<std::size_t>& fit) {
+  for (const char* key : {"lower", "upper"}) {
+    if (!t.has(key)) continue;
+    const auto lower = t.has("lower") ? t.numbers("lower") : std::vector<double>{};
+    const auto upper = t.has("upper") ? t.numbers("upper") : std::vector<double>{};
+    std::string table = "[calibration.bounds]";
+    for (std::size_t k = 0; k < fit.size(); ++k) {
+      const ParamSpec& p = parameter_spec(law, fit[k]);
+      table += fmt::format("\n{} = [{}, {}]", p.key, k < lower.size() ? lower[k] : p.min,
+                           k < upper.size() ? upper[k] : p.max);
     }
-    return out;
+    t.fail(key, fmt::format("bounds are named per parameter now; instead of lower / upper write\n{}", table));
   }
-  const auto v = t.numbers(d.key);
-  if (v.size() != fit.size())
-    t.fail(d.key, fmt::format("expected {} values (one per fitted parameter), found {}", fit.size(), v.size()));
-  for (std::size_t k = 0; k < v.size(); ++k) {
-    const ParamSpec& p = parameter_spec(law, fit[k]);
-    if (!(v[k] >= p.min && v[k] <= p.max))
-      t.fail(d.key, fmt::format("{} bound {} of {} is outside its declared range [{}, {}] ({})", d.key, v[k], p.key,
-                                p.min, p.max, p.meaning));
-    out.push_back(v[k] * p.to_si);
+}
+
+// [calibration.bounds]: [lower, upper] (SI) per fitted parameter, inside the parameter's declared range; the ends
+// of the declared range for a parameter it does not name.
+void read_bounds(const ConfigTable& t, const BondLaw& law, CalibrationSpec& s) {
+  refuse_positional_bounds(t, law, s.fit);
+  const ConfigTable b = t.table(kBounds.key);
+  for (std::size_t k = 0; k < parameter_count(law); ++k)
+    if (b.has(parameter_spec(law, k).key) && std::find(s.fit.begin(), s.fit.end(), k) == s.fit.end())
+      b.fail(parameter_spec(law, k).key, "is not fitted (see `fit`): a bound of a parameter held at its value");
+  for (std::size_t k : s.fit) {
+    const ParamSpec& p = parameter_spec(law, k);
+    double lo = p.min, hi = p.max;
+    if (b.has(p.key)) {
+      const auto v = b.numbers(p.key);
+      if (v.size() != 2) b.fail(p.key, fmt::format("expected [lower, upper], found {} values", v.size()));
+      for (double x : v)
+        if (!(x >= p.min && x <= p.max))
+          b.fail(p.key, fmt::format("bound {} is outside the declared range [{}, {}] of {} ({})", x, p.min, p.max,
+                                    p.key, p.meaning));
+      if (!(v[0] < v[1])) b.fail(p.key, fmt::format("lower bound {} is not below the upper bound {}", v[0], v[1]));
+      lo = v[0], hi = v[1];
+    }
+    s.lower.push_back(lo * p.to_si);
+    s.upper.push_back(hi * p.to_si);
   }
-  return out;
 }
 
 // The simplex starts at the start model's values: each must lie within its bounds, or NLopt refuses the problem
@@ -136,10 +154,10 @@ void check_start_inside(const ConfigTable& t, const BondLaw& law, const Calibrat
     const ParamSpec& p = parameter_spec(law, s.fit[k]);
     const double start = parameter(law, s.fit[k]);
     if (!(start >= s.lower[k] && start <= s.upper[k]))
-      t.fail(t.has(kLower.key) ? kLower.key : kUpper.key,
-             fmt::format("the start {} = {} (the model's value) lies outside the bounds [{}, {}]: widen lower/upper "
-                         "or start inside them (--start or the [model] table)",
-                         p.key, start / p.to_si, s.lower[k] / p.to_si, s.upper[k] / p.to_si));
+      t.table(kBounds.key).fail(
+          p.key, fmt::format("the start {} = {} (the model's value) lies outside the bounds [{}, {}]: widen them or "
+                             "start inside them (--start or the [model] table)",
+                             p.key, start / p.to_si, s.lower[k] / p.to_si, s.upper[k] / p.to_si));
   }
 }
 
@@ -168,14 +186,7 @@ CalibrationConfig read_calibration_config(const ConfigTable& root, const BondLaw
   c.measured_curve = read_measured_curve_path(t, base);
   CalibrationSpec& s = c.spec;
   s.fit = read_fit(t, law);
-  s.lower = read_bounds(t, kLower, law, s.fit, true);
-  s.upper = read_bounds(t, kUpper, law, s.fit, false);
-  for (std::size_t k = 0; k < s.fit.size(); ++k)
-    if (!(s.lower[k] < s.upper[k])) {
-      const ParamSpec& p = parameter_spec(law, s.fit[k]);
-      t.fail(kLower.key, fmt::format("lower bound {} of {} is not below its upper bound {}", s.lower[k] / p.to_si,
-                                     p.key, s.upper[k] / p.to_si));
-    }
+  read_bounds(t, law, s);
   check_start_inside(t, law, s);
   t.read(kCalibration, s);
   read_modulus_window(t, s.window);
@@ -195,8 +206,7 @@ std::string describe_calibration_keys() {
   std::vector<KeyRow> rows = key_rows(kCalibration, defaults);
   rows.push_back(row(kMeasuredCurve, "(required)"));
   rows.push_back(row(kFit, "all law parameters"));
-  rows.push_back(row(kLower, "the declared minima"));
-  rows.push_back(row(kUpper, "the declared maxima"));
+  rows.push_back(row(kBounds, "the declared ranges"));
   rows.push_back(row(kMethod, std::string(method_name(defaults.method))));
   rows.push_back(row(kModulusWindow, fmt::format("[{}, {}]", defaults.window.from, defaults.window.to)));
   return "[calibration]\n" + key_table(rows);

@@ -177,20 +177,25 @@ expect 1 "garbage.h5.*HDF5" "specimen file that is not HDF5" -- "$aerobpm" compr
 calibrate_with budget.toml 's/^max_evaluations = .*/max_evaluations = 3/'
 expect 1 "budget.toml.*max_evaluations.*at least 5" "budget within the first simplex" -- \
   "$aerobpm" calibrate budget.toml -o "cal$cases"
-calibrate_with wide.toml 's/^upper = .*/upper = [1.35, -0.01, 300.0]/'
-expect 1 "wide.toml.*upper.*1.35 of yield_strain is outside its declared range \[1e-06, 1\]" "bound beyond the declared range" -- \
+calibrate_with wide.toml 's/^yield_strain = .*/yield_strain = [0.005, 1.35]/'
+expect 1 "wide.toml.*\[calibration.bounds\] yield_strain.*bound 1.35 is outside the declared range \[1e-06, 1\]" "bound beyond the declared range" -- \
   "$aerobpm" calibrate wide.toml -o "cal$cases"
-calibrate_with crossed.toml 's/^lower = .*/lower = [0.3, -3.0, 1.0]/'
-expect 1 "crossed.toml.*lower.*0.3 of yield_strain is not below its upper bound 0.2" "lower bound above the upper" -- \
+calibrate_with crossed.toml 's/^yield_strain = .*/yield_strain = [0.3, 0.2]/'
+expect 1 "crossed.toml.*yield_strain.*lower bound 0.3 is not below the upper bound 0.2" "lower bound above the upper" -- \
   "$aerobpm" calibrate crossed.toml -o "cal$cases"
-calibrate_with short.toml 's/^lower = .*/lower = [0.005, -3.0]/'
-expect 1 "short.toml.*lower.*expected 3 values" "a bound missing" -- "$aerobpm" calibrate short.toml -o "cal$cases"
-calibrate_with outside.toml 's/^upper = .*/upper = [0.02, -0.01, 300.0]/'
-expect 1 "outside.toml.*lower.*yield_strain = 0.0352.*outside the bounds \[0.005, 0.02\]" "start outside the bounds" -- \
+calibrate_with short.toml 's/^yield_strain = .*/yield_strain = [0.005]/'
+expect 1 "short.toml.*yield_strain.*expected \[lower, upper\], found 1 values" "a bound missing" -- "$aerobpm" calibrate short.toml -o "cal$cases"
+calibrate_with outside.toml 's/^yield_strain = .*/yield_strain = [0.005, 0.02]/'
+expect 1 "outside.toml.*yield_strain.*yield_strain = 0.0352.*outside the bounds \[0.005, 0.02\]" "start outside the bounds" -- \
   "$aerobpm" calibrate outside.toml -o "cal$cases"
-calibrate_with dupfit.toml 's/^lower = .*/fit = ["yield_strain", "yield_strain"]\nlower = [0.005, 0.005]/;s/^upper = .*/upper = [0.2, 0.2]/'
+calibrate_with positional.toml 's/^\[calibration.bounds\]/lower = [0.005, -3.0, 1.0]\nupper = [0.2, -0.01, 300.0]\n\n[calibration.bounds]/'
+expect 1 "positional.toml.*lower.*named per parameter.*yield_strain = \[0.005, 0.2\]" "bounds in the order of fit" -- \
+  "$aerobpm" calibrate positional.toml -o "cal$cases"
+calibrate_with unfitted.toml 's/^\[calibration.bounds\]/fit = ["yield_strain"]\n\n[calibration.bounds]/'
+expect 1 "unfitted.toml.*softening_ratio.*is not fitted" "a bound of a parameter held" -- "$aerobpm" calibrate unfitted.toml -o "cal$cases"
+calibrate_with dupfit.toml 's/^\[calibration.bounds\]/fit = ["yield_strain", "yield_strain"]\n\n[calibration.bounds]/'
 expect 1 "dupfit.toml.*fit.*'yield_strain' is named twice" "a parameter fitted twice" -- "$aerobpm" calibrate dupfit.toml -o "cal$cases"
-calibrate_with badfit.toml 's/^lower = .*/fit = ["youngs"]\nlower = [0.005]/;s/^upper = .*/upper = [0.2]/'
+calibrate_with badfit.toml 's/^\[calibration.bounds\]/fit = ["youngs"]\n\n[calibration.bounds]/'
 expect 1 "badfit.toml.*fit.*youngs.*yield_strain" "a parameter the law does not have" -- \
   "$aerobpm" calibrate badfit.toml -o "cal$cases"
 calibrate_with hugecurve.toml "s|^measured_curve = .*|measured_curve = \"$work/huge.csv\"|"

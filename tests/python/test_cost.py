@@ -29,8 +29,6 @@ punch_speed_mm_s = 8000.0
 [calibration]
 measured_curve = "{work}/target/compression.csv"
 fit = {NAMES}
-lower = [0.005, -3.0]
-upper = [0.2, -0.01]
 fit_modulus = false
 global_points = 0
 starts = 1
@@ -40,6 +38,9 @@ noise_samples = 0
 assess_uncertainty = false
 loading_first = false
 max_consistency_rounds = 0
+[calibration.bounds]
+yield_strain = [0.005, 0.2]
+softening_ratio = [-3.0, -0.01]
 """)
     run_cli("calibrate", config, "-o", work / "fit")
     with open(work / "fit" / "log.csv") as f:
