@@ -1,7 +1,5 @@
 #include "calibrate/assessment.hpp"
 
-#include <boost/math/distributions/students_t.hpp>
-
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -107,12 +105,7 @@ void mark_slopes(const Objective& obj, const LocalSamples& s, CalibrationResult&
 }  // namespace
 
 double replicate_level(const CostNoise& replicate, const CostNoise& optimum_noise) {
-  const double spread = std::max(replicate.sd, optimum_noise.sd);
-  const std::size_t n = replicate.samples.size();
-  if (n < 2) return replicate.cost + 2.0 * spread;
-  // The 95 % prediction bound of one more realisation from n samples whose spread is itself estimated.
-  const boost::math::students_t t(double(n - 1));
-  return replicate.cost + boost::math::quantile(t, 0.975) * std::sqrt(1.0 + 1.0 / double(n)) * spread;
+  return prediction_bound(replicate.cost, std::max(replicate.sd, optimum_noise.sd), replicate.samples.size());
 }
 
 void assess_uncertainty(Objective& obj, const CalibrationSpec& spec, CalibrationResult& out) {
@@ -129,12 +122,18 @@ void assess_uncertainty(Objective& obj, const CalibrationSpec& spec, Calibration
                obj.best_cost() * 1e-6, out.within_replicate ? "within it" : "above it");
   const double tolerance = spec.ftol_rel * obj.best_cost(), replicate = level - obj.best_cost();
   out.interval_threshold = std::max({out.optimum_noise->threshold(), tolerance, replicate});
-  spdlog::info("the intervals bound a cost rise of {:.3g} MPa ({}: the noise threshold is {:.3g} MPa, ftol_rel x the "
+  out.interval_threshold_source =
+      out.interval_threshold == replicate
+          ? "the replicate level less the cost: moves within it give curves no further from the measured one than "
+            "a realisation of the fitted model may be"
+      : out.interval_threshold == tolerance
+          ? "ftol_rel x the cost: the search stops once its points agree within it, so where it stops along a flat "
+            "direction is known no better"
+          : "the noise threshold";
+  spdlog::info("the intervals bound a cost rise of {:.3g} MPa ({}; the noise threshold is {:.3g} MPa, ftol_rel x the "
                "cost {:.3g} MPa, the replicate level less the cost {:.3g} MPa)", out.interval_threshold * 1e-6,
-               out.interval_threshold == replicate   ? "the replicate level"
-               : out.interval_threshold == tolerance ? "the simplex's tolerance"
-                                                     : "the noise",
-               out.optimum_noise->threshold() * 1e-6, tolerance * 1e-6, replicate * 1e-6);
+               out.interval_threshold_source, out.optimum_noise->threshold() * 1e-6, tolerance * 1e-6,
+               replicate * 1e-6);
   out.intervals = parameter_intervals(obj.names(), x, s.u, s.costs, out.interval_threshold, spec.uncertainty);
   out.design_step = h;
   mark_slopes(obj, s, out);

@@ -146,10 +146,10 @@ struct CalibrationResult {
   std::vector<ParameterInterval> intervals;  // with assess_uncertainty ...
   double design_step = 0.0;                  // ... from a design of +-this (relative) around the optimum
   // The cost rise that bounds the intervals: the largest of the noise threshold at the optimum, ftol_rel x its
-  // cost, and the replicate level less the best cost (a rise the truth's own realisations can show). The simplex stops once its vertices' costs agree within ftol_rel, so where along a flat valley it stops
-  // is known no better than that: intervals drawn from the 1e-9 noise alone are narrower than the scatter of the
-  // answer between two realisations of the same calibration.
+  // cost (the simplex stops once its vertices agree within it, so where along a flat valley it stops is known no
+  // better), and the replicate level less the best cost (a rise the truth's own realisations can show).
   double interval_threshold = 0.0;
+  std::string interval_threshold_source;  // which of the three, in words (the report's explanation)
   Curve fitted_curve;               // mean simulated curve at the optimum
   std::vector<CompressionRun> fitted_runs;
   double wall_seconds = 0.0;

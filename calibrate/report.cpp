@@ -119,9 +119,14 @@ std::string step1_markdown(const CalibrationResult& r) {
 std::string replicate_markdown(const CalibrationResult& r) {
   if (!r.replicate) return "";
   const double level = replicate_level(*r.replicate, *r.optimum_noise);
+  const double n = double(r.replicate->samples.size());
+  const double factor = (level - r.replicate->cost) / std::max(r.replicate->sd, r.optimum_noise->sd);
   return fmt::format("Two realisations of the fitted model (1e-9 apart) differ by {:.3g} +- {:.3g} MPa (Eq. 3, {} "
-                     "pairs; the level adds twice the larger of that spread and the cost's): the replicate level is {:.3g} MPa. The fit's cost {:.3g} MPa is {}.\n\n",
-                     r.replicate->cost * 1e-6, r.replicate->sd * 1e-6, r.replicate->samples.size(), level * 1e-6,
+                     "pairs). The replicate level, the 95 % prediction bound of one more such distance, adds {:.3g} "
+                     "times the larger of that spread and the cost's (Student's t for {} samples, t_0.975({}) "
+                     "sqrt(1 + 1/{})): {:.3g} MPa. The fit's cost {:.3g} MPa is {}.\n\n",
+                     r.replicate->cost * 1e-6, r.replicate->sd * 1e-6, r.replicate->samples.size(), factor, n, n - 1,
+                     n, level * 1e-6,
                      r.best_cost.total() * 1e-6,
                      r.within_replicate
                          ? "within it: the model reproduces the measured curve as well as it reproduces itself"
@@ -206,7 +211,7 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
                       "around the optimum and the logged evaluations near it; each interval is where the cost, "
                       "minimised over the other parameters, stays within the threshold below.\n\n",
                       100 * r.design_step) +
-          replicate_markdown(r) + intervals_markdown(r.intervals, *r.optimum_noise, r.interval_threshold);
+          replicate_markdown(r) + intervals_markdown(r.intervals, *r.optimum_noise, r.interval_threshold, r.interval_threshold_source);
   md += warnings_markdown(warnings);
   md += "Files: `fitted.toml` (the model), `history.csv` (every evaluation), `fit.csv` / `fit.h5` / `fit.xdmf` (the "
         "fitted curve and final states), `log.csv` (the resumable evaluation log).\n";

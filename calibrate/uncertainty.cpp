@@ -1,6 +1,7 @@
 #include "calibrate/uncertainty.hpp"
 
 #include <Eigen/Dense>
+#include <boost/math/distributions/students_t.hpp>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -93,6 +94,12 @@ CostNoise cost_noise(std::vector<double> samples) {
   n.sd = std::sqrt(ss / double(samples.size() - 1));
   n.samples = std::move(samples);
   return n;
+}
+
+double prediction_bound(double mean, double sd, std::size_t n) {
+  if (n < 2) return mean + 2.0 * sd;
+  const boost::math::students_t t(double(n - 1));
+  return mean + boost::math::quantile(t, 0.975) * std::sqrt(1.0 + 1.0 / double(n)) * sd;
 }
 
 std::vector<std::vector<double>> noise_points(const std::vector<double>& x, std::size_t count) {
@@ -195,7 +202,7 @@ std::vector<ParameterInterval> parameter_intervals(const std::vector<std::string
 }
 
 std::string intervals_markdown(const std::vector<ParameterInterval>& intervals, const CostNoise& noise,
-                               double threshold) {
+                               double threshold, const std::string& threshold_source) {
   threshold = std::max(threshold, noise.threshold());
   std::string md = fmt::format(
       "Cost noise (the spread of the cost under relative perturbations of 1e-9, {} realisations): sd {:.3g} MPa "
@@ -204,9 +211,7 @@ std::string intervals_markdown(const std::vector<ParameterInterval>& intervals, 
       "|---|---|---|---|---|---|\n",
       noise.samples.size(), noise.sd * 1e-6, 100.0 * noise.sd / noise.cost, noise.threshold() * 1e-6,
       threshold > noise.threshold()
-          ? fmt::format(" The simplex stops once its vertices agree within ftol_rel of the cost, {:.3g} MPa: where "
-                        "it stops along a flat direction is known no better, so the intervals bound that rise.",
-                        threshold * 1e-6)
+          ? fmt::format(" The intervals bound a larger rise, {:.3g} MPa: {}.", threshold * 1e-6, threshold_source)
           : std::string(),
       threshold * 1e-6);
   for (const ParameterInterval& iv : intervals) {

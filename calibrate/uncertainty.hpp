@@ -25,6 +25,11 @@ struct CostNoise {
 };
 CostNoise cost_noise(std::vector<double> samples);
 
+// The 95 % prediction bound of one more sample of a quantity whose mean and sd come from n samples (Student's t,
+// t_0.975(n - 1) sqrt(1 + 1/n) sd; 2 sd below two samples): the largest cost another realisation of the same
+// curve plausibly has, its spread being itself estimated from a few samples.
+double prediction_bound(double mean, double sd, std::size_t n);
+
 // The perturbations of x that measure the noise: x_k (1 + 1e-9 s_jk) with signs s from a fixed pattern, so that
 // each of the `count` points is a new realisation yet all are the same point to 9 digits.
 std::vector<std::vector<double>> noise_points(const std::vector<double>& x, std::size_t count);
@@ -64,8 +69,8 @@ std::vector<ParameterInterval> parameter_intervals(const std::vector<std::string
                                                    const UncertaintySpec& spec = {});
 
 // A Markdown table: parameter, value, interval, verdict, reason; threshold is the cost rise the intervals bound
-// (the noise threshold, or the simplex's tolerance where that is larger).
+// (the noise threshold, or a larger rise named by threshold_source).
 std::string intervals_markdown(const std::vector<ParameterInterval>& intervals, const CostNoise& noise,
-                               double threshold);
+                               double threshold, const std::string& threshold_source = "");
 
 }  // namespace aerobpm

@@ -62,6 +62,10 @@ const std::string kScene = fmt::format(
 
 void write(const std::filesystem::path& p, const std::string& text) { std::ofstream(p) << text; }
 
+// The main job's box.
+constexpr const char* kBounds =
+    "[calibration.bounds]\nyield_strain = [0.005, 0.2]\nsoftening_ratio = [-3.0, -0.01]\ninterlocking_ratio = [1.0, 300.0]\n";
+
 // AEROBPM_SWEEP_CALIBRATION: more [calibration] lines for the fits (e.g. "restarts = 8"), to measure a setting on the
 // same eight points; the recorded table is the run without it.
 std::string extra_calibration_keys() {
@@ -79,11 +83,12 @@ Curve synthetic_curve(const std::filesystem::path& dir, const std::string& name,
 
 // The truth's own profile: the cost of the truth moved by +-its tolerance in one parameter at a time, against the
 // cost's noise there (the truth perturbed by 1e-9, kNoiseSamples realisations). A parameter is determinable by
-// this curve when both moves raise the cost above the noise's mean + 2 sd: a calibration cannot be asked to
-// place it closer than its tolerance otherwise.
+// this curve when both moves raise the cost above the noise's 95 % prediction bound (the calibration's replicate
+// level: what one more realisation of the truth could cost): a calibration cannot be asked to place it closer
+// than its tolerance otherwise.
 constexpr std::size_t kNoiseSamples = 4;
 struct TruthProfile {
-  double noise_level = 0.0;     // mean + 2 sd of the realisations' costs
+  double noise_level = 0.0;     // the prediction bound of the realisations' costs
   std::array<double, 3> rise{};  // the smaller cost of the two moves, over noise_level
   std::array<bool, 3> determinable{};
 };
@@ -95,7 +100,7 @@ TruthProfile truth_profile(const std::filesystem::path& dir, const std::vector<d
     noise.push_back(curve_distance(target, synthetic_curve(dir, fmt::format("noise{}", j + 1), points[j])).total());
   const CostNoise n = cost_noise(noise);
   TruthProfile p;
-  p.noise_level = n.cost + n.threshold();
+  p.noise_level = prediction_bound(n.cost, n.sd, n.samples.size());
   for (std::size_t j = 0; j < 3; ++j) {
     double smaller = HUGE_VAL;
     for (int side : {-1, 1}) {
@@ -125,9 +130,9 @@ void run_point(std::size_t k, std::uint64_t seed = kFirstSweep) {
   // tolerances: the main job's bounds, the recovery tests' tolerances.
   write(dir / "fit.toml",
         kScene + model_toml(30.0, start) +
-            fmt::format("[calibration]\nmeasured_curve = \"{}\"\nlower = [0.005, -3.0, 1.0]\nupper = [0.2, -0.01, 300.0]\n"
-                        "xtol_rel = 1e-3\nftol_rel = 1e-3\n{}\n[output]\ndirectory = \"fit\"\n",
-                        (dir / "truth/compression.csv").string(), extra_calibration_keys()));
+            fmt::format("[calibration]\nmeasured_curve = \"{}\"\nxtol_rel = 1e-3\nftol_rel = 1e-3\n{}\n{}\n"
+                        "[output]\ndirectory = \"fit\"\n",
+                        (dir / "truth/compression.csv").string(), extra_calibration_keys(), kBounds));
   const ProcessResult fit = run_process({aerobpm, "calibrate", (dir / "fit.toml").string(), "-o", (dir / "fit").string()},
                                         (dir / "fit.log").string());
   REQUIRE(fit.ok());
@@ -179,10 +184,10 @@ TEST_CASE("recovery sweep point 8: a check round of step 1 that fits the curve w
                       (dir / "truth.log").string()).ok());
   write(dir / "fit.toml",
         kScene + model_toml(30.0, {0.021372524132090898, -0.40029459099731113, 20.80837945522461}) +
-            fmt::format("[calibration]\nmeasured_curve = \"{}\"\nlower = [0.005, -3.0, 1.0]\nupper = [0.2, -0.01, 300.0]\n"
+            fmt::format("[calibration]\nmeasured_curve = \"{}\"\n"
                         "xtol_rel = 1e-3\nftol_rel = 1e-3\nmodulus_per_law = false\nglobal_points = 0\nstarts = 1\nmax_evaluations = 20\n"
-                        "restarts = 0\nnoise_samples = 0\nassess_uncertainty = false\n\n[output]\ndirectory = \"fit\"\n",
-                        (dir / "truth/compression.csv").string()));
+                        "restarts = 0\nnoise_samples = 0\nassess_uncertainty = false\n\n{}\n[output]\ndirectory = \"fit\"\n",
+                        (dir / "truth/compression.csv").string(), kBounds));
   REQUIRE(run_process({aerobpm, "calibrate", (dir / "fit.toml").string(), "-o", (dir / "fit").string()},
                       (dir / "fit.log").string()).ok());
   const ConfigTable fitted = ConfigTable::load((dir / "fit/fitted.toml").string());

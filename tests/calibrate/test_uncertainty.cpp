@@ -42,6 +42,14 @@ TEST_CASE("noise points: distinct realisations of the same point to 9 digits; th
   CHECK_THROWS_AS(cost_noise({1.0}), std::invalid_argument);
 }
 
+
+TEST_CASE("the prediction bound of one more realisation: Student's t, wider the fewer the samples", "[uncertainty]") {
+  // t_0.975 for 2, 3 and 9 degrees of freedom: 4.3027, 3.1824, 2.2622 (tables of Student's t).
+  CHECK(prediction_bound(1.0, 0.5, 3) == Approx(1.0 + 4.30265 * std::sqrt(4.0 / 3.0) * 0.5).epsilon(1e-5));
+  CHECK(prediction_bound(1.0, 0.5, 4) == Approx(1.0 + 3.18245 * std::sqrt(5.0 / 4.0) * 0.5).epsilon(1e-5));
+  CHECK(prediction_bound(0.0, 1.0, 10) == Approx(2.26216 * std::sqrt(1.1)).epsilon(1e-5));
+  CHECK(prediction_bound(2.0, 1.0, 1) == 4.0);  // one sample: no t, the 2-sd rule
+}
 TEST_CASE("a steep, a shallow and a flat parameter: determined, weakly determined, not determined",
           "[uncertainty]") {
   // cost = 1 + 100 a^2 + 1 b^2 (relative coordinates), c has no effect; threshold 0.02:
