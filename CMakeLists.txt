@@ -92,8 +92,11 @@ if(AEROBPM_FUZZ)
   target_compile_options(aerobpm_flags INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 target_include_directories(aerobpm_flags INTERFACE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(aerobpm_flags INTERFACE AEROBPM_VERSION="${PROJECT_VERSION}"
-                                                   AEROBPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(aerobpm_flags INTERFACE AEROBPM_VERSION="${PROJECT_VERSION}")
+# Tests, benchmarks and fuzz harnesses read the repository's configs and data; the product itself knows no source
+# path: it finds its plotting scripts beside itself (share/aerobpm/scripts, experiments/subprocess.cpp).
+add_library(aerobpm_source_tree INTERFACE)
+target_compile_definitions(aerobpm_source_tree INTERFACE AEROBPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_subdirectory(kernel)
 add_subdirectory(io)
@@ -101,6 +104,7 @@ add_subdirectory(specimen)
 add_subdirectory(experiments)
 add_subdirectory(calibrate)
 add_subdirectory(app)
+add_subdirectory(scripts)
 if(AEROBPM_PYTHON)
   # The module links the same static libraries as the executable, so they are position-independent; without
   # semantic interposition the compiler still inlines and optimises across their functions as before.

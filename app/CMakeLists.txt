@@ -15,3 +15,7 @@ add_executable(aerobpm
   cmd_study.cpp
 )
 target_link_libraries(aerobpm PRIVATE aerobpm_calibrate CLI11::CLI11 spdlog::spdlog)
+
+# bin/aerobpm with its one shared library (calibrate's search methods) in lib/, found relative to it.
+set_target_properties(aerobpm PROPERTIES INSTALL_RPATH "$ORIGIN/../lib")
+install(TARGETS aerobpm aerobpm_search RUNTIME DESTINATION bin LIBRARY DESTINATION lib)

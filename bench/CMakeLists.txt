@@ -1,8 +1,8 @@
 # Google Benchmark programs (outside the test suite): build with -DAEROBPM_BENCHMARKS=ON (default).
 find_package(benchmark REQUIRED)
 add_executable(bench_kernel bench_kernel.cpp)
-target_link_libraries(bench_kernel PRIVATE aerobpm_experiments benchmark::benchmark)
+target_link_libraries(bench_kernel PRIVATE aerobpm_experiments aerobpm_source_tree benchmark::benchmark)
 add_executable(bench_effects bench_effects.cpp)
-target_link_libraries(bench_effects PRIVATE aerobpm_experiments benchmark::benchmark)
+target_link_libraries(bench_effects PRIVATE aerobpm_experiments aerobpm_source_tree benchmark::benchmark)
 add_executable(probe_time_step probe_time_step.cpp)
-target_link_libraries(probe_time_step PRIVATE aerobpm_experiments)
+target_link_libraries(probe_time_step PRIVATE aerobpm_experiments aerobpm_source_tree)

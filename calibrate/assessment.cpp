@@ -43,7 +43,7 @@ struct LocalSamples {
 // as one batch.
 void sample_around(Objective& obj, const CalibrationSpec& spec, LocalSamples& s, CalibrationResult& out) {
   const std::vector<double>& x = s.x;
-  const int noise_count = std::max(spec.noise_samples, 3);
+  const int noise_count = std::max(spec.noise_samples, spec.replicate_samples);
   const auto design = local_design_points(x, spec);
   std::vector<std::vector<double>> batch = noise_points(x, std::size_t(noise_count));
   batch.insert(batch.end(), design.begin(), design.end());
@@ -74,35 +74,49 @@ void add_logged_neighbours(const Objective& obj, double h, LocalSamples& s) {
   }
 }
 
-// A point clearly below the optimum (by more than the search was asked to resolve): the search stopped before
-// the minimum, and the intervals describe a slope, not a minimum. Every parameter such a point moves is not
-// determined: the cost still falls along it.
-void mark_slopes(const Objective& obj, const LocalSamples& s, CalibrationResult& out) {
+// A point clearly below the optimum (by more than the search was asked to resolve) at the design's scale: the
+// search stopped before the minimum, and the intervals describe a slope, not a minimum. Every parameter such a
+// point moves by half a design step or more is not determined: the cost still falls along it.
+void mark_slopes(const Objective& obj, const LocalSamples& s, double h, CalibrationResult& out) {
   const double best = obj.best_cost();
   const std::vector<std::string>& names = obj.names();
-  const std::size_t n = s.x.size();
-  const auto lowest = std::min_element(s.costs.begin(), s.costs.end());
-  if (!(*lowest < best - out.interval_threshold)) return;
+  const std::vector<std::size_t> slopes = slope_points(s.u, s.costs, best, out.interval_threshold, h);
+  if (slopes.empty()) return;
+  const std::size_t lowest = *std::min_element(slopes.begin(), slopes.end(),
+                                               [&](std::size_t a, std::size_t b) { return s.costs[a] < s.costs[b]; });
   std::string where;
-  for (std::size_t k = 0; k < n; ++k)
-    where += fmt::format(" {} {:+.3g} %", names[k], 100.0 * s.u[lowest - s.costs.begin()][k]);
+  for (std::size_t k = 0; k < names.size(); ++k) where += fmt::format(" {} {:+.3g} %", names[k], 100.0 * s.u[lowest][k]);
   spdlog::warn("the fitted point is not a minimum: {:.3g} % lower cost at{} from it; the search stopped before the "
                "minimum (raise max_evaluations, or restart from the lower point with --start)",
-               100.0 * (1.0 - *lowest / best), where);
-  for (std::size_t j = 0; j < s.costs.size(); ++j) {
-    if (!(s.costs[j] < best - out.interval_threshold)) continue;
-    for (std::size_t k = 0; k < n; ++k) {
+               100.0 * (1.0 - s.costs[lowest] / best), where);
+  for (std::size_t j : slopes)
+    for (std::size_t k = 0; k < names.size(); ++k) {
       ParameterInterval& iv = out.intervals[k];
-      if (std::abs(s.u[j][k]) < 1e-6 || iv.verdict == Determination::not_determined) continue;
+      if (!moves_on_design_scale(s.u[j], k, h) || iv.verdict == Determination::not_determined) continue;
       iv.reason = fmt::format("the cost still falls along it ({:.3g} % lower at {} {:+.3g} %): the search stopped "
                               "on a slope; by its interval alone {} ({})",
                               100.0 * (1.0 - s.costs[j] / best), iv.name, 100.0 * s.u[j][k], to_string(iv.verdict),
                               iv.reason);
       iv.verdict = Determination::not_determined;
     }
-  }
 }
 }  // namespace
+
+bool moves_on_design_scale(const std::vector<double>& u, std::size_t k, double h) { return std::abs(u[k]) >= 0.5 * h; }
+
+std::vector<std::size_t> slope_points(const std::vector<std::vector<double>>& u, const std::vector<double>& costs,
+                                      double best, double threshold, double h) {
+  std::vector<std::size_t> out;
+  for (std::size_t j = 0; j < costs.size(); ++j) {
+    if (!(costs[j] < best - threshold)) continue;
+    for (std::size_t k = 0; k < u[j].size(); ++k)
+      if (moves_on_design_scale(u[j], k, h)) {
+        out.push_back(j);
+        break;
+      }
+  }
+  return out;
+}
 
 double replicate_level(const CostNoise& replicate, const CostNoise& optimum_noise) {
   return prediction_bound(replicate.cost, std::max(replicate.sd, optimum_noise.sd), replicate.samples.size());
@@ -136,7 +150,7 @@ void assess_uncertainty(Objective& obj, const CalibrationSpec& spec, Calibration
                replicate * 1e-6);
   out.intervals = parameter_intervals(obj.names(), x, s.u, s.costs, out.interval_threshold, spec.uncertainty);
   out.design_step = h;
-  mark_slopes(obj, s, out);
+  mark_slopes(obj, s, h, out);
   for (const ParameterInterval& iv : out.intervals)
     spdlog::info("{} = {:.6g}: {} ({})", iv.name, iv.value, to_string(iv.verdict), iv.reason);
 }

@@ -13,6 +13,14 @@ namespace aerobpm {
 // out.interval_threshold, out.design_step).
 void assess_uncertainty(Objective& obj, const CalibrationSpec& spec, CalibrationResult& out);
 
+// The points of a local sample (relative coordinates u, costs) that show the fitted point is on a slope: cost below
+// best - threshold and a move of half the design step h or more in some parameter. Closer points are other
+// realisations of the optimum, not a direction (the cost of one varies by more than its 1e-9 noise).
+std::vector<std::size_t> slope_points(const std::vector<std::vector<double>>& u, const std::vector<double>& costs,
+                                      double best, double threshold, double h);
+// Whether point u moves parameter k by half the design step or more.
+bool moves_on_design_scale(const std::vector<double>& u, std::size_t k, double h);
+
 // The replicate level: the mean distance between the optimum's curve and its realisations' plus the 95 %
 // prediction bound of one more (Student's t over the n distances, t_0.975(n - 1) sqrt(1 + 1/n): 4.97 spreads for
 // three, 2.0 in the limit). The spread is the larger of theirs and that of the realisations' costs (distances

@@ -2,18 +2,16 @@
 // The two-step calibration of docs/model.md section 6.
 //   Step 1: scale the bond and particle moduli until the simulated Young's modulus (least-squares slope of the
 //           loading branch over the part of 1 % to 4 % where the measured curve is linear) matches the measured
-//           one within a tolerance. These runs are short (to the window's end) and switch off what they do not
-//           need: a linear elastic bond law (no plasticity bookkeeping, no unloading) and no particle contacts
-//           (bonded particles touch at ~11 % bond strain on average, docs/specimen.md). In that regime E_sim is
-//           proportional to E_b, so one run and one check usually suffice. After step 2 the fitted law's own
-//           modulus is checked the same way, and step 2 repeated with E_b rescaled until the two agree: bonds
-//           that yield inside the window bias an elastic step 1, not this check.
+//           one within a tolerance, by short elastic runs (a linear elastic bond law, no particle contacts: E_sim
+//           is then proportional to E_b). By default this E_b is only the reference: step 2 gives every law it
+//           evaluates its own E_b, from that law's modulus in the same window (modulus_per_law).
 //   Step 2: the search over the bond law parameters (eps_y, beta, alpha) within bounds, minimising the Eq. 3 cost
-//           of the full load/unload curve averaged over K specimens with fixed seeds: first a global design (a
-//           Latin hypercube over the box), then a search from the configured start and from the best design
-//           points, each by the configured method (optimizer.hpp: Nelder-Mead with restarts as in the paper, or a
-//           method of pagmo2 or NLopt); the lowest optimum is the result. Then the fitted law's own modulus is
-//           checked (step 1 again), and an interval and a verdict are assessed for each parameter.
+//           of the full load/unload curve averaged over K specimens with fixed seeds; by default in stages (the
+//           loading parameters against the loading branch with alpha held, then alpha, then all). Each stage: a
+//           global design (a Latin hypercube over the box), then a search from the configured start and from the
+//           best design points by the configured method (optimizer.hpp: Nelder-Mead with restarts as in the
+//           paper, or a method of pagmo2 or NLopt); the lowest optimum is the result. Then an interval and a
+//           verdict per parameter against the cost's noise and the replicate level (assessment.hpp).
 // Every evaluation is logged as it finishes (evaluation_log.hpp); a restarted calibration replays the log.
 #include <optional>
 #include <string>
@@ -89,8 +87,13 @@ struct CalibrationSpec {
   // safety (tests/experiments/test_corner_matrix.cpp); kept for boxes beyond it.
   int unstable_retries = 0;
   // After the simplex: the cost's noise at the optimum, a local quadratic model and an interval and verdict per
-  // parameter (uncertainty.hpp): 1 + 2n + n(n-1)/2 design points and max(noise_samples, 3) noise points.
+  // parameter (uncertainty.hpp): 1 + 2n + n(n-1)/2 design points and max(noise_samples, replicate_samples)
+  // realisations of the optimum.
   bool assess_uncertainty = true;
+  // The realisations of the optimum set its noise and its replicate level, a Student-t bound whose factor
+  // t_0.975(n - 1) sqrt(1 + 1/n) falls from 4.97 at 3 to 2.51 at 8: with three, a spread estimated from three
+  // distances widened every interval by the level's own uncertainty. Each costs two runs.
+  int replicate_samples = 8;
   UncertaintySpec uncertainty;
   std::size_t cost_grid = 2001;
 };

@@ -1,5 +1,6 @@
 #include "experiments/subprocess.hpp"
 
+#include <dlfcn.h>
 #include <fcntl.h>
 #include <spawn.h>
 #include <spdlog/spdlog.h>
@@ -9,6 +10,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 #include <string_view>
 #include <vector>
@@ -69,11 +71,28 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
   return r;
 }
 
+std::string scripts_dir() {
+  // The shared object that holds this function (the Python module, loaded by its full path), else the executable.
+  Dl_info info{};
+  std::filesystem::path binary = "/proc/self/exe";
+  if (dladdr(reinterpret_cast<void*>(&scripts_dir), &info) && info.dli_fname &&
+      std::string_view(info.dli_fname).find(".so") != std::string_view::npos)
+    binary = info.dli_fname;
+  std::error_code ec;
+  const std::filesystem::path resolved = std::filesystem::canonical(binary, ec);
+  return ((ec ? binary : resolved).parent_path().parent_path() / "share" / "aerobpm" / "scripts").string();
+}
+
 bool run_python_script(const std::string& script, const std::vector<std::string>& args) {
-  std::vector<std::string> argv = {"/usr/bin/python3", std::string(AEROBPM_SOURCE_DIR) + "/scripts/" + script};
+  const std::string path = scripts_dir() + "/" + script;
+  if (!std::filesystem::exists(path)) {
+    spdlog::warn("no plot: {} does not exist (the scripts are installed with the executable: cmake --install)", path);
+    return false;
+  }
+  std::vector<std::string> argv = {"/usr/bin/python3", path};
   argv.insert(argv.end(), args.begin(), args.end());
   if (run_process(argv).ok()) return true;
-  spdlog::warn("scripts/{} failed: is /usr/bin/python3 with matplotlib installed (scripts/setup.sh)?", script);
+  spdlog::warn("{} failed: is /usr/bin/python3 with matplotlib installed (scripts/setup.sh)?", path);
   return false;
 }
 

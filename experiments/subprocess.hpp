@@ -18,9 +18,13 @@ struct ProcessResult {
 // stdout and stderr go to that file (truncated); otherwise it shares ours.
 ProcessResult run_process(const std::vector<std::string>& argv, const std::string& log_path = "");
 
-// Runs scripts/<script> of this source tree with /usr/bin/python3 (the Debian interpreter that has matplotlib).
-// Returns false, with a warning naming the script and the likely cause, when it fails: a missing plot never
-// fails a run.
+// The plotting scripts' folder: share/aerobpm/scripts beside the binary that holds this code (bin/aerobpm or the
+// Python module), as `cmake --install` lays it out and the build tree mirrors it, so a moved or installed tree
+// finds its own scripts.
+std::string scripts_dir();
+
+// Runs <scripts_dir>/<script> with /usr/bin/python3 (the Debian interpreter that has matplotlib). Returns false,
+// with a warning naming the script and the likely cause, when it fails: a missing plot never fails a run.
 bool run_python_script(const std::string& script, const std::vector<std::string>& args);
 
 }  // namespace aerobpm

@@ -5,7 +5,7 @@ include(Catch)
 # others the program's name (ctest -L kernel_tests).
 function(aerobpm_test_program name)
   add_executable(${name} ${ARGN} test_environment.cpp)
-  target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain aerobpm_calibrate)
+  target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain aerobpm_calibrate aerobpm_source_tree)
   catch_discover_tests(${name} TEST_SPEC "~[slow]" PROPERTIES LABELS ${name} TIMEOUT 900)
   catch_discover_tests(${name} TEST_SPEC "[slow]" TEST_SUFFIX " (slow)" PROPERTIES LABELS slow TIMEOUT 7200)
 endfunction()
@@ -88,6 +88,10 @@ add_test(NAME "outputs: a failed overwrite keeps the old file, one run per folde
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties("outputs: a failed overwrite keeps the old file, one run per folder, outputs checked before the run"
                      PROPERTIES TIMEOUT 600)
+
+add_test(NAME "install: an installed tree, moved, runs and plots with its own scripts"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties("install: an installed tree, moved, runs and plots with its own scripts" PROPERTIES TIMEOUT 600)
 
 add_test(NAME "hostile inputs: each refused with the culprit named (file, key or option, and the valid range)"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_inputs_test.sh $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR})

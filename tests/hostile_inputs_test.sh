@@ -189,7 +189,7 @@ calibrate_with outside.toml 's/^yield_strain = .*/yield_strain = [0.005, 0.02]/'
 expect 1 "outside.toml.*yield_strain.*yield_strain = 0.0352.*outside the bounds \[0.005, 0.02\]" "start outside the bounds" -- \
   "$aerobpm" calibrate outside.toml -o "cal$cases"
 calibrate_with positional.toml 's/^\[calibration.bounds\]/lower = [0.005, -3.0, 1.0]\nupper = [0.2, -0.01, 300.0]\n\n[calibration.bounds]/'
-expect 1 "positional.toml.*lower.*named per parameter.*yield_strain = \[0.005, 0.2\]" "bounds in the order of fit" -- \
+expect 1 "positional.toml.*\[calibration\] lower.*named per parameter now; instead of lower / upper write" "bounds in the order of fit" -- \
   "$aerobpm" calibrate positional.toml -o "cal$cases"
 calibrate_with unfitted.toml 's/^\[calibration.bounds\]/fit = ["yield_strain"]\n\n[calibration.bounds]/'
 expect 1 "unfitted.toml.*softening_ratio.*is not fitted" "a bound of a parameter held" -- "$aerobpm" calibrate unfitted.toml -o "cal$cases"

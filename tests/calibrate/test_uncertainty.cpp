@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 
+#include "calibrate/assessment.hpp"
 #include "calibrate/uncertainty.hpp"
 
 using namespace aerobpm;
@@ -117,4 +118,15 @@ TEST_CASE("a parameter slightly coupled to a flat one stays determined", "[uncer
   CHECK(iv[0].verdict == Determination::determined);
   CHECK(iv[2].verdict == Determination::not_determined);
   CHECK(iv[2].reason.find("hardly depends on c") != std::string::npos);
+}
+
+TEST_CASE("a slope is judged at the design's scale: a lower cost 0.02 % away is another realisation", "[uncertainty]") {
+  // best 1, threshold 0.1, design step 10 %: clearly lower is below 0.9, on the design's scale is a move >= 5 %.
+  const std::vector<std::vector<double>> u = {{0.0002, 0.0, 0.0}, {0.1, 0.0, 0.0}, {0.0, -0.1, 0.0}, {0.0, 0.0, 0.04},
+                                              {0.06, -0.06, 0.0}};
+  const std::vector<double> costs = {0.5, 0.8, 0.95, 0.7, 0.85};
+  CHECK(slope_points(u, costs, 1.0, 0.1, 0.1) == std::vector<std::size_t>{1, 4});
+  CHECK(moves_on_design_scale(u[4], 0, 0.1));
+  CHECK_FALSE(moves_on_design_scale(u[3], 2, 0.1));
+  CHECK(slope_points(u, costs, 1.0, 0.3, 0.1).empty());  // none clearly lower than the threshold allows
 }

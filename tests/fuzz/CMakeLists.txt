@@ -2,7 +2,7 @@
 # corpus/<name>/. scripts/fuzz.sh builds and runs them; the smoke tests below (label slow) run each for 5 s.
 foreach(name config curve evaluation_log import_csv import_lammps specimen specimen_content)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
-  target_link_libraries(fuzz_${name} PRIVATE aerobpm_calibrate)
+  target_link_libraries(fuzz_${name} PRIVATE aerobpm_calibrate aerobpm_source_tree)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   # New inputs go to the first folder, a scratch one in the build tree: the corpus in the repository is only read.
   # Raw HDF5 bytes soon reach bugs of libhdf5's own decoder (docs/fuzzing.md): that corpus is only replayed.
