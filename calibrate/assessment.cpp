@@ -168,13 +168,18 @@ void judge_starts(const std::vector<double>& best, double best_cost, Calibration
   out.starts_agree = true;
   std::vector<std::string> elsewhere(best.size());  // per parameter: the other starts' values outside its interval
   int dismissed = 0;
+  // How much of the best's cost a valley closer to the truth could account for: its excess over the replicate
+  // level (0 within it; without an assessment no start is dismissed).
+  const double excess =
+      out.replicate ? std::max(0.0, best_cost - replicate_level(*out.replicate, *out.optimum_noise)) : HUGE_VAL;
   for (StartResult& s : out.starts) {
     s.agrees = true;
     for (std::size_t k = 0; k < best.size(); ++k) s.agrees = s.agrees && within_interval(out, best, k, s.fitted[k]);
     out.starts_agree = out.starts_agree && s.agrees;
-    // A best within the replicate level is as close to the curve as the model's own realisations: a start that
-    // ended clearly costlier found a false valley, which says nothing about the best's.
-    s.dismissed = !s.agrees && out.within_replicate && s.cost > best_cost + out.interval_threshold;
+    // A start costlier than the best by more than that (and the intervals' threshold) found a false valley, which
+    // says nothing about the best's. A best far above the level may itself be in one: its rivals within its
+    // excess keep their say.
+    s.dismissed = !s.agrees && s.cost > best_cost + excess + out.interval_threshold;
     dismissed += s.dismissed;
     if (s.agrees || s.dismissed) continue;
     for (std::size_t k = 0; k < best.size(); ++k)
@@ -193,8 +198,8 @@ void judge_starts(const std::vector<double>& best, double best_cost, Calibration
   if (out.starts.size() > 1 && !out.starts_agree)
     spdlog::warn("the {} starts of step 2 do not agree: some ended outside the best optimum's intervals (report.md, "
                  "\"Starts\"); the cost has more than one valley within the bounds{}", out.starts.size(),
-                 dismissed ? fmt::format("; {} of them clearly costlier than a best within the replicate level, a "
-                                         "false valley that leaves the verdicts alone", dismissed)
+                 dismissed ? fmt::format("; {} of them costlier than the best by more than its excess over the "
+                                         "replicate level, a false valley that leaves the verdicts alone", dismissed)
                            : "");
 }
 

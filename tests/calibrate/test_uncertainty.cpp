@@ -130,3 +130,32 @@ TEST_CASE("a slope is judged at the design's scale: a lower cost 0.02 % away is 
   CHECK_FALSE(moves_on_design_scale(u[3], 2, 0.1));
   CHECK(slope_points(u, costs, 1.0, 0.3, 0.1).empty());  // none clearly lower than the threshold allows
 }
+
+TEST_CASE("starts: a rival costlier than the best by more than the best's excess over the replicate level is a false "
+          "valley; one within it keeps the parameters it moved open", "[uncertainty]") {
+  CalibrationResult r;
+  ParameterInterval a;
+  a.name = "a", a.value = 1.0, a.lower = 0.95, a.upper = 1.05, a.verdict = Determination::determined;
+  r.intervals = {a};
+  r.optimum_noise = cost_noise({1.0, 1.0, 1.0});               // sd 0
+  r.replicate = cost_noise({0.9, 1.1, 1.0});                   // mean 1, sd 0.1, 3 samples: level 1 + 0.4969
+  r.interval_threshold = 0.1;
+  const double level = replicate_level(*r.replicate, *r.optimum_noise);
+  REQUIRE(level == Approx(1.0 + 4.30265 * std::sqrt(4.0 / 3.0) * 0.1).epsilon(1e-5));
+  const double best = 3.0;  // excess over the level 1.503
+  auto judge = [&](double rival_cost) {
+    CalibrationResult c = r;
+    StartResult s;
+    s.fitted = {1.3}, s.cost = rival_cost;  // outside the interval
+    c.starts = {s};
+    judge_starts({1.0}, best, c);
+    return c;
+  };
+  const CalibrationResult far = judge(best + (best - level) + 0.2);
+  CHECK(far.starts[0].dismissed);
+  CHECK(far.intervals[0].verdict == Determination::determined);
+  const CalibrationResult near = judge(best + (best - level));  // within excess + threshold
+  CHECK_FALSE(near.starts[0].dismissed);
+  CHECK(near.intervals[0].verdict == Determination::not_determined);
+  CHECK_FALSE(near.starts_agree);
+}
