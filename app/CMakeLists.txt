@@ -6,6 +6,7 @@ add_executable(aerobpm
   cmd_bend.cpp
   cmd_calibrate.cpp
   cmd_compress.cpp
+  cmd_curve_from_texture.cpp
   cmd_distance.cpp
   cmd_export.cpp
   cmd_generate.cpp

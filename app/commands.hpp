@@ -12,6 +12,7 @@ void add_compress_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
 void add_predict_command(CLI::App& app);
 void add_distance_command(CLI::App& app);
+void add_curve_from_texture_command(CLI::App& app);
 void add_bend_command(CLI::App& app);
 void add_profile_command(CLI::App& app);
 void add_study_command(CLI::App& app);

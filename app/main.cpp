@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
   aerobpm::cli::add_profile_command(app);
   aerobpm::cli::add_study_command(app);
   aerobpm::cli::add_distance_command(app);
+  aerobpm::cli::add_curve_from_texture_command(app);
   aerobpm::cli::add_version_flags(app, std::string(AEROBPM_VERSION) +
                                            (aerobpm::built_with_mpi() ? " (with MPI)" : " (without MPI)"));
   if (const std::string unknown = aerobpm::cli::unknown_command(app, argc, argv); !unknown.empty()) {

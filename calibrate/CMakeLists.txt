@@ -29,6 +29,7 @@ add_library(aerobpm_calibrate
   prediction.cpp
   prediction_job.cpp
   profile.cpp
+  texture_analyser.cpp
   uncertainty.cpp
 )
 target_link_libraries(aerobpm_calibrate PUBLIC aerobpm_experiments aerobpm_search PRIVATE NLopt::nlopt)

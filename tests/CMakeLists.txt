@@ -48,6 +48,7 @@ aerobpm_test_program(calibrate_tests
   calibrate/test_optimizer.cpp
   calibrate/test_prediction.cpp
   calibrate/test_report.cpp
+  calibrate/test_texture_analyser.cpp
   calibrate/test_uncertainty.cpp
   calibrate/test_recovery.cpp
   calibrate/test_recovery_sweep.cpp

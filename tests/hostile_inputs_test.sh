@@ -251,6 +251,55 @@ printf '\xef\xbb\xbf' | cat - good.csv > bom.csv
 expect 0 "relative" "a UTF-8 byte-order mark (skipped)" -- "$aerobpm" distance bom.csv good.csv
 expect 109 "unknown command 'simulate'.*generate" "unknown subcommand" -- "$aerobpm" simulate
 
+# --- curve-from-texture (texture-analyser exports of replicate samples)
+texture="$src/tests/data/texture"
+printf 'Force (N),Distance (mm)\n0,0\n1,1\n2,2\n1,1\n0,0\n' > tex_a.csv
+printf 'Force (N),Distance (mm)\n0,0\n1,0.5\n1.5,1\n0.5,0.5\n0,0\n' > tex_b.csv
+printf 'Force (N),Distance (mm)\n0,0\n1,1\n2,2\n' > tex_load.csv
+printf 'Force (N),Distance (mm)\n1,1\n' > tex_one.csv
+printf 'Kraft (N);Zeit (s)\n0;0\n1;1\n' > tex_header.csv
+printf 'Force (lbs),Distance (mm)\n0,0\n1,1\n0,0\n' > tex_unit.csv
+sed 's/^2,2$/abc,2/' tex_a.csv > tex_text.csv
+sed 's/^1,1$/1,inf/' tex_a.csv > tex_inf.csv
+sed 's/^0,0$/-1,0/' tex_a.csv > tex_neg.csv
+cp tex_a.csv tex_copy.csv
+expect 105 "File does not exist: tex_missing.csv" "texture export missing" -- \
+  "$aerobpm" curve-from-texture tex_a.csv tex_missing.csv --diameter 12 --height 10 -o tex.csv
+expect 1 "--diameter: 0 is outside the valid range \[1, 200\] of diameter_mm" "sample diameter 0" -- \
+  "$aerobpm" curve-from-texture tex_a.csv tex_b.csv --diameter 0 --height 10 -o tex.csv
+expect 1 "--height: 10000 is outside the valid range \[1, 200\] of height_mm" "sample height in micrometres" -- \
+  "$aerobpm" curve-from-texture tex_a.csv tex_b.csv --diameter 12 --height 10000 -o tex.csv
+expect 1 "tex_header.csv:2: a row of numbers before the header \(line 1, 'Kraft \(N\);Zeit \(s\)', has no travel column\).*travel \(travel, distance" \
+  "texture export: no travel column, the accepted names listed" -- \
+  "$aerobpm" curve-from-texture tex_header.csv --diameter 12 --height 10 -o tex.csv
+expect 1 "tex_unit.csv:1: column 'Force \(lbs\)': 'lbs' is not a force unit \(accepted: N, kN" "texture export: unknown force unit" -- \
+  "$aerobpm" curve-from-texture tex_unit.csv --diameter 12 --height 10 -o tex.csv
+expect 1 "tex_text.csv:4: force 'abc' \(column 'Force \(N\)'\) is not a number" "texture export: text as a force" -- \
+  "$aerobpm" curve-from-texture tex_text.csv --diameter 12 --height 10 -o tex.csv
+expect 1 "tex_inf.csv:3: travel 'inf' \(column 'Distance \(mm\)'\) is not finite" "texture export: an infinite travel" -- \
+  "$aerobpm" curve-from-texture tex_inf.csv --diameter 12 --height 10 -o tex.csv
+expect 1 "tex_neg.csv:2: force -1 N \(column 'Force \(N\)'\) is below -0.01 times the largest force 2 N" \
+  "texture export: a negative force beyond noise" -- "$aerobpm" curve-from-texture tex_neg.csv --diameter 12 --height 10 -o tex.csv
+expect 1 "tex_load.csv:4: the travel \(column 'Distance \(mm\)'\) never turns.*--loading-only" "texture export: no unloading" -- \
+  "$aerobpm" curve-from-texture tex_load.csv --diameter 12 --height 10 -o tex.csv
+expect 0 "wrote tex_load_only.csv: 1 replicate\(s\), loading to strain 0.2" "texture export: no unloading, --loading-only" -- \
+  "$aerobpm" curve-from-texture tex_load.csv --diameter 12 --height 10 --loading-only -o tex_load_only.csv
+expect 1 "tex_one.csv:2: 1 data row\(s\) after the header" "texture export: one data row" -- \
+  "$aerobpm" curve-from-texture tex_one.csv --diameter 12 --height 10 -o tex.csv
+expect 1 "tex_a.csv is given twice \(replicates 1 and 2\)" "texture export: a replicate given twice" -- \
+  "$aerobpm" curve-from-texture tex_a.csv tex_a.csv --diameter 12 --height 10 -o tex.csv
+expect 1 "tex_copy.csv has the same bytes as tex_a.csv \(replicate 1\)" "texture export: a copy as a second replicate" -- \
+  "$aerobpm" curve-from-texture tex_a.csv tex_copy.csv --diameter 12 --height 10 -o tex.csv
+expect 1 "the output tex_b.csv is replicate 2's export" "texture export: the curve over a replicate" -- \
+  "$aerobpm" curve-from-texture tex_a.csv tex_b.csv --diameter 12 --height 10 -o tex_b.csv
+expect 0 "reach largest strains from 0.1 \(tex_b.csv\) to 0.2 \(tex_a.csv\): the curve ends at 0.1" \
+  "texture export: replicates of different reach (a warning)" -- \
+  "$aerobpm" curve-from-texture tex_a.csv tex_b.csv --diameter 12 --height 10 -o tex.csv
+expect 0 "wrote tex_example.csv: 2 replicate\(s\), loading to strain 0.4" "texture export: the two example replicates" -- \
+  "$aerobpm" curve-from-texture "$texture/alginate_replicate_1.csv" "$texture/alginate_replicate_2.csv" --diameter 12 \
+  --height 10 -o tex_example.csv
+expect 0 "relative" "texture export: its curve read by distance" -- "$aerobpm" distance tex_example.csv "$curves/alginate_1gL.csv"
+
 # --- import and export
 printf 'id,x,y,z,radius\n1,0,0,0.005,4e-4\n2,1e-3,0,0.005,4e-4\n' > particles.csv
 printf 'id,x,y,z,radius\n1,0,0,0.005,4e-4\n1,1e-3,0,0.005,4e-4\n' > dup_ids.csv
