@@ -13,6 +13,7 @@ add_library(aerobpm_experiments
   model_file.cpp
   outputs.cpp
   progress.cpp
+  run_length.cpp
   run_log.cpp
   run_result.cpp
   specimen_source.cpp

@@ -44,6 +44,8 @@ class BendingProtocol {
       : spec_(spec), sim_(make_bending_scene(specimen, model, spec, top_)), force_(spec.spacing),
         support_a_(spec.spacing), support_b_(spec.spacing), broken_(spec.spacing), unload_(spec.spacing) {}
 
+  double time_step() const { return sim_.time_step(); }
+
   BendingRun run(Progress& progress, std::size_t task) {
     const auto t0 = std::chrono::steady_clock::now();
     dt_min_ = dt_max_ = sim_.time_step();
@@ -123,15 +125,19 @@ class BendingProtocol {
         if (f > peak_force_) peak_force_ = f, peak_displacement_ = after;
       }
       dt_min_ = std::min(dt_min_, sim_.time_step()), dt_max_ = std::max(dt_max_, sim_.time_step());
-      if (loading ? after >= next_energy : after <= next_energy) {
+      const bool sample = loading ? after >= next_energy : after <= next_energy;
+      if (sample) {
         next_energy += loading ? spec_.energy_every() : -spec_.energy_every();
         const Energy e = sim_.energy();
-        const double ratio = e.elastic() > 0.0 ? e.kinetic() / e.elastic() : 0.0;
-        if (loading) max_kinetic_ratio_ = std::max(max_kinetic_ratio_, ratio);
+        last_ratio_ = e.elastic() > 0.0 ? e.kinetic() / e.elastic() : 0.0;
+        if (loading) max_kinetic_ratio_ = std::max(max_kinetic_ratio_, last_ratio_);
+      }
+      if (sample || ++steps_unreported_ >= kStepsPerProgressReport) {
+        steps_unreported_ = 0;
         const double done = loading ? (spec_.unload ? 0.5 : 1.0) * after / spec_.max_displacement
                                     : 0.5 + 0.5 * (spec_.max_displacement - after) / spec_.max_displacement;
-        progress.update(task, done, fmt::format("displacement {:.3f} mm force {:.4g} N Ekin/Eel {:.2g}", after * 1e3,
-                                                f, ratio));
+        progress.update(task, done, fmt::format("displacement {:.4f} mm force {:.4g} N Ekin/Eel {:.2g}", after * 1e3,
+                                                f, last_ratio_));
       }
       if (loading && after >= spec_.max_displacement) return;
       if (!loading && (after <= 0.0 || (f <= 0.0 && after < peak_displacement_ - 2.0 * spec_.spacing))) return;
@@ -143,6 +149,8 @@ class BendingProtocol {
   Simulation sim_;
   StrainGridAverager force_, support_a_, support_b_, broken_, unload_;
   double dt_min_ = 0.0, dt_max_ = 0.0, max_kinetic_ratio_ = 0.0, peak_force_ = 0.0, peak_displacement_ = 0.0;
+  double last_ratio_ = 0.0;  // the latest energy sample, for the progress line
+  int steps_unreported_ = 0;
 };
 }  // namespace
 
@@ -152,6 +160,12 @@ BendingRun run_bending(const Specimen& specimen, const ModelSpec& model, const B
     throw std::invalid_argument("bending: max_displacement and punch_speed must be > 0");
   BendingProtocol protocol(specimen, model, spec);
   return protocol.run(progress, task);
+}
+
+double estimated_steps(const Specimen& specimen, const ModelSpec& model, const BendingSpec& spec) {
+  const double dt = BendingProtocol(specimen, model, spec).time_step();
+  const double travel = ramped_travel(spec.max_displacement, spec.ramp_displacement);
+  return (spec.unload ? 2.0 : 1.0) * travel / (spec.punch_speed * dt);
 }
 
 BendingEnsemble run_bending_ensemble(const std::vector<Specimen>& specimens, const ModelSpec& model,

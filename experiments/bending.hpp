@@ -10,6 +10,7 @@
 #include "experiments/ensemble.hpp"
 #include "experiments/model.hpp"
 #include "experiments/progress.hpp"
+#include "experiments/run_length.hpp"
 #include "experiments/run_result.hpp"
 #include "specimen/specimen.hpp"
 
@@ -31,6 +32,8 @@ struct BendingSpec {
   double punch_youngs = kSteelYoungsModulus;
   double punch_poisson = kSteelPoisson;
   bool walls_of_particle_material = false;
+  // A test estimated to take more time steps per specimen than this is refused before it starts (as compression's).
+  double max_steps = kDefaultMaxSteps;
 
   double support_radius() const { return 0.5 * support_diameter; }
   double punch_radius() const { return 0.5 * punch_diameter; }
@@ -53,6 +56,10 @@ inline auto wire_fields(BendingRun& r) {
 
 BendingRun run_bending(const Specimen& specimen, const ModelSpec& model, const BendingSpec& spec,
                        Progress& progress = Progress::silent(), std::size_t task = 0);
+
+// The time steps of the whole test on this specimen (loading with its ramp and, with unload, back as far as it
+// went, at the initial time step): an estimate, before any step, of how long it runs. Costs one scene set-up.
+double estimated_steps(const Specimen& specimen, const ModelSpec& model, const BendingSpec& spec);
 
 using BendingEnsemble = Ensemble<BendingRun>;
 BendingEnsemble run_bending_ensemble(const std::vector<Specimen>& specimens, const ModelSpec& model,

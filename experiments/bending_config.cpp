@@ -6,7 +6,7 @@ namespace aerobpm {
 
 namespace {
 using units::mm;
-constexpr std::array<Field<BendingSpec>, 13> kBending{{
+constexpr std::array<Field<BendingSpec>, 14> kBending{{
     {{"span_mm", mm, 0.1, 1e4, "distance between the support axes (paper: 26 mm)"}, &BendingSpec::span},
     {{"support_diameter_mm", mm, 0.01, 1e3, "diameter of the two supports (paper: 2 mm thick)"},
      &BendingSpec::support_diameter},
@@ -27,6 +27,7 @@ constexpr std::array<Field<BendingSpec>, 13> kBending{{
     {flag("walls_of_particle_material",
           "supports and punch take the particles' modulus and Poisson ratio ([model]) instead of their own keys"),
      &BendingSpec::walls_of_particle_material},
+    {max_steps_key(), &BendingSpec::max_steps},
 }};
 }  // namespace
 
@@ -41,6 +42,13 @@ BendingSpec read_bending_spec(const ConfigTable& root) {
                             "punch_poisson_ratio"})
       if (t.has(key)) t.fail(key, "give either walls_of_particle_material = true or the walls' own material, not both");
   return s;
+}
+
+void check_punch_speed(const ConfigTable& root, const std::vector<Specimen>& specimens, const ModelSpec& model,
+                       const BendingSpec& spec) {
+  check_run_length(
+      root, "bending", specimens, [&](const Specimen& s) { return estimated_steps(s, model, spec); },
+      spec.punch_speed, spec.max_steps);
 }
 
 }  // namespace aerobpm

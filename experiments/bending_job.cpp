@@ -52,6 +52,7 @@ BendingJobResult run_bending_job(const BendingJob& job, const Ranks& ranks) {
                spec.span * 1e3, 2e3 * spec.support_radius(), 2e3 * spec.punch_radius(), spec.punch_speed * 1e3,
                spec.max_displacement * 1e3);
   const std::vector<Specimen> specimens = make_specimens_logged(c.specimens);
+  check_punch_speed(c.root, specimens, c.model, spec);
   Progress progress("bend", ranks.own_items(specimens.size()).size());
   BendingJobResult out{run_bending_ensemble(specimens, c.model, spec, progress, ranks), {}, {}};
   progress.finish();

@@ -39,9 +39,6 @@ double packing_radius(const Particles& p) {
   return r;
 }
 
-// Steps between progress reports besides those at the energy samples.
-constexpr int kStepsPerProgressReport = 256;
-
 void set_material(Wall& w, double youngs, double poisson) { w.youngs_modulus = youngs, w.poisson = poisson; }
 
 class CompressionProtocol {
@@ -231,10 +228,10 @@ double steps_per_grid_interval(const Specimen& specimen, const ModelSpec& model,
 double estimated_steps(const Specimen& specimen, const ModelSpec& model, const CompressionSpec& spec) {
   const double per_strain = steps_per_grid_interval(specimen, model, spec) / spec.strain_spacing;
   const double ratio = std::min(1.0, std::max(spec.slow_speed_ratio, spec.slow_min_speed / spec.punch_speed));
-  // Strain travelled, each part weighted by how much slower than full speed it runs.
+  // Strain travelled, the slow part weighted by how much slower than full speed it runs.
   const auto branch = [&](double slow) {
     const double s = std::min(slow, spec.max_strain);
-    return spec.max_strain - s + s / ratio + spec.ramp_strain;  // the ramp runs at half speed on average
+    return ramped_travel(spec.max_strain, spec.ramp_strain) + s / ratio - s;
   };
   return per_strain * (branch(spec.slow_strain) + (spec.unload ? branch(spec.slow_unload_strain) : 0.0));
 }

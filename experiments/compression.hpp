@@ -10,6 +10,7 @@
 #include "experiments/ensemble.hpp"
 #include "experiments/model.hpp"
 #include "experiments/progress.hpp"
+#include "experiments/run_length.hpp"
 #include "experiments/run_result.hpp"
 #include "kernel/simulation.hpp"
 #include "specimen/specimen.hpp"
@@ -53,7 +54,7 @@ struct CompressionSpec {
   int unstable_retries = 0;
   // A test estimated to take more time steps per specimen than this is refused before it starts (a punch speed
   // mistyped by orders of magnitude would run for days): the key to raise for a long run on purpose.
-  double max_steps = 1e9;
+  double max_steps = kDefaultMaxSteps;
 };
 
 struct CompressionRun {

@@ -51,10 +51,7 @@ constexpr std::array<Field<CompressionSpec>, 19> kCompression{{
           "stress over the packing's own cross-section (largest sphere-surface distance from its axis) instead of "
           "the specimen config's cylinder"),
      &CompressionSpec::particle_cross_section},
-    {{"max_steps", 1.0, 1e3, 1e15,
-      "refuse a test estimated to take more time steps per specimen (a mistyped punch speed); raise it for a long "
-      "run on purpose"},
-     &CompressionSpec::max_steps},
+    {max_steps_key(), &CompressionSpec::max_steps},
 }};
 }  // namespace
 
@@ -77,36 +74,11 @@ CompressionSpec read_compression_spec(const ConfigTable& root) {
   return s;
 }
 
-namespace {
-// The test's length, announced before it starts; one longer than [compression] max_steps is refused.
-void check_run_length(const ConfigTable& root, const std::vector<Specimen>& specimens, const ModelSpec& model,
-                      const CompressionSpec& spec, std::string_view option) {
-  double most = 0.0;
-  std::size_t largest = 0;
-  for (const Specimen& specimen : specimens) {
-    most = std::max(most, estimated_steps(specimen, model, spec));
-    largest = std::max(largest, specimen.particles.size() + specimen.bonds.size());
-  }
-  const double wall = most * static_cast<double>(largest) / kElementStepsPerSecond;
-  const std::string estimate = fmt::format(
-      "about {:.3g} time steps per specimen, {} of wall time per specimen on one core", most,
-      wall < 86400.0 ? format_duration(wall) : fmt::format("{:.3g} days", wall / 86400.0));
-  if (most <= spec.max_steps) {
-    spdlog::info("the test takes {}", estimate);
-    return;
-  }
-  const std::string problem = fmt::format(
-      "at {:.6g} mm/s the test would take {} (at {:g} particle-and-bond steps per second): more than "
-      "[compression] max_steps = {:g}; give a faster punch, or raise max_steps to run it anyway",
-      spec.punch_speed * 1e3, estimate, kElementStepsPerSecond, spec.max_steps);
-  if (!option.empty()) throw std::invalid_argument(fmt::format("{}: {}", option, problem));
-  root.table("compression").fail("punch_speed_mm_s", problem);
-}
-}  // namespace
-
 void check_punch_speed(const ConfigTable& root, const std::vector<Specimen>& specimens, const ModelSpec& model,
                        const CompressionSpec& spec, std::string_view option) {
-  check_run_length(root, specimens, model, spec, option);
+  check_run_length(
+      root, "compression", specimens, [&](const Specimen& s) { return estimated_steps(s, model, spec); },
+      spec.punch_speed, spec.max_steps, option);
   double fewest = std::numeric_limits<double>::infinity();
   for (const Specimen& specimen : specimens) fewest = std::min(fewest, steps_per_grid_interval(specimen, model, spec));
   if (fewest >= kQuasiStaticStepsPerGridInterval) return;

@@ -39,4 +39,8 @@ class Progress {
 
 std::string format_duration(double seconds);
 
+// Steps between an experiment's progress reports besides those at its energy samples, which a slow punch takes
+// long to reach (Progress throttles the drawing).
+inline constexpr int kStepsPerProgressReport = 256;
+
 }  // namespace aerobpm

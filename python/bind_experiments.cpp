@@ -328,6 +328,7 @@ void bind_experiments(py::module_& m) {
     const BendingProtocol p = py::isinstance<BendingProtocol>(protocol)
                                   ? protocol.cast<BendingProtocol>()
                                   : read_protocol<BendingSpec>(protocol, py::none(), "bending", read_bending_spec);
+    check_punch_speed(p.root, s, mod, p.spec);
     return run_released(s, progress, [&](Progress& pr) { return run_bending_ensemble(s, mod, p.spec, pr); });
   }, py::arg("specimens"), py::arg("model") = py::none(), py::arg("protocol") = py::none(),
      py::arg("progress") = py::none(), "Three-point bending of each specimen, as `aerobpm bend` runs it.");

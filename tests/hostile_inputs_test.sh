@@ -59,6 +59,14 @@ compress_with() {  # compress_with NAME [EXTRA TOML...]: a short compression con
     printf '%s\n' "$@"
   } > "$name"
 }
+bend_with() {  # bend_with NAME [EXTRA TOML...]: a bending config of the 2,000-particle beam with extra lines
+  local name=$1
+  shift
+  {
+    printf '[specimen]\nconfig = "%s"\nseeds = [1]\n' "$specimens/bending_cg_2k.toml"
+    printf '%s\n' "$@"
+  } > "$name"
+}
 calibrate_with() {  # calibrate_with NAME 'sed expression' [EXTRA TOML...]: a variant of a short calibration
   local name=$1 edit=$2
   shift 2
@@ -172,6 +180,17 @@ expect 1 "specimen_missing.toml.*config.*nowhere.toml.*does not exist" "specimen
 compress_with garbage_specimen.toml
 sed -i 's|config = ".*"|files = ["garbage.h5"]|; /^seeds/d' garbage_specimen.toml
 expect 1 "garbage.h5.*HDF5" "specimen file that is not HDF5" -- "$aerobpm" compress garbage_specimen.toml -o run
+
+# --- bend
+bend_with bend_crawl.toml '[bending]' 'punch_speed_mm_s = 1e-6'
+expect 1 "bend_crawl.toml: \[bending\] punch_speed_mm_s \(line 5\): at 1e-06 mm/s the test would take about [0-9.e+]+ time steps per specimen, .* days of wall time .*more than \[bending\] max_steps = 1e\+09; give a faster punch, or raise max_steps" \
+  "bend: a punch of 1e-6 mm/s" -- "$aerobpm" bend bend_crawl.toml -o run
+bend_with bend_lab.toml '[bending]' 'punch_speed_mm_s = 0.0167' 'max_steps = 1e8'
+expect 1 "bend_lab.toml: \[bending\] punch_speed_mm_s \(line 5\): at 0.0167 mm/s the test would take about .*max_steps = 1e\+08" \
+  "bend: a punch of 0.0167 mm/s (1 mm/min) over 4 mm, beyond max_steps = 1e8" -- "$aerobpm" bend bend_lab.toml -o run
+bend_with bend_budget.toml '[bending]' 'max_steps = 10'
+expect 1 "bend_budget.toml: \[bending\] max_steps \(line 5\): value 10 is outside the valid range \[1000, 1000000000000000\]" "bend: max_steps below its range" -- \
+  "$aerobpm" bend bend_budget.toml -o run
 
 # --- calibrate
 calibrate_with budget.toml 's/^max_evaluations = .*/max_evaluations = 3/'

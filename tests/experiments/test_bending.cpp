@@ -4,9 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "calibrate/cost.hpp"
 #include "experiments/bending.hpp"
+#include "experiments/bending_config.hpp"
 #include "specimen/generator.hpp"
 #include "specimen/specimen_config.hpp"
 
@@ -100,4 +102,33 @@ TEST_CASE("bending with tensile breakage records broken bonds", "[bending]") {
   CHECK(r.summary.bonds_broken > 0);
   CHECK(r.broken.stress.back() == Approx(double(r.summary.bonds_broken)).epsilon(0.05));
   CHECK(std::is_sorted(r.broken.stress.begin(), r.broken.stress.end()));  // bonds do not heal
+}
+
+TEST_CASE("bending: the test's length is estimated before it starts, and a crawling punch is refused", "[bending]") {
+  // Shorter than the ramp would test its square root; 0.2 mm and back takes the ramp in full, twice.
+  BendingSpec spec;
+  spec.max_displacement = 0.2e-3;
+  spec.punch_speed = 1.0;
+  spec.spacing = 0.02e-3;
+  spec.unload = true;
+  const double estimate = estimated_steps(beam(), model(), spec);
+  const BendingRun r = run_bending(beam(), model(), spec);
+  const double ratio = double(r.summary.steps) / estimate;
+  std::printf("bending length: estimated %.0f time steps, ran %llu\n", estimate,
+              static_cast<unsigned long long>(r.summary.steps));
+  INFO("estimated " << estimate << " time steps, ran " << r.summary.steps);
+  CHECK(ratio >= 1.0 / 1.5);
+  CHECK(ratio <= 1.5);
+
+  // The declared slowest punch: about 1e12 steps on this beam.
+  const std::vector<Specimen> specimens{beam()};
+  const ConfigTable crawl = ConfigTable::parse("[bending]\npunch_speed_mm_s = 1e-6\n", "crawl.toml");
+  CHECK_THROWS_WITH(check_punch_speed(crawl, specimens, model(), read_bending_spec(crawl)),
+                    Catch::Contains("crawl.toml: [bending] punch_speed_mm_s (line 2): at 1e-06 mm/s the test would "
+                                    "take about") &&
+                        Catch::Contains("more than [bending] max_steps = 1e+09; give a faster punch, or raise "
+                                        "max_steps to run it anyway"));
+  const ConfigTable allowed =
+      ConfigTable::parse("[bending]\npunch_speed_mm_s = 1e-6\nmax_steps = 1e15\n", "allowed.toml");
+  CHECK_NOTHROW(check_punch_speed(allowed, specimens, model(), read_bending_spec(allowed)));
 }
