@@ -23,6 +23,7 @@
 #include "io/atomic_file.hpp"
 #include "io/input_error.hpp"
 #include "io/sha256.hpp"
+#include "io/text.hpp"
 #include "specimen/specimen_io.hpp"
 
 namespace aerobpm {
@@ -75,19 +76,6 @@ constexpr std::array<std::string_view, 5> kOtherUnits{"s", "sec", "ms", "min", "
 }
 [[noreturn]] void fail_in(const std::string& file, const std::string& what) {
   throw InputFileError(fmt::format("{}: {}", file, what));
-}
-
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
-std::string_view trim(std::string_view s) {
-  const auto space = [](char c) { return c == ' ' || c == '\t'; };
-  while (!s.empty() && space(s.front())) s.remove_prefix(1);
-  while (!s.empty() && space(s.back())) s.remove_suffix(1);
-  return s;
 }
 
 std::string_view unquoted(std::string_view s) {

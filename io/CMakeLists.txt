@@ -8,6 +8,7 @@ add_library(aerobpm_io
   hdf5_file.cpp
   interrupt.cpp
   sha256.cpp
+  text.cpp
   toml_document.cpp
   xdmf.cpp
 )

@@ -20,12 +20,13 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "io/input_error.hpp"
 #include "io/sha256.hpp"
+#include "io/text.hpp"
 #include "specimen/bonding.hpp"
 #include "specimen/cylinder.hpp"
 #include "specimen/generator.hpp"
 #include "specimen/specimen_config.hpp"
-#include "io/input_error.hpp"
 
 namespace aerobpm {
 
@@ -99,13 +100,6 @@ TextFile read_text(const std::string& path) {
     rest.remove_prefix(end + 1);
   }
   return f;
-}
-
-std::string_view trim(std::string_view s) {
-  const auto space = [](char c) { return c == ' ' || c == '\t'; };
-  while (!s.empty() && space(s.front())) s.remove_prefix(1);
-  while (!s.empty() && space(s.back())) s.remove_suffix(1);
-  return s;
 }
 
 std::vector<std::string_view> split_commas(std::string_view s) {
@@ -206,12 +200,6 @@ struct CsvColumn {
 // Length columns may name their unit, as MUSEN's and LIGGGHTS's exports do: x_m, radius_mm, L0_um.
 constexpr std::array<std::pair<std::string_view, double>, 3> kUnitSuffixes{{{"m", 1.0}, {"mm", 1e-3}, {"um", 1e-6}}};
 constexpr std::array<std::string_view, 5> kLengthColumns{"x", "y", "z", "radius", "length0"};
-
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
 
 // The declared name a header field stands for ("X_mm" -> "x" in mm, "L0" -> "length0"); the name itself when it is
 // none of them (then not found).
