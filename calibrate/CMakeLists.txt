@@ -31,5 +31,6 @@ add_library(aerobpm_calibrate
   profile.cpp
   texture_analyser.cpp
   uncertainty.cpp
+  valley_check.cpp
 )
 target_link_libraries(aerobpm_calibrate PUBLIC aerobpm_experiments aerobpm_search PRIVATE NLopt::nlopt)

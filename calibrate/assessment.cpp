@@ -7,6 +7,8 @@
 #include <cmath>
 #include <string>
 
+#include "calibrate/valley_check.hpp"
+
 namespace aerobpm {
 
 namespace {
@@ -71,6 +73,55 @@ void add_logged_neighbours(const Objective& obj, double h, LocalSamples& s) {
       near = near && std::abs(point[k] / x[k] - 1.0) <= 2.0 * h;
     }
     if (near && point != x) s.add(point, e.cost);
+  }
+}
+
+// Whether the runs should check parameter k's valley: the cost rises within the determined width with the
+// others fixed, yet the quadratic's profile stays within the threshold beyond it.
+bool valley_to_check(const ParameterInterval& iv, const UncertaintySpec& u) {
+  return iv.verdict != Determination::determined && iv.conditional_half_width <= u.determined;
+}
+
+std::string side_costs(const ValleyCheck& c) {
+  return fmt::format("{:.3g} and {:.3g} MPa in {} and {} runs", c.sides[0].cost * 1e-6, c.sides[1].cost * 1e-6,
+                     c.sides[0].runs, c.sides[1].runs);
+}
+
+// The quadratic's valleys checked by runs (valley_check.hpp; the runs join the local sample, so a lower point
+// among them makes a slope). Where the cost rises above the threshold on both sides, the profile leaves it within
+// +-t: determined, with +-t as the interval (the runs bound it; they do not locate its edge).
+void check_valleys(Objective& obj, const CalibrationSpec& spec, LocalSamples& s, CalibrationResult& out) {
+  const UncertaintySpec& u = spec.uncertainty;
+  const std::vector<ParameterInterval> quadratic = out.intervals;
+  const int checks = int(std::count_if(quadratic.begin(), quadratic.end(),
+                                       [&](const ParameterInterval& iv) { return valley_to_check(iv, u); }));
+  if (spec.valley_runs == 0 || checks == 0) return;
+  int index = 0;
+  const CostFunction cost = [&](const std::vector<double>& p) {
+    const double c = obj.extra_cost(p, "valley", ++index, 2 * checks * spec.valley_runs);
+    s.add(p, c);
+    return c;
+  };
+  for (std::size_t k = 0; k < quadratic.size(); ++k) {
+    if (!valley_to_check(quadratic[k], u)) continue;
+    const ValleyCheck c = check_valley({s.x, k, quadratic, spec.lower, spec.upper, obj.best_cost(),
+                                        out.interval_threshold, u.determined, u.design_step, spec.valley_runs},
+                                       cost);
+    ParameterInterval& iv = out.intervals[k];
+    if (c.sides.empty()) continue;
+    if (!c.rises()) {
+      iv.reason += fmt::format("; runs along the valley confirm it (at {:+.3g} % the others reach {:.3g} MPa)",
+                               100.0 * (c.sides[0].within ? c.sides[0] : c.sides[1]).move,
+                               std::min(c.sides[0].cost, c.sides[1].cost) * 1e-6);
+      continue;
+    }
+    iv.reason = fmt::format("the cost rises above its noise within +-{:.3g} %: held there with the others "
+                            "minimised it stays above the threshold ({}); the local model had read: {}",
+                            100.0 * u.determined, side_costs(c), iv.reason);
+    iv.verdict = Determination::determined;
+    iv.profile_half_width = u.determined;
+    const double a = iv.value * (1.0 - u.determined), b = iv.value * (1.0 + u.determined);
+    iv.lower = std::min(a, b), iv.upper = std::max(a, b);
   }
 }
 
@@ -150,6 +201,7 @@ void assess_uncertainty(Objective& obj, const CalibrationSpec& spec, Calibration
                replicate * 1e-6);
   out.intervals = parameter_intervals(obj.names(), x, s.u, s.costs, out.interval_threshold, spec.uncertainty);
   out.design_step = h;
+  check_valleys(obj, spec, s, out);
   mark_slopes(obj, s, h, out);
   for (const ParameterInterval& iv : out.intervals)
     spdlog::info("{} = {:.6g}: {} ({})", iv.name, iv.value, to_string(iv.verdict), iv.reason);

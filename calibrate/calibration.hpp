@@ -94,6 +94,9 @@ struct CalibrationSpec {
   // t_0.975(n - 1) sqrt(1 + 1/n) falls from 4.97 at 3 to 2.51 at 8: with three, a spread estimated from three
   // distances widened every interval by the level's own uncertainty. Each costs two runs.
   int replicate_samples = 8;
+  // A parameter that moves the cost alone within the determined width but that the local quadratic reads in a
+  // valley: its profile at +-that width checked by runs, at most this many on each side (valley_check.hpp).
+  int valley_runs = 12;
   UncertaintySpec uncertainty;
   std::size_t cost_grid = 2001;
 };

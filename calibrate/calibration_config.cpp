@@ -11,7 +11,7 @@
 namespace aerobpm {
 
 namespace {
-constexpr std::array<Field<CalibrationSpec>, 23> kCalibration{{
+constexpr std::array<Field<CalibrationSpec>, 24> kCalibration{{
     {{"global_points", 1.0, 0, 10000, "the global phase: this many costs on a Latin hypercube over the bounds"},
      &CalibrationSpec::global_points},
     {{"starts", 1.0, 1, 100, "a simplex from the start and from the best (starts - 1) points of the global phase"},
@@ -41,6 +41,10 @@ constexpr std::array<Field<CalibrationSpec>, 23> kCalibration{{
     {{"replicate_samples", 1.0, 3, 50,
       "the assessment: this many 1e-9 realisations of the optimum for its noise and its replicate level"},
      &CalibrationSpec::replicate_samples},
+    {{"valley_runs", 1.0, 0, 200,
+      "the assessment: where the local model reads a valley, its profile at +-5 % checked by up to this many runs a "
+      "side (0: off)"},
+     &CalibrationSpec::valley_runs},
     {flag("assess_uncertainty", "after the fit: an interval and a verdict per parameter (design around the optimum)"),
      &CalibrationSpec::assess_uncertainty},
     {flag("fit_modulus", "step 1: fit E_b to the measured modulus first"), &CalibrationSpec::fit_modulus},

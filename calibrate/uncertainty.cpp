@@ -171,6 +171,8 @@ std::vector<ParameterInterval> parameter_intervals(const std::vector<std::string
     iv.profile_half_width =
         flat ? kInfinity : std::sqrt(2.0 * delta * c.inverse(Eigen::Index(k), Eigen::Index(k)));
     const double w = iv.profile_half_width;
+    for (std::size_t j = 0; j < n; ++j)
+      iv.profile_direction.push_back(c.inverse(Eigen::Index(j), Eigen::Index(k)) / c.inverse(Eigen::Index(k), Eigen::Index(k)));
     iv.verdict = w <= spec.determined          ? Determination::determined
                  : w <= spec.weakly_determined ? Determination::weakly_determined
                                                : Determination::not_determined;

@@ -49,6 +49,9 @@ struct ParameterInterval {
   std::optional<double> lower, upper;
   double profile_half_width = 0.0;      // relative (0.05 = +-5 %); infinity when not determined
   double conditional_half_width = 0.0;  // the same with the other parameters fixed
+  // The path of the profile: the move of every parameter (relative) per relative move of this one, the others
+  // at the quadratic's minimum for it (component k is 1). The valley the interval reads runs along it.
+  std::vector<double> profile_direction;
   Determination verdict = Determination::not_determined;
   std::string reason;  // in words
 };

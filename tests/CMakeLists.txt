@@ -50,6 +50,7 @@ aerobpm_test_program(calibrate_tests
   calibrate/test_report.cpp
   calibrate/test_texture_analyser.cpp
   calibrate/test_uncertainty.cpp
+  calibrate/test_valley_check.cpp
   calibrate/test_recovery.cpp
   calibrate/test_recovery_sweep.cpp
 )
