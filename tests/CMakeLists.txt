@@ -129,6 +129,11 @@ if(AEROBPM_MPI)
   set_tests_properties("ranks: profile, study and calibrate over 1, 2 and 3 ranks are bitwise those without mpirun"
                        "ranks: a killed rank ends the job, its log intact, resumed over other ranks like an uninterrupted run"
                        PROPERTIES LABELS slow TIMEOUT 3600)
+  # docs/cluster.md's Slurm recipe on a single-node Slurm started by the test (root, slurm-wlm and munge).
+  add_test(NAME "slurm: a calibration submitted with sbatch over 2 ranks (srun --mpi=pmix, mpirun) is bitwise the one without Slurm"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/parallel/slurm_test.sh $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR})
+  set_tests_properties("slurm: a calibration submitted with sbatch over 2 ranks (srun --mpi=pmix, mpirun) is bitwise the one without Slurm"
+                       PROPERTIES LABELS slow TIMEOUT 1800 RUN_SERIAL TRUE)
 endif()
 
 # The Python module's tests (tests/python, pytest under the interpreter the module is built for), one CTest

@@ -38,3 +38,30 @@ same_calibration() {
   cmp "$1/fit.csv" "$2/fit.csv" || return 1
   same_h5 "$1/fit.h5" "$2/fit.h5" || { echo "fit.h5 differs"; return 1; }
 }
+
+# Every file of two calibration folders, by name: the same names, and each file the same but for what is measured
+# rather than computed. Left out: the wall-time columns of log.csv and history.csv (their last, checked to be
+# wall_seconds), the wall times of fit.h5 (h5_content), the "Wall time N s" of report.md, and .aerobpm.lock, the
+# lock that names the process which wrote the folder (its pid and start time). A file without a rule fails, so that
+# a new output is compared or left out on purpose. Prints what differs.
+same_calibration_folder() {
+  local a=$1 b=$2 f name
+  diff <(cd "$a" && find . -type f | sort) <(cd "$b" && find . -type f | sort) || { echo "different files"; return 1; }
+  while IFS= read -r f; do
+    name=${f#./}
+    case $name in
+      .aerobpm.lock) continue ;;
+      log.csv | history.csv)
+        for d in "$a" "$b"; do
+          grep -m1 '^stage,' "$d/$name" | grep -q ',wall_seconds$' || { echo "$d/$name: last column is not wall_seconds"; return 1; }
+        done
+        diff <(drop_last_column "$a/$name") <(drop_last_column "$b/$name") > /dev/null || { echo "$name differs"; return 1; } ;;
+      report.md)
+        diff <(sed 's/Wall time [0-9]* s\./Wall time (measured) s./' "$a/$name") \
+          <(sed 's/Wall time [0-9]* s\./Wall time (measured) s./' "$b/$name") || { echo "$name differs"; return 1; } ;;
+      *.h5) same_h5 "$a/$name" "$b/$name" || { echo "$name differs"; return 1; } ;;
+      fitted.toml | fit.csv | fit.xdmf | *.png) cmp "$a/$name" "$b/$name" || return 1 ;;
+      *) echo "no rule to compare $name"; return 1 ;;
+    esac
+  done < <(cd "$a" && find . -type f | sort)
+}
