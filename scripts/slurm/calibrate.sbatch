@@ -21,8 +21,8 @@ out=$2
 aerobpm=${AEROBPM:-build/app/aerobpm}
 [ -x "$aerobpm" ] || { echo "calibrate.sbatch: no executable $aerobpm in $PWD (set AEROBPM, or submit from the source tree)" >&2; exit 2; }
 
-# One OpenMP thread per CPU of a task. Slurm 22.05's srun does not take --cpus-per-task from the job (23.11's
-# does again): without it here every rank would be bound to one core whatever the job asked for.
+# One OpenMP thread per CPU of a task. From Slurm 22.05 on srun does not inherit the job's --cpus-per-task
+# (sbatch(1)): without it here every rank would be bound to one core whatever the job asked for.
 threads=${SLURM_CPUS_PER_TASK:-1}
 export OMP_NUM_THREADS=$threads
 echo "calibrate.sbatch: job $SLURM_JOB_ID, $SLURM_NTASKS rank(s) x $threads thread(s) on $SLURM_JOB_NODELIST, launcher ${AEROBPM_LAUNCHER:-srun}"

@@ -12,7 +12,7 @@ set -euo pipefail
 
 usage() { echo "usage: $0 start|stop|status|env [DIR]" >&2; exit 2; }
 (($# >= 1 && $# <= 2)) || usage
-command=$1
+action=$1
 dir=${2:-${AEROBPM_SLURM_DIR:-${TMPDIR:-/tmp}/aerobpm-slurm}}
 dir=$(realpath -m "$dir")
 ctld_port=${AEROBPM_SLURM_PORT:-6817}
@@ -50,9 +50,9 @@ require_installed() {
 
 port_in_use() { (exec 3<> "/dev/tcp/127.0.0.1/$1") 2> /dev/null; }
 
-# Waits up to $2 seconds for the node to be idle; prints its state on the way.
+# Waits up to $1 seconds for the node to be idle; otherwise names the state it is in.
 wait_idle() {
-  local timeout=$1 state=""
+  local timeout=$1 state="" i
   for ((i = 0; i < timeout * 2; i++)); do
     state=$(sinfo -h -N -o %T 2> /dev/null || true)
     [ "$state" = idle ] && return 0
@@ -210,7 +210,7 @@ status() {
   return 3
 }
 
-case $command in
+case $action in
   start) start ;;
   stop) stop ;;
   status) status ;;

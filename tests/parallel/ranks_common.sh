@@ -1,4 +1,4 @@
-# Shared by the MPI tests (ranks_test.sh, ranks_faults_test.sh): how they start a job and compare results.
+# Shared by the MPI tests (ranks_test.sh, ranks_faults_test.sh, slurm_test.sh): starting a job, comparing results.
 # Sourced, not run.
 
 # Open MPI refuses to run as root and to start more ranks than cores unless told; the tests run as root in
