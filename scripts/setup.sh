@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages aerobpm needs (idempotent, non-interactive) and builds it in Release.
 # Usage: scripts/setup.sh [build-dir [target ...]]   (default: build, every target)
-#   AEROBPM_EXTRA_PACKAGES: more Debian packages a build needs (the clang builds: scripts/fuzz.sh, scripts/test.sh)
+#   AEROBPM_EXTRA_PACKAGES: more Debian packages a build needs (the clang builds: scripts/fuzz.sh, scripts/test.sh),
+#     or a test (slurm-wlm munge for tests/parallel/slurm_test.sh: not installed by default, docs/cluster.md)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-"$root/build"}
