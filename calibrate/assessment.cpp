@@ -228,10 +228,11 @@ void judge_starts(const std::vector<double>& best, double best_cost, Calibration
     s.agrees = true;
     for (std::size_t k = 0; k < best.size(); ++k) s.agrees = s.agrees && within_interval(out, best, k, s.fitted[k]);
     out.starts_agree = out.starts_agree && s.agrees;
-    // A start costlier than the best by more than that (and the intervals' threshold) found a false valley, which
-    // says nothing about the best's. A best far above the level may itself be in one: its rivals within its
-    // excess keep their say.
-    s.dismissed = !s.agrees && s.cost > best_cost + excess + out.interval_threshold;
+    // The excess also bounds how far the rival's search may have stopped short of its own valley's floor. A start
+    // whose floor lies above the best's cost even then (rival - excess > best + excess, and the intervals'
+    // threshold) found a false valley, which says nothing about the best's. A best far above the level may itself
+    // be in one: its rivals within twice its excess keep their say.
+    s.dismissed = !s.agrees && s.cost > best_cost + 2.0 * excess + out.interval_threshold;
     dismissed += s.dismissed;
     if (s.agrees || s.dismissed) continue;
     for (std::size_t k = 0; k < best.size(); ++k)
@@ -250,8 +251,8 @@ void judge_starts(const std::vector<double>& best, double best_cost, Calibration
   if (out.starts.size() > 1 && !out.starts_agree)
     spdlog::warn("the {} starts of step 2 do not agree: some ended outside the best optimum's intervals (report.md, "
                  "\"Starts\"); the cost has more than one valley within the bounds{}", out.starts.size(),
-                 dismissed ? fmt::format("; {} of them costlier than the best by more than its excess over the "
-                                         "replicate level, a false valley that leaves the verdicts alone", dismissed)
+                 dismissed ? fmt::format("; {} of them costlier than the best by more than twice its excess over "
+                                         "the replicate level, a false valley that leaves the verdicts alone", dismissed)
                            : "");
 }
 

@@ -31,10 +31,11 @@ double replicate_level(const CostNoise& replicate, const CostNoise& optimum_nois
 // Whether each start's optimum lies within the intervals of the best (within 5 % of it, parameter by parameter,
 // where no interval was assessed). A parameter on which a start ends outside the best's interval is not
 // determined whatever that interval says: the best may itself lie in a false valley, its interval then
-// describing that valley only. Unless that start is costlier than the best by more than the best's excess over
-// the replicate level plus the intervals' threshold: it then found a false valley (dismissed). On the recovery
-// sweeps the false bests had their other start within 1.1-1.7 times their cost, the true ones at 6-35 times; a
-// rule that dismissed every clearly costlier start made 6 of 14 "determined" verdicts miss (docs/calibration.md).
+// describing that valley only. Unless that start is costlier than the best by more than twice the best's excess
+// over the replicate level plus the intervals' threshold: it then found a false valley (dismissed); the excess
+// bounds how far either search stopped short of its valley's floor. On the recovery sweeps the false bests had
+// their other start within 1.1-1.9 times their cost, the true ones above the level at 12-122 times; a rule that
+// dismissed every clearly costlier start made 6 of 14 "determined" verdicts miss (docs/calibration.md).
 void judge_starts(const std::vector<double>& best, double best_cost, CalibrationResult& out);
 
 }  // namespace aerobpm

@@ -115,7 +115,7 @@ struct StartResult {
   int evaluations = 0;
   std::string stop_reason;
   bool agrees = true;  // its optimum lies within the best one's intervals
-  // It does not, but it is costlier than the best by more than the best's excess over the replicate level plus
+  // It does not, but it is costlier than the best by more than twice the best's excess over the replicate level plus
   // the intervals' threshold (assessment.hpp, judge_starts): a false valley, which leaves the verdicts alone.
   bool dismissed = false;
 };

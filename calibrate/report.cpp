@@ -148,7 +148,7 @@ std::string starts_markdown(const CalibrationResult& r) {
     md += fmt::format("| {} | {} | {:.5g} | {} | {:.5g} | {} | {} | {} |\n", s + 1, params_text(r.names, st.from),
                       st.from_cost * 1e-6, params_text(r.names, st.fitted), st.cost * 1e-6, st.evaluations,
                       st.stop_reason, st.agrees ? "yes" : st.dismissed ? "no (a false valley: costlier than the best by more "
-                                                                          "than its excess over the replicate level)"
+                                                                          "than twice its excess over the replicate level)"
                                                         : "**no**");
   }
   return md + "\n";

@@ -131,8 +131,8 @@ TEST_CASE("a slope is judged at the design's scale: a lower cost 0.02 % away is 
   CHECK(slope_points(u, costs, 1.0, 0.3, 0.1).empty());  // none clearly lower than the threshold allows
 }
 
-TEST_CASE("starts: a rival costlier than the best by more than the best's excess over the replicate level is a false "
-          "valley; one within it keeps the parameters it moved open", "[uncertainty]") {
+TEST_CASE("starts: a rival costlier than the best by more than twice the best's excess over the replicate level is a "
+          "false valley; one within it keeps the parameters it moved open", "[uncertainty]") {
   CalibrationResult r;
   ParameterInterval a;
   a.name = "a", a.value = 1.0, a.lower = 0.95, a.upper = 1.05, a.verdict = Determination::determined;
@@ -151,10 +151,10 @@ TEST_CASE("starts: a rival costlier than the best by more than the best's excess
     judge_starts({1.0}, best, c);
     return c;
   };
-  const CalibrationResult far = judge(best + (best - level) + 0.2);
+  const CalibrationResult far = judge(best + 2.0 * (best - level) + 0.2);
   CHECK(far.starts[0].dismissed);
   CHECK(far.intervals[0].verdict == Determination::determined);
-  const CalibrationResult near = judge(best + (best - level));  // within excess + threshold
+  const CalibrationResult near = judge(best + 2.0 * (best - level));  // within twice the excess + threshold
   CHECK_FALSE(near.starts[0].dismissed);
   CHECK(near.intervals[0].verdict == Determination::not_determined);
   CHECK_FALSE(near.starts_agree);
