@@ -12,7 +12,6 @@ add_library(aerobpm_kernel
   params.cpp
   particles.cpp
   ranks.cpp
-  row_sum_bound.cpp
   simulation.cpp
   time_step.cpp
   walls.cpp

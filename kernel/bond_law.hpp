@@ -128,7 +128,7 @@ void for_each_bond_law(F&& f) {
 }
 
 // Each bond status's stiffest reachable branch in units of k_n (intact, collapsed, broken): the weights of the
-// time step's bounds (time_step.hpp, row_sum_bound.hpp).
+// time step's bound (time_step.hpp).
 inline std::array<double, 3> status_stiffness_ratios(const BondLaw& law) {
   return std::visit(
       [](const auto& l) {

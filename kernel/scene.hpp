@@ -40,9 +40,6 @@ struct SolverSettings {
   double time_step_safety = 0.8;
   // Steps between full time-step estimates (bond state changes update it at once; contacts at these checks).
   int time_step_interval = 100;
-  // Power steps of the row-sum bound of the time step (row_sum_bound.hpp), which puts all of the damping in the
-  // step; -1, the default, leaves the element bound alone (docs/performance.md, "The row-sum bound").
-  int time_step_power_steps = -1;
   // While contacts are active, also dt <= rayleigh_fraction * Rayleigh time (common DEM practice).
   double rayleigh_fraction = 0.3;
   // Upper limit on the time step (s), for protocols that need a finer sampling; infinite by default.
@@ -57,14 +54,11 @@ struct SolverSettings {
   double local_damping = 0.7;
   // A particle moving more than this fraction of its radius in one step means the run is unstable.
   double max_step_displacement_ratio = 0.25;
-  static constexpr std::array<Field<SolverSettings>, 9> fields{{
+  static constexpr std::array<Field<SolverSettings>, 8> fields{{
       {{"time_step_safety", 1.0, 1e-3, 10.0, "fraction of the stable time step bound used"},
        &SolverSettings::time_step_safety},
       {{"time_step_interval", 1.0, 1, 1e9, "steps between full time-step estimates"},
        &SolverSettings::time_step_interval},
-      {{"time_step_power_steps", 1.0, -1, 1000,
-        "power steps refining the row-sum time-step bound; -1 uses the element bound alone"},
-       &SolverSettings::time_step_power_steps},
       {{"rayleigh_fraction", 1.0, 1e-3, 10.0, "cap dt at this fraction of the Rayleigh time (contacts)"},
        &SolverSettings::rayleigh_fraction},
       {{"max_time_step_s", 1.0, 1e-12, 1e300, "upper limit on the time step", "none"}, &SolverSettings::max_time_step},

@@ -337,11 +337,9 @@ ContactState Simulation::contact_state() const {
 }
 
 void Simulation::update_time_step() {
-  estimate_time_step(scene_, stiffness_, status_ratios(), contact_state(), estimate_, time_step_work_);
-  const TimeStepEstimate& e = estimate_;
+  estimate_time_step(scene_, stiffness_, status_ratios(), contact_state(), estimate_);
   status_seen_ = scene_.bonds.status;
-  eig_element_ = e.element;
-  dt_ = e.dt;
+  dt_ = estimate_.dt;
 }
 
 void Simulation::follow_state_changes() {
@@ -361,7 +359,6 @@ void Simulation::follow_state_changes() {
       split.rotational[i] += dr / p.inertia[i];
       touched_.push_back(i);
     }
-    if (!estimate_.rows.empty()) raise_for_bond(estimate_.rows, scene_, stiffness_, q, dw);
     status_seen_[q] = now;
   }
   // Every interaction of a touched particle: its share of that particle's mass changed.
@@ -383,11 +380,8 @@ void Simulation::follow_state_changes() {
         if (wall_slots_.stiffness[k] > 0.0)
           eig = std::max(eig, element.wall(split, wall_pairs_, wall_slots_.stiffness[k], k));
   }
-  // Both bounds hold for the new state; the step follows the larger (each is safe).
-  eig_element_ = std::max(eig_element_, eig);
-  estimate_.eigenvalue = std::min(eig_element_, estimate_.rows.eigenvalue);
-  const double bound = std::max(damped_step_bound(estimate_.amplification * eig_element_, estimate_.damping),
-                                estimate_.rows.empty() ? 0.0 : estimate_.rows.step);
+  estimate_.eigenvalue = std::max(estimate_.eigenvalue, eig);
+  const double bound = stable_step(estimate_.amplification * estimate_.eigenvalue);
   if (bound < estimate_.bound) {
     estimate_.bound = bound;
     estimate_.limited_by = "a bond that changed state";

@@ -107,10 +107,8 @@ class Simulation {
   std::uint64_t contact_refreshes_ = 0;
 
   TimeStepEstimate estimate_;
-  AssembledStiffness time_step_work_;    // the row-sum bound's assembly, kept between estimates
   std::vector<BondStatus> status_seen_;  // bond status the mass split of estimate_ knows
   std::vector<std::uint32_t> touched_;   // particles whose split a state change moved (scratch)
-  double eig_element_ = 0.0;  // the element bound's eigenvalue, raised by state changes since the last estimate
   double dt_ = 0.0;
   double time_ = 0.0;
   std::uint64_t steps_ = 0;

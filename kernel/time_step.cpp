@@ -113,16 +113,23 @@ double ElementBound::wall(const MassSplit& m, const WallPairList& walls, double 
                 kt * (m.translational[i] + p.radius[i] * p.radius[i] * m.rotational[i]), "tangential", mode);
 }
 
+double stable_step(double eigenvalue) {
+  return eigenvalue > 0.0 ? 2.0 / std::sqrt(eigenvalue) : std::numeric_limits<double>::infinity();
+}
+
+double local_damping_amplification(const Scene& s) {
+  return s.effects.damping ? 1.0 + s.solver.local_damping : 1.0;
+}
+
 TimeStepEstimate estimate_time_step(const Scene& s, const BondStiffness& k, const std::array<double, 3>& ratio,
                                     const ContactState& c) {
   TimeStepEstimate est;
-  AssembledStiffness work;
-  estimate_time_step(s, k, ratio, c, est, work);
+  estimate_time_step(s, k, ratio, c, est);
   return est;
 }
 
 void estimate_time_step(const Scene& s, const BondStiffness& k, const std::array<double, 3>& ratio,
-                        const ContactState& c, TimeStepEstimate& est, AssembledStiffness& work) {
+                        const ContactState& c, TimeStepEstimate& est) {
   const Particles& p = s.particles;
   const Bonds& b = s.bonds;
   const ElementBound element(s, k, ratio);
@@ -155,26 +162,9 @@ void estimate_time_step(const Scene& s, const BondStiffness& k, const std::array
     else element.wall(est.split, *c.wall_pairs, c.wall_slots->stiffness[index], index, &mode);
     est.limited_by = fmt::format("{} {} ({})", kind, index, mode);
   }
-  est.element = worst;
-  // The element bound's slack has covered the contacts' damping so far (its step is kept as it was); the row
-  // sums come close to the exact limit, so with them the damping enters both steps (docs/kernel.md).
-  est.damping = 0.0;
-  double rows_step = 0.0;  // none: the element bound alone
-  if (s.solver.time_step_power_steps >= 0 && worst > 0.0) {
-    row_sum_bound(s, k, ratio, c, s.solver.time_step_power_steps, work, est.rows);
-    est.damping = est.rows.damping_rate;
-    rows_step = est.rows.step;
-  } else {
-    est.rows = RowSumBound{};
-  }
-  // Both bound the same stable step from below: the larger is safe.
-  est.eigenvalue = std::min(worst, est.rows.eigenvalue);
+  est.eigenvalue = worst;
   est.amplification = local_damping_amplification(s);
-  const double element_step = damped_step_bound(est.amplification * worst, est.damping);
-  est.bound = std::max(element_step, rows_step);
-  if (rows_step > element_step)
-    est.limited_by = fmt::format("row sums at particle {} ({})", est.rows.worst / kDofs,
-                                 est.rows.worst % kDofs < 3 ? "translation" : "rotation");
+  est.bound = stable_step(est.amplification * worst);
   est.dt = s.solver.time_step_safety * est.bound;
   // The Rayleigh bound applies while contacts exist: a scene whose particles do not touch runs with the same step
   // whether contacts are switched on or off.

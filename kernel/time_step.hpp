@@ -13,11 +13,7 @@
 //   shear+bend k_t (1/m_i' + 1/m_j' + (L/2)^2 (1/I_i' + 1/I_j')) + k_b (1/I_i' + 1/I_j')
 //   torsion    k_tw (1/I_i' + 1/I_j')
 // and a contact its current Hertz stiffness k_n = 2 E* a and Mindlin k_t = 8 G* a (levers = radii).
-// The row-sum bound (row_sum_bound.hpp) is a second rigorous bound of the same eigenvalue; the step is the
-// larger of the two (either is safe).
-// With the row sums on, the step is that of the damped system (damped_step_bound, row_sum_bound.hpp): the
-// element bound's with the largest damping rate of the contacts' dampers, the row sums' row by row.
-// Both steps are those of (1 + lambda) K under Cundall's local damping (local_damping_amplification): where one
+// The step is that of (1 + lambda) K under Cundall's local damping (local_damping_amplification): where one
 // collapsed bond holds most of its ends' mass the element bound is nearly exact, and without the factor that
 // pair's fastest mode runs at omega dt = 2 * 0.8 * sqrt(1.7) > 2 (docs/kernel.md, "Local damping and the step").
 // dt = safety * that bound, and while contacts are active also <= rayleigh_fraction * Rayleigh time.
@@ -28,7 +24,6 @@
 
 #include "kernel/bond_forces.hpp"
 #include "kernel/contact_forces.hpp"
-#include "kernel/row_sum_bound.hpp"
 #include "kernel/scene.hpp"
 
 namespace aerobpm {
@@ -64,12 +59,9 @@ class ElementBound {
 
 struct TimeStepEstimate {
   double dt = 0.0;              // the step to use (safety applied)
-  double bound = 0.0;           // the stable step before the safety factor: the larger of the two bounds' steps
-  double eigenvalue = 0.0;      // the bound on the largest eigenvalue of M^-1 K: the smaller of the two below
-  double element = 0.0;         // the element bound's largest eigenvalue
-  double damping = 0.0;         // bound on the largest eigenvalue of M^-1 C, the contacts' viscous dampers
+  double bound = 0.0;           // the stable step before the safety factor
+  double eigenvalue = 0.0;      // the element bound on the largest eigenvalue of M^-1 K (raised by state changes)
   double amplification = 1.0;   // local_damping_amplification: the fastest mode's stiffness is this times K
-  RowSumBound rows;             // the row-sum bound (eigenvalue infinite when solver.time_step_power_steps < 0)
   double rayleigh = 0.0;        // smallest Rayleigh time (0 when contacts are off)
   std::string limited_by;       // which interaction sets it, for logs
   MassSplit split;              // of the estimate, for updates when a bond changes state
@@ -77,9 +69,16 @@ struct TimeStepEstimate {
 
 TimeStepEstimate estimate_time_step(const Scene& scene, const BondStiffness& k, const std::array<double, 3>& status_ratio,
                                     const ContactState& contacts);
-// The same into `into`, reusing its memory and that of `work` (a run estimates every few hundred steps).
+// The same into `into`, reusing its memory (a run estimates every few hundred steps).
 void estimate_time_step(const Scene& scene, const BondStiffness& k, const std::array<double, 3>& status_ratio,
-                        const ContactState& contacts, TimeStepEstimate& into, AssembledStiffness& work);
+                        const ContactState& contacts, TimeStepEstimate& into);
+
+// Leapfrog's stable step for modes with omega^2 <= eigenvalue: 2 / sqrt(eigenvalue); infinite when it is 0.
+double stable_step(double eigenvalue);
+
+// Cundall's local damping scales a force by (1 + lambda) whenever it opposes the velocity, which it always does in
+// the fastest mode (its sign alternates every step): that mode's stiffness is (1 + lambda) K. 1 without it.
+double local_damping_amplification(const Scene& scene);
 
 // The Rayleigh time of one sphere: pi r sqrt(rho / G) / (0.1631 nu + 0.8766).
 double rayleigh_time(double radius, double mass, double youngs_modulus, double poisson);

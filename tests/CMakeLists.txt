@@ -17,7 +17,6 @@ aerobpm_test_program(kernel_tests
   kernel/test_energy.cpp
   kernel/test_hard_cases.cpp
   kernel/test_time_step.cpp
-  kernel/test_row_sum_bound.cpp
   kernel/test_hertz_mindlin.cpp
   kernel/test_list_drift.cpp
   kernel/test_neighbor_list.cpp

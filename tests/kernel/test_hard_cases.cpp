@@ -108,16 +108,10 @@ TEST_CASE("hard case: bond moduli from 0.1 to 100 MPa in one specimen", "[hard]"
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> u(std::log(0.1e6), std::log(100e6));
   for (auto& e : s.bonds.youngs_modulus) e = std::exp(u(rng));
-  // With the element bound (the default) and with the row-sum bound, which comes close to the exact limit: this
-  // case is where it blew up (energy +84 %) before the contacts' damping entered its step.
-  for (const int power_steps : {-1, 1}) {
-    s.solver.time_step_power_steps = power_steps;
-    const Outcome o = squeeze_and_release(s, 0.25, 0.5);
-    INFO("time_step_power_steps = " << power_steps);
-    CHECK(o.collapsed > 50);
-    CHECK(o.energy_excess <= 0.02);
-    CHECK(o.law_error <= 1e-9);
-  }
+  const Outcome o = squeeze_and_release(s, 0.25, 0.5);
+  CHECK(o.collapsed > 50);
+  CHECK(o.energy_excess <= 0.02);
+  CHECK(o.law_error <= 1e-9);
 }
 
 TEST_CASE("hard case: particles overlapping at the start", "[hard]") {
