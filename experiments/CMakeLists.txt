@@ -18,6 +18,7 @@ add_library(aerobpm_experiments
   run_result.cpp
   specimen_source.cpp
   subprocess.cpp
+  wall_materials.cpp
   warnings.cpp
 )
 target_link_libraries(aerobpm_experiments PUBLIC aerobpm_specimen aerobpm_io spdlog::spdlog)

@@ -88,15 +88,7 @@ class BendingProtocol {
                                      Vec3::UnitY(), spec.support_radius(), length));
     top = touching_axis_height(p, e.x_mid, spec.punch_radius(), false);
     s.walls.push_back(Wall::cylinder("punch", Vec3(e.x_mid, 0, top), Vec3::UnitY(), spec.punch_radius(), length));
-    for (std::size_t k = 0; k < s.walls.size(); ++k) {
-      const bool punch = k == 2;
-      s.walls[k].youngs_modulus = spec.walls_of_particle_material ? model.particle_youngs()
-                                  : punch                         ? spec.punch_youngs
-                                                                  : spec.supports_youngs;
-      s.walls[k].poisson = spec.walls_of_particle_material ? model.poisson
-                           : punch                         ? spec.punch_poisson
-                                                           : spec.supports_poisson;
-    }
+    for (std::size_t k = 0; k < s.walls.size(); ++k) spec.apply(s.walls[k], k == 2, model);
     s.effects.wall_contacts = true;
     return s;
   }

@@ -12,11 +12,13 @@
 #include "experiments/progress.hpp"
 #include "experiments/run_length.hpp"
 #include "experiments/run_result.hpp"
+#include "experiments/wall_materials.hpp"
 #include "specimen/specimen.hpp"
 
 namespace aerobpm {
 
-struct BendingSpec {
+// The two supports are the walls the specimen rests on (WallMaterials::support_*).
+struct BendingSpec : WallMaterials {
   double span = 26.0 * units::mm;              // between the support axes
   double support_diameter = 2.0 * units::mm;   // the paper's supports are 2 mm thick
   double punch_diameter = 2.0 * units::mm;
@@ -25,13 +27,6 @@ struct BendingSpec {
   double ramp_displacement = 0.05 * units::mm; // travel over which the punch speed rises from zero (each direction)
   double spacing = 0.02 * units::mm;           // grid of the recorded curve
   bool unload = false;
-  // Materials of the two supports and the punch: steel unless given, or the particles' own (the model's particle
-  // modulus and Poisson ratio) with walls_of_particle_material.
-  double supports_youngs = kSteelYoungsModulus;
-  double supports_poisson = kSteelPoisson;
-  double punch_youngs = kSteelYoungsModulus;
-  double punch_poisson = kSteelPoisson;
-  bool walls_of_particle_material = false;
   // A test estimated to take more time steps per specimen than this is refused before it starts (as compression's).
   double max_steps = kDefaultMaxSteps;
 

@@ -39,8 +39,6 @@ double packing_radius(const Particles& p) {
   return r;
 }
 
-void set_material(Wall& w, double youngs, double poisson) { w.youngs_modulus = youngs, w.poisson = poisson; }
-
 class CompressionProtocol {
  public:
   CompressionProtocol(const Specimen& specimen, const ModelSpec& model, const CompressionSpec& spec)
@@ -189,12 +187,8 @@ Scene compression_scene(const Specimen& specimen, const ModelSpec& model, const 
   top = hi;
   s.walls.push_back(Wall::plane("platform", Vec3(0, 0, lo), Vec3::UnitZ()));
   s.walls.push_back(Wall::plane("punch", Vec3(0, 0, hi), -Vec3::UnitZ()));
-  if (spec.walls_of_particle_material) {
-    for (Wall& w : s.walls) set_material(w, model.particle_youngs(), model.poisson);
-  } else {
-    set_material(s.walls[0], spec.platform_youngs, spec.platform_poisson);
-    set_material(s.walls[1], spec.punch_youngs, spec.punch_poisson);
-  }
+  spec.apply(s.walls[0], false, model);
+  spec.apply(s.walls[1], true, model);
   s.effects.wall_contacts = true;  // the experiment needs them whatever the model says
   return s;
 }

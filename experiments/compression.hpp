@@ -12,12 +12,14 @@
 #include "experiments/progress.hpp"
 #include "experiments/run_length.hpp"
 #include "experiments/run_result.hpp"
+#include "experiments/wall_materials.hpp"
 #include "kernel/simulation.hpp"
 #include "specimen/specimen.hpp"
 
 namespace aerobpm {
 
-struct CompressionSpec {
+// The platform is the wall the specimen rests on (WallMaterials::support_*).
+struct CompressionSpec : WallMaterials {
   double max_strain = 0.4;
   double punch_speed = 250.0 * units::mm_per_s;  // the convergence study's (docs/compression.md)
   double strain_spacing = 0.002;  // grid of the recorded curve
@@ -37,13 +39,6 @@ struct CompressionSpec {
   double slow_speed_ratio = 0.25;
   double slow_min_speed = 250.0 * units::mm_per_s;
   double slow_transition_strain = 0.02;  // ... from which the speed rises linearly (in strain) to the full one
-  // Materials of the platform and the punch: steel unless given, or the particles' own (the model's particle
-  // modulus and Poisson ratio) with walls_of_particle_material.
-  double platform_youngs = kSteelYoungsModulus;
-  double platform_poisson = kSteelPoisson;
-  double punch_youngs = kSteelYoungsModulus;
-  double punch_poisson = kSteelPoisson;
-  bool walls_of_particle_material = false;
   // Stress = punch force / pi R^2: R the nominal cylinder's radius (the specimen config's), or with
   // particle_cross_section the packing's own, the largest distance of a sphere's surface from its axis (the centre
   // of the spheres' extent in x and y); an imported packing need not fill its config's cylinder.

@@ -10,7 +10,7 @@
 namespace aerobpm {
 
 namespace {
-constexpr std::array<Field<CompressionSpec>, 19> kCompression{{
+constexpr std::array<Field<CompressionSpec>, 12> kProtocol{{
     {{"max_strain", 1.0, 1e-4, 0.95, "strain at which the punch turns back (paper: 0.4)"},
      &CompressionSpec::max_strain},
     {{"punch_speed_mm_s", units::mm_per_s, 1e-6, 1e6,
@@ -36,23 +36,18 @@ constexpr std::array<Field<CompressionSpec>, 19> kCompression{{
     {{"slow_transition_strain", 1.0, 0.0, 1.0, "after slow_strain the speed rises to the full one over this"},
      &CompressionSpec::slow_transition_strain},
     {flag("unload", "after max_strain the punch moves back up (the unloading branch)"), &CompressionSpec::unload},
-    {wall_youngs_key("platform_youngs_modulus_GPa", "Young's modulus of the platform (default steel)"),
-     &CompressionSpec::platform_youngs},
-    {wall_poisson_key("platform_poisson_ratio", "Poisson ratio of the platform (default steel)"),
-     &CompressionSpec::platform_poisson},
-    {wall_youngs_key("punch_youngs_modulus_GPa", "Young's modulus of the punch (default steel)"),
-     &CompressionSpec::punch_youngs},
-    {wall_poisson_key("punch_poisson_ratio", "Poisson ratio of the punch (default steel)"),
-     &CompressionSpec::punch_poisson},
-    {flag("walls_of_particle_material",
-          "platform and punch take the particles' modulus and Poisson ratio ([model]) instead of their own keys"),
-     &CompressionSpec::walls_of_particle_material},
+}};
+constexpr SupportKeys kPlatform{
+    wall_youngs_key("platform_youngs_modulus_GPa", "Young's modulus of the platform (default steel)"),
+    wall_poisson_key("platform_poisson_ratio", "Poisson ratio of the platform (default steel)")};
+constexpr std::array<Field<CompressionSpec>, 2> kAfterWalls{{
     {flag("particle_cross_section",
           "stress over the packing's own cross-section (largest sphere-surface distance from its axis) instead of "
           "the specimen config's cylinder"),
      &CompressionSpec::particle_cross_section},
     {max_steps_key(), &CompressionSpec::max_steps},
 }};
+constexpr auto kCompression = joined(kProtocol, wall_material_fields<CompressionSpec>(kPlatform), kAfterWalls);
 }  // namespace
 
 Fields<CompressionSpec> compression_params() { return kCompression; }
@@ -61,10 +56,7 @@ CompressionSpec read_compression_spec(const ConfigTable& root) {
   CompressionSpec s;
   const ConfigTable t = root.table("compression");
   t.read(kCompression, s);
-  if (s.walls_of_particle_material)
-    for (const char* key : {"platform_youngs_modulus_GPa", "platform_poisson_ratio", "punch_youngs_modulus_GPa",
-                            "punch_poisson_ratio"})
-      if (t.has(key)) t.fail(key, "give either walls_of_particle_material = true or the walls' own material, not both");
+  check_wall_materials(t, s, kPlatform);
   // A modulus needs a few points below 4 % strain and a curve a few points per branch: a grid as coarse as the
   // test itself would put a point past the turning strain.
   if (s.strain_spacing * kMinGridPoints > s.max_strain)

@@ -2,7 +2,6 @@
 // The material model of a run: bond law and its parameters, moduli, contact law, effects and solver settings,
 // applied to a specimen to make a scene. Read from the [model] and [solver] tables of a config.
 #include <string>
-#include <string_view>
 
 #include "io/config.hpp"
 #include "kernel/scene.hpp"
@@ -33,15 +32,6 @@ struct ModelSpec {
 // law's, [model.contact], [model.effects] and [solver] are declared with their structs).
 Fields<ModelSpec> model_material_params();
 Fields<ModelSpec> model_scene_params();
-
-// The declarations of a wall's material keys (compression's platform and punch, bending's supports and punch),
-// default steel (kernel/walls.hpp): Young's modulus in GPa from 1 Pa to 10 TPa, Poisson ratio in [-0.99, 0.5].
-constexpr ParamSpec wall_youngs_key(std::string_view key, std::string_view meaning) {
-  return {key, units::GPa, 1e-9, 1e4, meaning};
-}
-constexpr ParamSpec wall_poisson_key(std::string_view key, std::string_view meaning) {
-  return {key, 1.0, -0.99, 0.5, meaning};
-}
 
 // Reads [model] (bond_law, moduli, [model.<law name>] parameters, [model.contact], [model.effects]) and [solver].
 ModelSpec read_model(const ConfigTable& root);

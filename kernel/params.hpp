@@ -3,6 +3,8 @@
 // conversion, the valid range and the meaning. Reading a table, its --help and docs/ key table, writing it back
 // as TOML and the calibration's parameter vector all go through these declarations. The defaults are the
 // struct's own default member initialisers, read from a default-constructed struct, so each is written once.
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <span>
 #include <stdexcept>
@@ -46,6 +48,15 @@ struct Field {
 
 template <class T>
 using Fields = std::span<const Field<T>>;
+
+// One table's declarations from several arrays (its own keys and keys it shares with other tables), in order.
+template <class T, std::size_t... N>
+constexpr std::array<Field<T>, (N + ...)> joined(const std::array<Field<T>, N>&... parts) {
+  std::array<Field<T>, (N + ...)> out{};
+  auto next = out.begin();
+  ((next = std::copy(parts.begin(), parts.end(), next)), ...);
+  return out;
+}
 
 // The three kinds of value a key holds; a member's value as its kind (integers as long long).
 template <class V>

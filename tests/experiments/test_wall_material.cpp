@@ -62,7 +62,7 @@ TEST_CASE("platform and punch of a configured material: the Hertz force of their
   const CompressionSpec spec = compression_from(
       "platform_youngs_modulus_GPa = 0.05\nplatform_poisson_ratio = 0.45\n"
       "punch_youngs_modulus_GPa = 3.2\npunch_poisson_ratio = 0.35\n");
-  CHECK(spec.platform_youngs == 0.05e9);
+  CHECK(spec.support_youngs == 0.05e9);
   CHECK(spec.punch_poisson == 0.35);
   const double on_platform = force_after_shift(spec, model, -delta).z();
   const double under_punch = -force_after_shift(spec, model, +delta).z();
@@ -86,12 +86,12 @@ TEST_CASE("without the wall keys the walls are steel, bit for bit the force of a
   const ModelSpec model = soft_model();
   const double r = 0.5e-3, delta = 0.01 * r;
   const CompressionSpec spec = compression_from("max_strain = 0.05\n");
-  CHECK(spec.platform_youngs == 210e9);
-  CHECK(spec.platform_poisson == 0.3);
+  CHECK(spec.support_youngs == 210e9);
+  CHECK(spec.support_poisson == 0.3);
   CHECK(spec.punch_youngs == 210e9);
   CHECK(spec.punch_poisson == 0.3);
   const BendingSpec bending = read_bending_spec(ConfigTable::parse("", "test.toml"));
-  CHECK(bending.supports_youngs == 210e9);
+  CHECK(bending.support_youngs == 210e9);
   CHECK(bending.punch_poisson == 0.3);
   // The scene as compression built it before the keys existed: default walls.
   Scene before = make_scene(one_sphere(), model);
@@ -121,8 +121,8 @@ TEST_CASE("the time-step bound of a wall contact follows the wall material", "[w
     const Simulation sim(std::move(scene));
     const double e = model.particle_youngs(), nu = model.poisson;
     const double g_star = 1.0 / (2.0 * (2.0 - nu) * (1.0 + nu) / e +
-                                 2.0 * (2.0 - spec.platform_poisson) * (1.0 + spec.platform_poisson) /
-                                     spec.platform_youngs);
+                                 2.0 * (2.0 - spec.support_poisson) * (1.0 + spec.support_poisson) /
+                                     spec.support_youngs);
     const double bound = 2.0 / std::sqrt(8.0 * g_star * a * 3.5 / m);
     INFO(keys);
     CHECK(sim.time_step_estimate().limited_by.find("wall contact") != std::string::npos);
@@ -134,8 +134,8 @@ TEST_CASE("bending supports and punch of a configured material", "[walls][bendin
   const BendingSpec spec = read_bending_spec(ConfigTable::parse(
       "[bending]\nsupports_youngs_modulus_GPa = 70\nsupports_poisson_ratio = 0.33\npunch_youngs_modulus_GPa = 2\n",
       "test.toml"));
-  CHECK(spec.supports_youngs == 70e9);
-  CHECK(spec.supports_poisson == 0.33);
+  CHECK(spec.support_youngs == 70e9);
+  CHECK(spec.support_poisson == 0.33);
   CHECK(spec.punch_youngs == 2e9);
   CHECK(spec.punch_poisson == 0.3);
   const BendingSpec own =
