@@ -12,7 +12,7 @@
 namespace aerobpm {
 
 namespace {
-// The material: what a model file (fitted.toml) carries and replaces (model_file.hpp).
+// The numbers of the material (ModelMaterial): what a model file (fitted.toml) carries and replaces.
 constexpr std::array<Field<ModelSpec>, 4> kMaterial{{
     {kBondYoungsKey, &ModelSpec::bond_youngs},
     {{"particle_youngs_ratio", 1.0, 1e-6, 1e6, "particle Young's modulus / E_b (scaled together)"},

@@ -9,7 +9,8 @@
 
 namespace aerobpm {
 
-struct ModelSpec {
+// The material: what a model file (fitted.toml) carries and replaces in an experiment's model (model_file.hpp).
+struct ModelMaterial {
   BondLaw bond_law;                      // default: the paper's aerogel law with the paper's values
   // The moduli, density and Poisson ratio default to a generated specimen's (SpecimenMaterial).
   double bond_youngs = SpecimenMaterial{}.bond_youngs;  // Pa, E_b (calibration step 1 scales it)
@@ -17,6 +18,10 @@ struct ModelSpec {
   double poisson = SpecimenMaterial{}.bond_poisson;  // bonds and particles (Table 1)
   double particle_density = SpecimenMaterial{}.particle_density;
   ContactLaw contact;
+};
+
+// The material and the settings of the scene it runs in, which stay the experiment's.
+struct ModelSpec : ModelMaterial {
   Effects effects = quasi_static_effects();
   double break_strain = 0.05;            // tensile break strain, used when effects.tensile_breakage
   SolverSettings solver;

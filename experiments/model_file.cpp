@@ -24,12 +24,7 @@ ModelSpec with_model_file(const ModelSpec& experiment, const std::string& model_
   const ModelSpec fitted = read_model(file);
   file.table("model").finish();
   ModelSpec m = experiment;
-  m.bond_law = fitted.bond_law;
-  m.bond_youngs = fitted.bond_youngs;
-  m.particle_youngs_ratio = fitted.particle_youngs_ratio;
-  m.poisson = fitted.poisson;
-  m.particle_density = fitted.particle_density;
-  m.contact = fitted.contact;
+  static_cast<ModelMaterial&>(m) = fitted;
   spdlog::info("model parameters from {}", model_file);
   return m;
 }

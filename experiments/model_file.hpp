@@ -10,9 +10,10 @@ namespace aerobpm {
 // The [model] table of a model as TOML text; read back by read_model it gives the same doubles bit for bit.
 std::string model_toml(const ModelSpec& m);
 
-// The material a model file describes replaces the experiment's: bond law and its parameters, moduli, Poisson
-// ratio, density and contact law. The experiment keeps its effects and solver settings, which belong to the
-// scene, not to the material. The file must have a [model] table and no unknown keys in it.
+// The material a model file describes (ModelMaterial: bond law and its parameters, moduli, Poisson ratio, density
+// and contact law) replaces the experiment's. The experiment keeps the rest of its ModelSpec (effects, break
+// strain, solver settings), which belongs to the scene, not to the material. The file must have a [model] table
+// and no unknown keys in it.
 ModelSpec with_model_file(const ModelSpec& experiment, const std::string& model_file);
 
 }  // namespace aerobpm

@@ -10,8 +10,10 @@
 #include "experiments/compression_config.hpp"
 #include "experiments/model.hpp"
 #include "specimen/specimen_config.hpp"
+#include "tests/same_bits.hpp"
 
 using namespace aerobpm;
+using aerobpm::testing::check_same_bits;
 
 namespace {
 // A default that stands for "no value" (ParamSpec::absent) must not be a valid value, every other one must be.
@@ -23,15 +25,6 @@ void check_defaults_in_range(Fields<T> fields, const T& defaults = T{}) {
     const bool in_range = config >= spec.min && config <= spec.max;
     CHECK(in_range == spec.absent.empty());
   });
-}
-
-template <class T>
-void check_same_bits(Fields<T> fields, const T& a, const T& b) {
-  for (const Field<T>& field : fields)
-    std::visit([&](auto member) {
-      INFO(field.spec.key);
-      CHECK(std::memcmp(&(a.*member), &(b.*member), sizeof(a.*member)) == 0);
-    }, field.member);
 }
 
 // The generic reader alone: a table without keys leaves a default struct as it is.

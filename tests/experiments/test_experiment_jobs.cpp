@@ -3,8 +3,10 @@
 #include <catch2/catch.hpp>
 #include <spdlog/spdlog.h>
 
+#include "tests/same_bits.hpp"
 #include "tests/scratch.hpp"
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -37,29 +39,39 @@ TEST_CASE("a child process gets its arguments verbatim: spaces, quotes and $ are
   fs::remove_all(d);
 }
 
-TEST_CASE("a model file replaces the material, the experiment keeps its effects and solver", "[model]") {
+TEST_CASE("a model file replaces exactly the material; the experiment keeps effects, break strain and solver",
+          "[model]") {
   const fs::path d = scratch("model_file");
-  ModelSpec experiment;
-  experiment.effects.damping = false;
-  experiment.solver.time_step_safety = 0.4;
+  ModelSpec experiment;  // every part away from its default, and from the file's
+  experiment.bond_law = LinearElasticLaw{};
+  experiment.bond_youngs = 5e6, experiment.particle_youngs_ratio = 2.0, experiment.poisson = 0.1;
+  experiment.particle_density = 90.0;
+  experiment.contact.sliding_friction = 0.3, experiment.contact.restitution = 0.9;
+  experiment.contact.damping = hertz_damping_for_restitution(0.9);
+  experiment.effects.damping = false, experiment.effects.gravity = true, experiment.effects.tensile_breakage = true;
+  experiment.break_strain = 0.2;
+  experiment.solver.time_step_safety = 0.4, experiment.solver.time_step_interval = 50;
   ModelSpec fitted;
-  fitted.bond_youngs = 17.25e6;
-  fitted.particle_youngs_ratio = 0.3;
-  fitted.poisson = 0.25;
-  fitted.particle_density = 150.0;
-  fitted.contact.restitution = 0.7;
   fitted.bond_law = AerogelLaw{0.041, -0.55, 44.0};
-  write(d / "fitted.toml", model_toml(fitted) + "\n[fit]\ncost_MPa = 1.0\n");
+  fitted.bond_youngs = 17.25e6, fitted.particle_youngs_ratio = 0.3, fitted.poisson = 0.25;
+  fitted.particle_density = 150.0;
+  fitted.contact.rolling_friction = 0.02, fitted.contact.restitution = 0.7;
+  fitted.contact.damping = hertz_damping_for_restitution(0.7);
+  // A scene key in the file is read (it is declared) but not taken.
+  std::string text = model_toml(fitted);
+  text.replace(0, std::string("[model]\n").size(), "[model]\nbreak_strain = 0.9\n");
+  write(d / "fitted.toml", text + "\n[fit]\ncost_MPa = 1.0\n");
   const ModelSpec m = with_model_file(experiment, (d / "fitted.toml").string());
-  CHECK(m.bond_youngs == fitted.bond_youngs);
-  CHECK(m.particle_youngs_ratio == 0.3);
-  CHECK(m.poisson == 0.25);
-  CHECK(m.particle_density == 150.0);
-  CHECK(m.contact.restitution == 0.7);
-  CHECK(std::get<AerogelLaw>(m.bond_law).eps_y == 0.041);
-  CHECK(std::get<AerogelLaw>(m.bond_law).alpha == 44.0);
-  CHECK(!m.effects.damping);
-  CHECK(m.solver.time_step_safety == 0.4);
+
+  check_same_bits(model_material_params(), m, fitted);
+  REQUIRE(std::holds_alternative<AerogelLaw>(m.bond_law));
+  check_same_bits(Fields<AerogelLaw>(AerogelLaw::fields), std::get<AerogelLaw>(m.bond_law),
+                  std::get<AerogelLaw>(fitted.bond_law));
+  check_same_bits(Fields<ContactLaw>(ContactLaw::fields), m.contact, fitted.contact);
+  CHECK(std::memcmp(&m.contact.damping, &fitted.contact.damping, sizeof(double)) == 0);
+  check_same_bits(model_scene_params(), m, experiment);
+  check_same_bits(Fields<Effects>(Effects::fields), m.effects, experiment.effects);
+  check_same_bits(Fields<SolverSettings>(SolverSettings::fields), m.solver, experiment.solver);
 
   write(d / "no_model.toml", "[fit]\ncost_MPa = 1.0\n");
   CHECK_THROWS_WITH(with_model_file(experiment, (d / "no_model.toml").string()),
