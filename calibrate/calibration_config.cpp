@@ -63,19 +63,12 @@ constexpr std::array<Field<CalibrationSpec>, 23> kCalibration{{
 }};
 
 // The keys that are not single numbers, each read by its own function below.
-struct KeyDoc {
-  std::string_view key, accepts, meaning;
-};
 constexpr KeyDoc kMeasuredCurve{"measured_curve", "path", "the curve to fit (CSV, see configs/curves/)"};
 constexpr KeyDoc kFit{"fit", "keys", "which bond law parameters the simplex varies"};
 constexpr KeyDoc kBounds{"bounds", "table: parameter = [lower, upper]",
                          "the box of step 2's search, per fitted parameter by its key"};
 constexpr KeyDoc kMethod{"method", "name", "the search of step 2 (calibrate/optimizer.hpp)"};
 constexpr KeyDoc kModulusWindow{"modulus_window", "strains", "where the modulus is the least-squares slope"};
-
-KeyRow row(const KeyDoc& d, std::string default_text) {
-  return {fmt::format("`{}`", d.key), std::move(default_text), std::string(d.accepts), std::string(d.meaning)};
-}
 
 std::string read_measured_curve_path(const ConfigTable& t, const std::string& base) {
   const std::string path = resolve_path(base, t.string(kMeasuredCurve.key));
@@ -207,11 +200,11 @@ CalibrationConfig read_calibration_config(const ConfigTable& root, const BondLaw
 std::string describe_calibration_keys() {
   const CalibrationSpec defaults;
   std::vector<KeyRow> rows = key_rows(kCalibration, defaults);
-  rows.push_back(row(kMeasuredCurve, "(required)"));
-  rows.push_back(row(kFit, "all law parameters"));
-  rows.push_back(row(kBounds, "the declared ranges"));
-  rows.push_back(row(kMethod, std::string(method_name(defaults.method))));
-  rows.push_back(row(kModulusWindow, fmt::format("[{}, {}]", defaults.window.from, defaults.window.to)));
+  rows.push_back(key_row(kMeasuredCurve, "(required)"));
+  rows.push_back(key_row(kFit, "all law parameters"));
+  rows.push_back(key_row(kBounds, "the declared ranges"));
+  rows.push_back(key_row(kMethod, std::string(method_name(defaults.method))));
+  rows.push_back(key_row(kModulusWindow, fmt::format("[{}, {}]", defaults.window.from, defaults.window.to)));
   return "[calibration]\n" + key_table(rows);
 }
 

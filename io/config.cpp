@@ -177,6 +177,16 @@ long long ConfigTable::read_value(const ParamSpec& spec, long long current) cons
 
 bool ConfigTable::read_value(const ParamSpec& spec, bool current) const { return boolean(spec.key, current); }
 
+std::vector<double> ConfigTable::read_values(const ParamSpec& spec) const {
+  if (!has(spec.key)) return {};
+  std::vector<double> values = numbers(spec.key);
+  for (double& v : values) {
+    require_in_range(*this, spec, v);
+    v *= spec.to_si;
+  }
+  return values;
+}
+
 ConfigTable ConfigTable::table(std::string_view key) const {
   const toml::node* n = get(key);
   if (!n) return ConfigTable(state_, &state_->empty, join(path_, key));

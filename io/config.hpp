@@ -57,6 +57,8 @@ class ConfigTable {
   double read_value(const ParamSpec& spec, double current) const;
   long long read_value(const ParamSpec& spec, long long current) const;
   bool read_value(const ParamSpec& spec, bool current) const;
+  // An array of values of a declared key, each range-checked in config units, in SI; empty when absent.
+  std::vector<double> read_values(const ParamSpec& spec) const;
   // A sub-table; an absent one reads as empty (all defaults).
   ConfigTable table(std::string_view key) const;
   std::vector<ConfigTable> tables(std::string_view key) const;  // an array of tables

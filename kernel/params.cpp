@@ -25,6 +25,9 @@ double parse(const std::string& text) {
 KeyRow key_row(const ParamSpec& s, double si_default) { return row(s, toml_value(s, si_default), range_text(s)); }
 KeyRow key_row(const ParamSpec& s, long long v) { return row(s, fmt::format("{}", v), range_text(s)); }
 KeyRow key_row(const ParamSpec& s, bool v) { return row(s, v ? "true" : "false", "bool"); }
+KeyRow key_row(const KeyDoc& d, std::string default_text) {
+  return {fmt::format("`{}`", d.key), std::move(default_text), std::string(d.accepts), std::string(d.meaning)};
+}
 
 std::string key_table(std::span<const KeyRow> rows) {
   std::string out = "| key | default | range | meaning |\n|---|---|---|---|\n";

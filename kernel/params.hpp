@@ -38,7 +38,8 @@ constexpr ParamSpec flag(std::string_view key, std::string_view meaning) { retur
 // The member a declaration fills. The alternatives are fundamental types, so that std::size_t and std::uint64_t
 // each match exactly one of them on every platform.
 template <class T>
-using FieldMember = std::variant<double T::*, int T::*, unsigned long T::*, unsigned long long T::*, bool T::*>;
+using FieldMember =
+    std::variant<double T::*, int T::*, long T::*, unsigned long T::*, unsigned long long T::*, bool T::*>;
 
 template <class T>
 struct Field {
@@ -90,10 +91,14 @@ double option_value(const ParamSpec& spec, double value, std::string_view option
 long long option_integer(const ParamSpec& spec, std::string_view text, std::string_view option);
 // The declaration of `key` among fields (std::logic_error if there is none: a programming error).
 template <class T>
-const ParamSpec& declared(Fields<T> fields, std::string_view key) {
+constexpr const Field<T>& declared_field(Fields<T> fields, std::string_view key) {
   for (const Field<T>& f : fields)
-    if (f.spec.key == key) return f.spec;
+    if (f.spec.key == key) return f;
   throw std::logic_error("no declaration of " + std::string(key));
+}
+template <class T>
+constexpr const ParamSpec& declared(Fields<T> fields, std::string_view key) {
+  return declared_field(fields, key).spec;
 }
 
 // One row of a key table (--help, docs/): the key, its default, its range and its meaning as text.
@@ -103,6 +108,11 @@ struct KeyRow {
 KeyRow key_row(const ParamSpec& spec, double si_default);
 KeyRow key_row(const ParamSpec& spec, long long default_value);
 KeyRow key_row(const ParamSpec& spec, bool default_value);
+// A key that is not a single number (a path, a list, a table), each read by its own code: documented only.
+struct KeyDoc {
+  std::string_view key, accepts, meaning;
+};
+KeyRow key_row(const KeyDoc& doc, std::string default_text);
 // A Markdown table of the rows, with its header.
 std::string key_table(std::span<const KeyRow> rows);
 
