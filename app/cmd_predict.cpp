@@ -34,12 +34,8 @@ void add_predict_command(CLI::App& app) {
   cmd->add_option("--model", opt->overrides.model_file, "calibrated model (fitted.toml), instead of [prediction] model")
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", opt->overrides.output, "output folder (default: [output] directory of the config)");
-  cmd->footer(experiment_keys_help(
-      "[prediction] model = \"fitted.toml\", reference_density_kg_m3 (default: from the calibration curve's "
-      "header), yield_stress_exponent (aerogel_stress_yield only: sigma_y x (E ratio)^this; default 0)\n"
-      "[prediction.power_law] data = \"modulus_vs_density.csv\" (fit) or a, b\n[[prediction.target]] name, "
-      "density_kg_m3 (default: from its curve's header), measured_curve\n\n[compression]\n" +
-      describe(compression_params())));
+  cmd->footer(
+      experiment_keys_help(describe_prediction_keys() + "\n[compression]\n" + describe(compression_params())));
   cmd->callback([opt] {
     const PredictionJobResult r = run_prediction_job(read_prediction_job(opt->config, opt->overrides));
     spdlog::info("wrote {} and {}", r.figure, r.report);

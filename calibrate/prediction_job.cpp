@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <filesystem>
 
@@ -22,11 +23,30 @@ namespace fs = std::filesystem;
 
 // An aerogel is lighter than the solid it is made of (alginate about 1,600 kg/m^3): a density beyond that is a
 // typo or a wrong unit.
-constexpr ParamSpec kDensity{"density_kg_m3", 1.0, 0.1, 2000.0, "aerogel density of the target"};
+constexpr ParamSpec kDensity{"density_kg_m3", 1.0, 0.1, 2000.0, "aerogel density of the target",
+                             "from its curve's header"};
 constexpr ParamSpec kReferenceDensity{"reference_density_kg_m3", 1.0, 0.1, 2000.0,
-                                      "aerogel density the model was calibrated at"};
-constexpr ParamSpec kYieldStressExponent{"yield_stress_exponent", 1.0, -10.0, 10.0,
-                                         "aerogel_stress_yield only: sigma_y scales with (E / E_ref)^this"};
+                                      "aerogel density the model was calibrated at",
+                                      "from the header of the calibration's curve"};
+constexpr std::array<Field<PredictionConfig>, 2> kPrediction{{
+    {kReferenceDensity, &PredictionConfig::reference_density},
+    {{"yield_stress_exponent", 1.0, -10.0, 10.0, "aerogel_stress_yield only: sigma_y scales with (E / E_ref)^this"},
+     &PredictionConfig::yield_stress_exponent},
+}};
+// a and b when they are given, not fitted (b > 0: any aerogel's modulus rises with its density).
+constexpr std::array<Field<PowerLaw>, 2> kPowerLaw{{
+    {{"a", 1.0, -100.0, 100.0, "Eq. 1, ln E = a + b ln rho (E in MPa, rho in kg/m^3): the intercept"},
+     &PowerLaw::a},
+    {{"b", 1.0, 0.1, 20.0, "Eq. 1: the exponent of the density"}, &PowerLaw::b},
+}};
+constexpr std::array<Field<PredictionTarget>, 1> kTarget{{{kDensity, &PredictionTarget::density}}};
+
+// The keys that are not single numbers.
+constexpr KeyDoc kModel{"model", "path", "the calibrated model (fitted.toml of `aerobpm calibrate`)"};
+constexpr KeyDoc kData{"data", "path", "(density, modulus) CSV that a and b are fitted to (replaces a and b)"};
+constexpr KeyDoc kName{"name", "text", "the target's name in the files and the report"};
+constexpr KeyDoc kMeasuredCurve{"measured_curve", "path",
+                                "the target's measured curve: the Eq. 3 distance to it, its density header"};
 
 // The density in a curve's `# density_kg_m3 = ...` header (0 when there is none), inside kDensity's range.
 double density_from_curve(const std::string& path) {
@@ -45,24 +65,23 @@ double calibration_density(const std::string& model_file) {
 
 PowerLaw read_power_law(const ConfigTable& t, const std::string& base, PredictionConfig& c) {
   PowerLaw law;
-  if (t.has("data")) {
-    c.power_law_data = resolve_path(base, t.string("data"));
+  if (t.has(kData.key)) {
+    c.power_law_data = resolve_path(base, t.string(kData.key));
     const DensityModulusData d = read_density_modulus(c.power_law_data);
     const auto [lo, hi] = std::minmax_element(d.density.begin(), d.density.end());
     if (lo != d.density.end()) c.data_densities = {*lo, *hi};
     return fit_power_law(d.density, d.modulus_MPa);
   }
-  law.a = t.number("a", law.a);
-  law.b = t.number("b", law.b);
+  t.read(kPowerLaw, law);
   return law;
 }
 
 PredictionTarget read_target(const ConfigTable& g, const std::string& base) {
   PredictionTarget p;
-  p.name = g.string("name");
-  if (g.has("measured_curve")) p.measured_curve = resolve_path(base, g.string("measured_curve"));
-  p.density = g.has(kDensity.key) ? g.read_value(kDensity, 0.0)
-                                   : (p.measured_curve.empty() ? 0.0 : density_from_curve(p.measured_curve));
+  p.name = g.string(kName.key);
+  if (g.has(kMeasuredCurve.key)) p.measured_curve = resolve_path(base, g.string(kMeasuredCurve.key));
+  g.read(kTarget, p);
+  if (!g.has(kDensity.key) && !p.measured_curve.empty()) p.density = density_from_curve(p.measured_curve);
   if (!(p.density > 0.0)) g.fail(kDensity.key, "give the density (or a measured curve with a density header)");
   return p;
 }
@@ -72,18 +91,18 @@ PredictionConfig read_prediction_config(const ConfigTable& root, const std::stri
                                         const std::string& model_override) {
   const ConfigTable t = root.table("prediction");
   PredictionConfig c;
-  if (model_override.empty() && !t.has("model"))
-    t.fail("model", "no calibrated model: give [prediction] model = \"fitted.toml\" or --model");
-  c.model_file = model_override.empty() ? resolve_path(base, t.string("model")) : model_override;
-  if (!model_override.empty() && t.has("model")) (void)t.string("model");  // --model wins
+  if (model_override.empty() && !t.has(kModel.key))
+    t.fail(kModel.key, "no calibrated model: give [prediction] model = \"fitted.toml\" or --model");
+  c.model_file = model_override.empty() ? resolve_path(base, t.string(kModel.key)) : model_override;
+  if (!model_override.empty() && t.has(kModel.key)) (void)t.string(kModel.key);  // --model wins
   if (!fs::exists(c.model_file))
-    t.fail("model", fmt::format("calibrated model '{}' does not exist (run `aerobpm calibrate` first)", c.model_file));
+    t.fail(kModel.key,
+           fmt::format("calibrated model '{}' does not exist (run `aerobpm calibrate` first)", c.model_file));
   c.law = read_power_law(t.table("power_law"), base, c);
-  c.reference_density = t.has(kReferenceDensity.key) ? t.read_value(kReferenceDensity, 0.0)
-                                                      : calibration_density(c.model_file);
+  t.read(kPrediction, c);
+  if (!t.has(kReferenceDensity.key)) c.reference_density = calibration_density(c.model_file);
   if (!(c.reference_density > 0.0))
     t.fail(kReferenceDensity.key, "not given, and the calibrated model's curve has no density_kg_m3 header");
-  c.yield_stress_exponent = t.read_value(kYieldStressExponent, c.yield_stress_exponent);
   for (const ConfigTable& g : t.tables("target")) {
     c.targets.push_back(read_target(g, base));
     for (std::size_t k = 0; k + 1 < c.targets.size(); ++k)
@@ -93,6 +112,18 @@ PredictionConfig read_prediction_config(const ConfigTable& root, const std::stri
   }
   if (c.targets.empty()) t.fail("target", "no [[prediction.target]] tables: nothing to predict");
   return c;
+}
+
+std::string describe_prediction_keys() {
+  std::vector<KeyRow> prediction = key_rows(kPrediction, PredictionConfig{});
+  prediction.push_back(key_row(kModel, "(required, or --model)"));
+  std::vector<KeyRow> power_law = key_rows(kPowerLaw, PowerLaw{});
+  power_law.push_back(key_row(kData, "none: a and b"));
+  std::vector<KeyRow> target = key_rows(kTarget, PredictionTarget{});
+  target.push_back(key_row(kName, "(required)"));
+  target.push_back(key_row(kMeasuredCurve, "none"));
+  return "[prediction]\n" + key_table(prediction) + "\n[prediction.power_law]\n" + key_table(power_law) +
+         "\n[[prediction.target]] (one table per target)\n" + key_table(target);
 }
 
 PredictionJob read_prediction_job(const std::string& path, const ExperimentOverrides& overrides) {

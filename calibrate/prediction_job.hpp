@@ -1,10 +1,6 @@
 #pragma once
 // `aerobpm predict`: the [prediction] schema (calibrated model, Eq. 1 data or coefficients, reference density,
-// targets), the prediction of every target and the report.
-//   [prediction] model = "fitted.toml", reference_density_kg_m3 (default: from the calibration curve's header),
-//                yield_stress_exponent (aerogel_stress_yield only)
-//   [prediction.power_law] data = "modulus_vs_density.csv" (fitted) or a, b (given; default: the paper's)
-//   [[prediction.target]] name, density_kg_m3 (default: from its curve's header), measured_curve
+// targets; the keys: describe_prediction_keys()), the prediction of every target and the report.
 #include <optional>
 #include <string>
 #include <utility>
@@ -21,7 +17,7 @@ struct PredictionConfig {
   PowerLaw law;
   std::string power_law_data;          // empty: a and b given
   std::optional<std::pair<double, double>> data_densities;  // the data's lowest and highest density (kg/m^3)
-  double reference_density = 0.0;      // kg/m^3
+  double reference_density = 0.0;      // kg/m^3 (0 until read: from the calibration curve's header)
   double yield_stress_exponent = 0.0;  // stress-based yield only: sigma_y ~ (E ratio)^this
   std::vector<PredictionTarget> targets;
 };
@@ -35,6 +31,9 @@ struct PredictionJob {
   CompressionSpec compression;
   PredictionConfig prediction;
 };
+
+// The keys of [prediction], [prediction.power_law] and [[prediction.target]], as Markdown (for --help).
+std::string describe_prediction_keys();
 
 PredictionJob read_prediction_job(const std::string& path, const ExperimentOverrides& overrides = {});
 // The same for a document already in memory (read_experiment_config); `path` names it.

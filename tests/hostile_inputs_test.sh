@@ -262,6 +262,11 @@ predict_with nomodel.toml '[prediction]' 'reference_density_kg_m3 = 66.3' '[[pre
   'density_kg_m3 = 50'
 expect 105 "--model: File does not exist: missing_fit.toml" "calibrated model missing" -- \
   "$aerobpm" predict nomodel.toml --model missing_fit.toml -o pred
+predict_with falling.toml '[prediction]' 'reference_density_kg_m3 = 66.3' '[prediction.power_law]' 'b = -3.11' \
+  '[[prediction.target]]' 'name = "a"' 'density_kg_m3 = 50'
+expect 1 "falling.toml: \[prediction.power_law\] b .*outside the valid range \[0.1, 20\]" \
+  "an Eq. 1 exponent that lets the modulus fall with the density" -- \
+  "$aerobpm" predict falling.toml --model model_ok.toml -o pred
 
 # --- profile and distance
 expect 1 "--steps: step -3 moves yield_strain to -0.0704, outside its range" "profile step of -300 %" -- \
