@@ -27,6 +27,7 @@ void add_study_command(CLI::App& app) {
   cmd->add_option("-o,--output", opt->output, "output folder (default: [study] directory)");
   cmd->add_flag("--report", opt->report_only,
                 "run nothing: write the table and plot of the settings finished so far (e.g. of a study still running)");
+  cmd->footer("Config tables and keys (units in the names):\n\n" + describe_study_keys());
   cmd->callback([opt] {
     // The children are this very executable, so that a study never mixes builds.
     const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -13,36 +14,67 @@
 
 #include "calibrate/cost.hpp"
 #include "calibrate/measured_curve.hpp"
+#include "experiments/compression_config.hpp"
 #include "experiments/outputs.hpp"
 #include "experiments/specimen_source.hpp"
 #include "experiments/subprocess.hpp"
 #include "io/config.hpp"
 #include "io/toml_document.hpp"
 #include "io/folder_lock.hpp"
+#include "specimen/specimen_config.hpp"
 
 namespace aerobpm {
 
 namespace {
 namespace fs = std::filesystem;
 
-StudySetting read_setting(const ConfigTable& t, StudySetting s) {
-  s.particles = t.integer("particles", s.particles);
-  s.speed_mm_s = t.number("speed_mm_s", s.speed_mm_s);
-  s.time_step_safety = t.number("time_step_safety", s.time_step_safety);
-  s.specimens = t.integer("specimens", s.specimens);
-  s.loading_only = t.boolean("loading_only", s.loading_only);
+// A setting's key stands for a key of its child's configs and takes that key's range (kept in config units).
+ParamSpec child_range(const ParamSpec& child, std::string_view key, std::string_view meaning) {
+  return {key, 1.0, child.min, child.max, meaning};
+}
+
+// The [study] keys that are not single numbers.
+constexpr KeyDoc kBase{"base", "path", "the compression config whose runs are varied (its model and protocol)"};
+constexpr KeyDoc kFullScale{"full_scale_specimen", "path",
+                            "the full-scale specimen config, coarse-grained to each setting's particle count"};
+constexpr KeyDoc kDirectory{"directory", "path", "the output folder (-o wins)"};
+constexpr const char* kDefaultDirectory = "results/study";
+
+// The grid, one factor at a time around the baseline: a list of values of a setting's key, a setting per value.
+struct GridList {
+  std::string_view key, setting;  // the list's key in [study], the setting key its values are
+};
+constexpr std::array<GridList, 4> kGrid{{{"particles", "particles"},
+                                         {"speeds_mm_s", "speed_mm_s"},
+                                         {"time_step_safety", "time_step_safety"},
+                                         {"specimens", "specimens"}}};
+
+// A list's values are checked against its setting key's range.
+ParamSpec list_spec(const GridList& g) {
+  ParamSpec s = declared(study_setting_params(), g.setting);
+  s.key = g.key;
   return s;
 }
 
-// One factor at a time around the baseline: a setting per listed value.
-template <class T>
-void vary(const ConfigTable& t, const char* key, const StudySetting& baseline, T StudySetting::*member,
-          std::vector<StudySetting>& out) {
-  if (!t.has(key)) return;
-  for (double v : t.numbers(key)) {
-    StudySetting s = baseline;
-    s.*member = static_cast<T>(v);
-    out.push_back(s);
+KeyRow grid_row(const GridList& g) {
+  const ParamSpec s = list_spec(g);
+  return {fmt::format("`{}`", g.key), "none", fmt::format("values in [{}, {}]", s.min, s.max),
+          fmt::format("a setting per value of {}, its other keys the baseline's", g.setting)};
+}
+
+StudySetting read_setting(const ConfigTable& t, StudySetting s) {
+  t.read(study_setting_params(), s);
+  return s;
+}
+
+void add_grid(const ConfigTable& t, const StudySetting& baseline, std::vector<StudySetting>& out) {
+  for (const GridList& g : kGrid) {
+    const Field<StudySetting>& field = declared_field(study_setting_params(), g.setting);
+    for (double v : t.read_values(list_spec(g))) {
+      StudySetting s = baseline;
+      set_si(field, s, v);
+      out.push_back(s);
+    }
   }
 }
 
@@ -58,6 +90,28 @@ std::string row(const StudySetting& s, const StudyCost& cost) {
 constexpr const char* kHeader =
     "setting,particles,speed_mm_s,time_step_safety,specimens,loading_only,wall_seconds,peak_memory_MB,"
     "relative_error,relative_error_load\n";
+
+// The cells of a line of study.csv.
+std::vector<std::string> cells(const std::string& line) {
+  std::vector<std::string> f;
+  std::stringstream ls(line);
+  for (std::string cell; std::getline(ls, cell, ',');) f.push_back(cell);
+  return f;
+}
+
+// Where a finished setting's name and cost are, from the header's names.
+struct CostColumns {
+  std::size_t setting, wall, memory;
+  std::size_t needed() const { return std::max({setting, wall, memory}) + 1; }
+};
+std::optional<CostColumns> cost_columns(const std::vector<std::string>& header) {
+  const auto at = [&](std::string_view name) {
+    return std::size_t(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const CostColumns c{at("setting"), at("wall_seconds"), at("peak_memory_MB")};
+  if (c.needed() > header.size()) return std::nullopt;  // a header without one of them
+  return c;
+}
 
 // The simulated curve of a finished setting (loading-only settings have no unloading branch).
 Curve setting_curve(const StudyConfig& c, const StudySetting& s) {
@@ -108,22 +162,46 @@ std::string StudySetting::name() const {
                      loading_only ? "_load" : "");
 }
 
+Fields<StudySetting> study_setting_params() {
+  static const std::array<Field<StudySetting>, 5> fields{{
+      {child_range(declared(coarse_graining_params(), "target_particles"), "particles",
+                   "about this many particles: the full-scale specimen coarse-grained ([coarse_graining] "
+                   "target_particles)"),
+       &StudySetting::particles},
+      {child_range(declared(compression_params(), "punch_speed_mm_s"), "speed_mm_s",
+                   "punch speed ([compression] punch_speed_mm_s)"),
+       &StudySetting::speed_mm_s},
+      {child_range(declared(Fields<SolverSettings>(SolverSettings::fields), "time_step_safety"), "time_step_safety",
+                   "fraction of the stable time step bound ([solver] time_step_safety)"),
+       &StudySetting::time_step_safety},
+      {{"specimens", 1.0, 1, 1000, "specimens averaged: seeds 1 to this"}, &StudySetting::specimens},
+      {flag("loading_only", "the loading branch alone ([compression] unload = false)"), &StudySetting::loading_only},
+  }};
+  return fields;
+}
+
+std::string describe_study_keys() {
+  std::vector<KeyRow> rows = {key_row(kBase, "(required)"), key_row(kFullScale, "(required)"),
+                              key_row(kDirectory, kDefaultDirectory)};
+  for (const GridList& g : kGrid) rows.push_back(grid_row(g));
+  return "[study]\n" + key_table(rows) +
+         "\n[study.baseline]; [study.reference] and each [[study.extra]] take the baseline's value of a key they "
+         "leave out\n" + describe(study_setting_params());
+}
+
 StudyConfig read_study_config(const std::string& path, const std::string& output) {
   const ConfigTable root = ConfigTable::load(path);
   const std::string base = folder_of(path);
   const ConfigTable t = root.table("study");
   StudyConfig c;
-  c.base_config = resolve_path(base, t.string("base"));
-  c.specimen_config = resolve_path(base, t.string("full_scale_specimen"));
-  const std::string directory = t.string("directory", "results/study");  // read even when -o overrides it
+  c.base_config = resolve_path(base, t.string(kBase.key));
+  c.specimen_config = resolve_path(base, t.string(kFullScale.key));
+  const std::string directory = t.string(kDirectory.key, kDefaultDirectory);  // read even when -o overrides it
   c.output = output.empty() ? directory : output;
   c.baseline = read_setting(t.table("baseline"), StudySetting{});
   c.reference = read_setting(t.table("reference"), c.baseline);
   std::vector<StudySetting> grid = {c.baseline};
-  vary(t, "particles", c.baseline, &StudySetting::particles, grid);
-  vary(t, "speeds_mm_s", c.baseline, &StudySetting::speed_mm_s, grid);
-  vary(t, "time_step_safety", c.baseline, &StudySetting::time_step_safety, grid);
-  vary(t, "specimens", c.baseline, &StudySetting::specimens, grid);
+  add_grid(t, c.baseline, grid);
   for (const ConfigTable& e : t.tables("extra")) grid.push_back(read_setting(e, c.baseline));
   root.finish();
   // The reference first (every error is measured against it), then the baseline and the grid, without duplicates.
@@ -183,16 +261,20 @@ std::string study_table(const StudyConfig& c, const FinishedSettings& done) {
 
 FinishedSettings parse_finished_settings(const std::string& csv_text) {
   FinishedSettings done;
+  std::optional<CostColumns> columns;
   std::stringstream in(csv_text);
   for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#' || line.rfind("setting,", 0) == 0) continue;
-    std::vector<std::string> f;
-    std::stringstream ls(line);
-    for (std::string cell; std::getline(ls, cell, ',');) f.push_back(cell);
-    if (f.size() < 8) continue;
+    if (line.empty() || line[0] == '#') continue;
+    const std::vector<std::string> f = cells(line);
+    if (!columns) {  // the first line that is no comment names the columns
+      columns = cost_columns(f);
+      if (!columns) return done;
+      continue;
+    }
+    if (f.size() < columns->needed()) continue;
     try {
-      const StudyCost cost{std::stod(f[6]), std::stod(f[7])};
-      done[f[0]] = cost;
+      const StudyCost cost{std::stod(f[columns->wall]), std::stod(f[columns->memory])};
+      done[f[columns->setting]] = cost;
     } catch (const std::exception&) {  // a torn or hand-edited row: that setting runs again
     }
   }

@@ -3,14 +3,13 @@
 // config runs over fidelity settings (particle count by coarse graining, punch speed, time-step safety, number
 // of averaged specimens), each as a child process `aerobpm compress` so that its wall time and peak memory are
 // its own; every curve is compared with the highest-fidelity reference. Finished settings are kept in
-// study.csv: the same study after an interruption continues with the rest.
-//   [study] base, full_scale_specimen, directory, particles = [..], speeds_mm_s = [..], time_step_safety = [..],
-//           specimens = [..]; [study.baseline], [study.reference], [[study.extra]]: settings
+// study.csv: the same study after an interruption continues with the rest. The keys: describe_study_keys().
 #include <map>
 #include <string>
 #include <tuple>
 #include <vector>
 
+#include "io/config.hpp"
 #include "kernel/ranks.hpp"
 
 namespace aerobpm {
@@ -23,6 +22,12 @@ struct StudySetting {
   std::string name() const;  // e.g. n1000_v2000_s0.8_k1 (unique per setting: the folder and the table key)
   double expected_cost() const;  // relative wall time, to run the long settings first over several ranks
 };
+
+// The keys of a setting ([study.baseline], [study.reference], [[study.extra]]), each in the range of the child's
+// key it stands for; the grid's lists in [study] take the same ranges.
+Fields<StudySetting> study_setting_params();
+// The keys of [study] and of its settings, as Markdown (for --help).
+std::string describe_study_keys();
 
 struct StudyConfig {
   std::string base_config, specimen_config, output;
@@ -47,8 +52,8 @@ inline auto wire_fields(StudyCost& c) { return std::tie(c.wall_seconds, c.peak_m
 using FinishedSettings = std::map<std::string, StudyCost>;  // setting name -> its cost
 
 // study.csv: a row per finished setting with its error against the reference (the first setting; both
-// branches, and the loading branch alone), read back by parse_finished_settings (which skips the comments,
-// the header and malformed rows).
+// branches, and the loading branch alone), read back by parse_finished_settings (the columns found by the
+// header's names; comments and malformed rows skipped, nothing read without the header).
 std::string study_table(const StudyConfig& c, const FinishedSettings& done);
 FinishedSettings parse_finished_settings(const std::string& csv_text);
 

@@ -268,6 +268,23 @@ expect 1 "falling.toml: \[prediction.power_law\] b .*outside the valid range \[0
   "an Eq. 1 exponent that lets the modulus fall with the density" -- \
   "$aerobpm" predict falling.toml --model model_ok.toml -o pred
 
+# --- study
+study_with() {  # study_with NAME [EXTRA TOML...]: a study of the 5 g/L compression with extra lines
+  local name=$1
+  shift
+  {
+    printf '[study]\nbase = "%s"\nfull_scale_specimen = "%s"\n' "$src/configs/compression/alginate_5gL_cg1k.toml" \
+      "$specimens/full_scale.toml"
+    printf '%s\n' "$@"
+  } > "$name"
+}
+study_with safety.toml '[[study.extra]]' 'time_step_safety = 50.0'
+expect 1 "safety.toml: \[study.extra\[0\]\] time_step_safety .*outside the valid range \[0.001, 10\]" \
+  "a study setting outside the range of the key it stands for" -- "$aerobpm" study safety.toml -o study
+study_with speeds.toml 'speeds_mm_s = [8000.0, 0.0]'
+expect 1 "speeds.toml: \[study\] speeds_mm_s .*value 0 is outside the valid range \[1e-06, 1000000\]" \
+  "a grid value of 0 mm/s" -- "$aerobpm" study speeds.toml -o study
+
 # --- profile and distance
 expect 1 "--steps: step -3 moves yield_strain to -0.0704, outside its range" "profile step of -300 %" -- \
   "$aerobpm" profile ok_cal.toml --model model_ok.toml --steps -3 -o prof

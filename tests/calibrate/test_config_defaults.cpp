@@ -6,6 +6,7 @@
 #include <string>
 
 #include "calibrate/calibration_config.hpp"
+#include "calibrate/fidelity_study.hpp"
 #include "experiments/bending_config.hpp"
 #include "experiments/compression_config.hpp"
 #include "experiments/model.hpp"
@@ -65,12 +66,13 @@ TEST_CASE("defaults: the model, its laws, contacts, effects and solver", "[confi
   CHECK(ref.break_strain == 0.05);
 }
 
-TEST_CASE("defaults: compression, bending and calibration", "[config]") {
+TEST_CASE("defaults: compression, bending, calibration and the study's settings", "[config]") {
   check_defaults_in_range(compression_params());
   check_same_bits(compression_params(), read_compression_spec(empty()), CompressionSpec{});
   check_defaults_in_range(bending_params());
   check_same_bits(bending_params(), read_bending_spec(empty()), BendingSpec{});
   check_defaults_in_range(calibration_params());
+  check_defaults_in_range(study_setting_params());
   const std::string curve = std::string(AEROBPM_SOURCE_DIR) + "/configs/curves/alginate_5gL.csv";
   const ConfigTable only_curve = ConfigTable::parse("[calibration]\nmeasured_curve = \"" + curve + "\"\n", "c.toml");
   const CalibrationSpec read = read_calibration_config(only_curve, AerogelLaw{}, "").spec, ref;

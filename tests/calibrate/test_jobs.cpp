@@ -180,6 +180,32 @@ TEST_CASE("study: the child configs are the base config with the setting's value
   CHECK(specimen.table("particles").number("radius_um") == 152.5);
 }
 
+TEST_CASE("study: settings and grid values are checked against the ranges of the keys they stand for", "[study]") {
+  const fs::path d = scratch("study_ranges");
+  const std::string head = "[study]\nbase = \"b.toml\"\nfull_scale_specimen = \"s.toml\"\n";
+  write(d / "setting.toml", head + "[[study.extra]]\ntime_step_safety = 50.0\n");
+  CHECK_THROWS_WITH(read_study_config((d / "setting.toml").string()),
+                    Catch::Contains("setting.toml: [study.extra[0]] time_step_safety (line 5)") &&
+                        Catch::Contains("outside the valid range [0.001, 10]"));
+  write(d / "grid.toml", head + "speeds_mm_s = [8000.0, 0.0]\n");
+  CHECK_THROWS_WITH(read_study_config((d / "grid.toml").string()),
+                    Catch::Contains("grid.toml: [study] speeds_mm_s (line 4): value 0 is outside the valid range"));
+  write(d / "count.toml", head + "[study.baseline]\nparticles = 1.5e3\n");
+  CHECK_THROWS_WITH(read_study_config((d / "count.toml").string()),
+                    Catch::Contains("[study.baseline] particles") && Catch::Contains("expected an integer"));
+  fs::remove_all(d);
+}
+
+TEST_CASE("study.csv rows read back by the header's column names", "[study]") {
+  const FinishedSettings done = parse_finished_settings("# comment\npeak_memory_MB,setting,wall_seconds\n"
+                                                        "56.7,n500_v8000_s0.8_k1,12.34\n");
+  REQUIRE(done.size() == 1);
+  CHECK(done.at("n500_v8000_s0.8_k1").wall_seconds == 12.34);
+  CHECK(done.at("n500_v8000_s0.8_k1").peak_memory_mb == 56.7);
+  CHECK(parse_finished_settings("setting,particles\nn500_v8000_s0.8_k1,500\n").empty());  // no cost columns
+  CHECK(parse_finished_settings("n500_v8000_s0.8_k1,500,8000,0.8,1,0,12.34,56.7,0.01,0.02\n").empty());  // no header
+}
+
 TEST_CASE("study.csv rows read back; comments, the header and torn rows are skipped", "[study]") {
   const std::string csv = "# aerobpm fidelity study\n"
                           "setting,particles,speed_mm_s,time_step_safety,specimens,loading_only,wall_seconds,"

@@ -22,7 +22,7 @@ if ranks_mpirun 2 "$aerobpm" study "$data/ranks_study_fault.toml" -o "$work/stud
   fail "the study with a refused setting succeeded"
 fi
 cat "$work/study.log"
-message="rank 1 failed on item 'setting n400_v8000_s50_k1': study: setting n400_v8000_s50_k1 failed (exit code 1)"
+message="rank 1 failed on item 'setting n400_v1e+06_s0.8_k1': study: setting n400_v1e+06_s0.8_k1 failed (exit code 1)"
 [ "$(grep -cF "$message" "$work/study.log")" -eq 1 ] || fail "expected the message once: $message"
 rows=$(grep -cv -e '^#' -e '^setting,' "$work/study/study.csv")
 [ "$rows" -eq 2 ] || fail "study.csv should keep the 2 settings of the first round, has $rows"
