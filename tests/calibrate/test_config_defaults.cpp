@@ -2,7 +2,6 @@
 // the default-constructed struct, bit for bit (the defaults exist once: in the struct).
 #include <catch2/catch.hpp>
 
-#include <cstring>
 #include <string>
 
 #include "calibrate/calibration_config.hpp"
@@ -15,6 +14,8 @@
 
 using namespace aerobpm;
 using aerobpm::testing::check_same_bits;
+using aerobpm::testing::check_same_material;
+using aerobpm::testing::check_same_scene;
 
 namespace {
 // A default that stands for "no value" (ParamSpec::absent) must not be a valid value, every other one must be.
@@ -54,15 +55,9 @@ TEST_CASE("defaults: the model, its laws, contacts, effects and solver", "[confi
   check_empty_table(Fields<AerogelStressYieldLaw>(AerogelStressYieldLaw::fields));
 
   const ModelSpec read = read_model(empty()), ref;
-  check_same_bits(model_material_params(), read, ref);
-  check_same_bits(model_scene_params(), read, ref);
-  REQUIRE(std::holds_alternative<AerogelLaw>(read.bond_law));
-  check_same_bits(Fields<AerogelLaw>(AerogelLaw::fields), std::get<AerogelLaw>(read.bond_law),
-                  std::get<AerogelLaw>(ref.bond_law));
-  check_same_bits(Fields<ContactLaw>(ContactLaw::fields), read.contact, ref.contact);
-  CHECK(std::memcmp(&read.contact.damping, &ref.contact.damping, sizeof(double)) == 0);
-  check_same_bits(Fields<Effects>(Effects::fields), read.effects, ref.effects);
-  check_same_bits(Fields<SolverSettings>(SolverSettings::fields), read.solver, ref.solver);
+  CHECK(std::holds_alternative<AerogelLaw>(read.bond_law));
+  check_same_material(read, ref);
+  check_same_scene(read, ref);
   CHECK(ref.break_strain == 0.05);
 }
 

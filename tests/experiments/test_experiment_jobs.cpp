@@ -6,7 +6,6 @@
 #include "tests/same_bits.hpp"
 #include "tests/scratch.hpp"
 
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -63,15 +62,8 @@ TEST_CASE("a model file replaces exactly the material; the experiment keeps effe
   write(d / "fitted.toml", text + "\n[fit]\ncost_MPa = 1.0\n");
   const ModelSpec m = with_model_file(experiment, (d / "fitted.toml").string());
 
-  check_same_bits(model_material_params(), m, fitted);
-  REQUIRE(std::holds_alternative<AerogelLaw>(m.bond_law));
-  check_same_bits(Fields<AerogelLaw>(AerogelLaw::fields), std::get<AerogelLaw>(m.bond_law),
-                  std::get<AerogelLaw>(fitted.bond_law));
-  check_same_bits(Fields<ContactLaw>(ContactLaw::fields), m.contact, fitted.contact);
-  CHECK(std::memcmp(&m.contact.damping, &fitted.contact.damping, sizeof(double)) == 0);
-  check_same_bits(model_scene_params(), m, experiment);
-  check_same_bits(Fields<Effects>(Effects::fields), m.effects, experiment.effects);
-  check_same_bits(Fields<SolverSettings>(SolverSettings::fields), m.solver, experiment.solver);
+  check_same_material(m, fitted);
+  check_same_scene(m, experiment);
 
   write(d / "no_model.toml", "[fit]\ncost_MPa = 1.0\n");
   CHECK_THROWS_WITH(with_model_file(experiment, (d / "no_model.toml").string()),
