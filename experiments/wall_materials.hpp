@@ -23,14 +23,15 @@ struct WallMaterials {
   void apply(Wall& wall, bool punch, const ModelSpec& model) const;
 };
 
-// An experiment's keys of the walls the specimen rests on: Young's modulus in GPa from 1 Pa to 10 TPa, Poisson
-// ratio in [-0.99, 0.5].
+// The declarations of a wall's material keys, default steel (kernel/walls.hpp): Young's modulus in GPa from 1 Pa
+// to 10 TPa, Poisson ratio in [-0.99, 0.5].
 constexpr ParamSpec wall_youngs_key(std::string_view key, std::string_view meaning) {
   return {key, units::GPa, 1e-9, 1e4, meaning};
 }
 constexpr ParamSpec wall_poisson_key(std::string_view key, std::string_view meaning) {
   return {key, 1.0, -0.99, 0.5, meaning};
 }
+// An experiment's keys of the walls the specimen rests on (e.g. platform_youngs_modulus_GPa).
 struct SupportKeys {
   ParamSpec youngs, poisson;
 };
@@ -39,8 +40,9 @@ inline constexpr ParamSpec kPunchYoungsKey =
     wall_youngs_key("punch_youngs_modulus_GPa", "Young's modulus of the punch (default steel)");
 inline constexpr ParamSpec kPunchPoissonKey =
     wall_poisson_key("punch_poisson_ratio", "Poisson ratio of the punch (default steel)");
-inline constexpr ParamSpec kParticleWallsKey = flag(
-    "walls_of_particle_material", "the walls take the particles' modulus and Poisson ratio ([model]) instead of their own keys");
+inline constexpr ParamSpec kParticleWallsKey =
+    flag("walls_of_particle_material",
+         "the walls take the particles' modulus and Poisson ratio ([model]) instead of their own keys");
 
 // The declarations of the walls' keys, for the table of a spec that derives from WallMaterials.
 template <class Spec>

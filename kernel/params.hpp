@@ -91,13 +91,13 @@ double option_value(const ParamSpec& spec, double value, std::string_view option
 long long option_integer(const ParamSpec& spec, std::string_view text, std::string_view option);
 // The declaration of `key` among fields (std::logic_error if there is none: a programming error).
 template <class T>
-constexpr const Field<T>& declared_field(Fields<T> fields, std::string_view key) {
+const Field<T>& declared_field(Fields<T> fields, std::string_view key) {
   for (const Field<T>& f : fields)
     if (f.spec.key == key) return f;
   throw std::logic_error("no declaration of " + std::string(key));
 }
 template <class T>
-constexpr const ParamSpec& declared(Fields<T> fields, std::string_view key) {
+const ParamSpec& declared(Fields<T> fields, std::string_view key) {
   return declared_field(fields, key).spec;
 }
 

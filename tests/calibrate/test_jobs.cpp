@@ -95,9 +95,9 @@ TEST_CASE("predict: the paper's Eq. 1 without data, the reference density from t
   CHECK((given.law.a == -10.5 && given.law.b == 3.5));
   write(d / "falling.toml", "[prediction]\nmodel = \"fitted.toml\"\n[prediction.power_law]\nb = -3.11\n"
                             "[[prediction.target]]\nname = \"a\"\ndensity_kg_m3 = 40.0\n");
-  CHECK_THROWS_WITH(
-      read_prediction_config(ConfigTable::load((d / "falling.toml").string()), d.string(), ""),
-      Catch::Contains("falling.toml: [prediction.power_law] b (line 4): value -3.11 is outside the valid range [0.1, 20]"));
+  CHECK_THROWS_WITH(read_prediction_config(ConfigTable::load((d / "falling.toml").string()), d.string(), ""),
+                    Catch::Contains("falling.toml: [prediction.power_law] b (line 4): value -3.11 is outside") &&
+                        Catch::Contains("the valid range [0.1, 20]"));
   fs::remove_all(d);
 }
 

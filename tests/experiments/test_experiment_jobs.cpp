@@ -75,7 +75,8 @@ TEST_CASE("a model file replaces exactly the material; the experiment keeps effe
 
 TEST_CASE("a [solver] key nobody declares is refused with the file, the table and the key", "[model]") {
   // The key of a row-sum time-step bound, which the kernel does not have (docs/performance.md, "Tried and dropped").
-  const ConfigTable root = ConfigTable::parse("[solver]\ntime_step_safety = 0.5\ntime_step_power_steps = 1\n", "s.toml");
+  const ConfigTable root =
+      ConfigTable::parse("[solver]\ntime_step_safety = 0.5\ntime_step_power_steps = 1\n", "s.toml");
   (void)read_model(root);
   CHECK_THROWS_WITH(root.finish(), Catch::Contains("s.toml: [solver] time_step_power_steps (line 3): unknown key"));
 }
