@@ -3,6 +3,8 @@
 // conversion, the valid range and the meaning. Reading a table, its --help and docs/ key table, writing it back
 // as TOML and the calibration's parameter vector all go through these declarations. The defaults are the
 // struct's own default member initialisers, read from a default-constructed struct, so each is written once.
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <span>
 #include <stdexcept>
@@ -36,7 +38,8 @@ constexpr ParamSpec flag(std::string_view key, std::string_view meaning) { retur
 // The member a declaration fills. The alternatives are fundamental types, so that std::size_t and std::uint64_t
 // each match exactly one of them on every platform.
 template <class T>
-using FieldMember = std::variant<double T::*, int T::*, unsigned long T::*, unsigned long long T::*, bool T::*>;
+using FieldMember =
+    std::variant<double T::*, int T::*, long T::*, unsigned long T::*, unsigned long long T::*, bool T::*>;
 
 template <class T>
 struct Field {
@@ -46,6 +49,15 @@ struct Field {
 
 template <class T>
 using Fields = std::span<const Field<T>>;
+
+// One table's declarations from several arrays (its own keys and keys it shares with other tables), in order.
+template <class T, std::size_t... N>
+constexpr std::array<Field<T>, (N + ...)> joined(const std::array<Field<T>, N>&... parts) {
+  std::array<Field<T>, (N + ...)> out{};
+  auto next = out.begin();
+  ((next = std::copy(parts.begin(), parts.end(), next)), ...);
+  return out;
+}
 
 // The three kinds of value a key holds; a member's value as its kind (integers as long long).
 template <class V>
@@ -79,10 +91,14 @@ double option_value(const ParamSpec& spec, double value, std::string_view option
 long long option_integer(const ParamSpec& spec, std::string_view text, std::string_view option);
 // The declaration of `key` among fields (std::logic_error if there is none: a programming error).
 template <class T>
-const ParamSpec& declared(Fields<T> fields, std::string_view key) {
+const Field<T>& declared_field(Fields<T> fields, std::string_view key) {
   for (const Field<T>& f : fields)
-    if (f.spec.key == key) return f.spec;
+    if (f.spec.key == key) return f;
   throw std::logic_error("no declaration of " + std::string(key));
+}
+template <class T>
+const ParamSpec& declared(Fields<T> fields, std::string_view key) {
+  return declared_field(fields, key).spec;
 }
 
 // One row of a key table (--help, docs/): the key, its default, its range and its meaning as text.
@@ -92,6 +108,11 @@ struct KeyRow {
 KeyRow key_row(const ParamSpec& spec, double si_default);
 KeyRow key_row(const ParamSpec& spec, long long default_value);
 KeyRow key_row(const ParamSpec& spec, bool default_value);
+// A key that is not a single number (a path, a list, a table), each read by its own code: documented only.
+struct KeyDoc {
+  std::string_view key, accepts, meaning;
+};
+KeyRow key_row(const KeyDoc& doc, std::string default_text);
 // A Markdown table of the rows, with its header.
 std::string key_table(std::span<const KeyRow> rows);
 

@@ -262,6 +262,28 @@ predict_with nomodel.toml '[prediction]' 'reference_density_kg_m3 = 66.3' '[[pre
   'density_kg_m3 = 50'
 expect 105 "--model: File does not exist: missing_fit.toml" "calibrated model missing" -- \
   "$aerobpm" predict nomodel.toml --model missing_fit.toml -o pred
+predict_with falling.toml '[prediction]' 'reference_density_kg_m3 = 66.3' '[prediction.power_law]' 'b = -3.11' \
+  '[[prediction.target]]' 'name = "a"' 'density_kg_m3 = 50'
+expect 1 "falling.toml: \[prediction.power_law\] b .*outside the valid range \[0.1, 20\]" \
+  "an Eq. 1 exponent that lets the modulus fall with the density" -- \
+  "$aerobpm" predict falling.toml --model model_ok.toml -o pred
+
+# --- study
+study_with() {  # study_with NAME [EXTRA TOML...]: a study of the 5 g/L compression with extra lines
+  local name=$1
+  shift
+  {
+    printf '[study]\nbase = "%s"\nfull_scale_specimen = "%s"\n' "$src/configs/compression/alginate_5gL_cg1k.toml" \
+      "$specimens/full_scale.toml"
+    printf '%s\n' "$@"
+  } > "$name"
+}
+study_with safety.toml '[[study.extra]]' 'time_step_safety = 50.0'
+expect 1 "safety.toml: \[study.extra\[0\]\] time_step_safety .*outside the valid range \[0.001, 10\]" \
+  "a study setting outside the range of the key it stands for" -- "$aerobpm" study safety.toml -o study
+study_with speeds.toml 'speeds_mm_s = [8000.0, 0.0]'
+expect 1 "speeds.toml: \[study\] speeds_mm_s .*value 0 is outside the valid range \[1e-06, 1000000\]" \
+  "a grid value of 0 mm/s" -- "$aerobpm" study speeds.toml -o study
 
 # --- profile and distance
 expect 1 "--steps: step -3 moves yield_strain to -0.0704, outside its range" "profile step of -300 %" -- \

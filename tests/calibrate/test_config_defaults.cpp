@@ -2,16 +2,20 @@
 // the default-constructed struct, bit for bit (the defaults exist once: in the struct).
 #include <catch2/catch.hpp>
 
-#include <cstring>
 #include <string>
 
 #include "calibrate/calibration_config.hpp"
+#include "calibrate/fidelity_study.hpp"
 #include "experiments/bending_config.hpp"
 #include "experiments/compression_config.hpp"
 #include "experiments/model.hpp"
 #include "specimen/specimen_config.hpp"
+#include "tests/same_bits.hpp"
 
 using namespace aerobpm;
+using aerobpm::testing::check_same_bits;
+using aerobpm::testing::check_same_material;
+using aerobpm::testing::check_same_scene;
 
 namespace {
 // A default that stands for "no value" (ParamSpec::absent) must not be a valid value, every other one must be.
@@ -23,15 +27,6 @@ void check_defaults_in_range(Fields<T> fields, const T& defaults = T{}) {
     const bool in_range = config >= spec.min && config <= spec.max;
     CHECK(in_range == spec.absent.empty());
   });
-}
-
-template <class T>
-void check_same_bits(Fields<T> fields, const T& a, const T& b) {
-  for (const Field<T>& field : fields)
-    std::visit([&](auto member) {
-      INFO(field.spec.key);
-      CHECK(std::memcmp(&(a.*member), &(b.*member), sizeof(a.*member)) == 0);
-    }, field.member);
 }
 
 // The generic reader alone: a table without keys leaves a default struct as it is.
@@ -60,24 +55,19 @@ TEST_CASE("defaults: the model, its laws, contacts, effects and solver", "[confi
   check_empty_table(Fields<AerogelStressYieldLaw>(AerogelStressYieldLaw::fields));
 
   const ModelSpec read = read_model(empty()), ref;
-  check_same_bits(model_material_params(), read, ref);
-  check_same_bits(model_scene_params(), read, ref);
-  REQUIRE(std::holds_alternative<AerogelLaw>(read.bond_law));
-  check_same_bits(Fields<AerogelLaw>(AerogelLaw::fields), std::get<AerogelLaw>(read.bond_law),
-                  std::get<AerogelLaw>(ref.bond_law));
-  check_same_bits(Fields<ContactLaw>(ContactLaw::fields), read.contact, ref.contact);
-  CHECK(std::memcmp(&read.contact.damping, &ref.contact.damping, sizeof(double)) == 0);
-  check_same_bits(Fields<Effects>(Effects::fields), read.effects, ref.effects);
-  check_same_bits(Fields<SolverSettings>(SolverSettings::fields), read.solver, ref.solver);
+  CHECK(std::holds_alternative<AerogelLaw>(read.bond_law));
+  check_same_material(read, ref);
+  check_same_scene(read, ref);
   CHECK(ref.break_strain == 0.05);
 }
 
-TEST_CASE("defaults: compression, bending and calibration", "[config]") {
+TEST_CASE("defaults: compression, bending, calibration and the study's settings", "[config]") {
   check_defaults_in_range(compression_params());
   check_same_bits(compression_params(), read_compression_spec(empty()), CompressionSpec{});
   check_defaults_in_range(bending_params());
   check_same_bits(bending_params(), read_bending_spec(empty()), BendingSpec{});
   check_defaults_in_range(calibration_params());
+  check_defaults_in_range(study_setting_params());
   const std::string curve = std::string(AEROBPM_SOURCE_DIR) + "/configs/curves/alginate_5gL.csv";
   const ConfigTable only_curve = ConfigTable::parse("[calibration]\nmeasured_curve = \"" + curve + "\"\n", "c.toml");
   const CalibrationSpec read = read_calibration_config(only_curve, AerogelLaw{}, "").spec, ref;
