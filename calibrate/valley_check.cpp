@@ -82,12 +82,12 @@ void minimise_others(SideSearch& s) {
 ValleyCheck check_valley(const ValleyRequest& r, const CostFunction& cost) {
   ValleyCheck out;
   const ParameterInterval& iv = r.intervals[r.k];
+  const auto [lo_k, hi_k] = relative_bounds(r, r.k);
+  if (-r.move < lo_k || r.move > hi_k) return out;  // the box cuts the profile: nothing to check
   for (double sign : {-1.0, 1.0}) {
     SideSearch s{r, cost, std::vector<double>(r.x.size(), 0.0), {}, nullptr};
     s.side.move = sign * r.move;
     s.side.cost = std::numeric_limits<double>::infinity();
-    const auto [lo_k, hi_k] = relative_bounds(r, r.k);
-    if (s.side.move < lo_k || s.side.move > hi_k) return {};  // the box cuts the profile: nothing to check
     for (std::size_t j = 0; j < r.x.size(); ++j) {
       const auto [lo, hi] = relative_bounds(r, j);
       s.u0[j] = j == r.k ? s.side.move : std::clamp(s.side.move * iv.profile_direction[j], lo, hi);

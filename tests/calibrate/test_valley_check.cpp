@@ -83,8 +83,11 @@ TEST_CASE("valley check: a side outside the bounds leaves nothing to check; erro
           "[uncertainty]") {
   const auto f = [](const std::vector<double>&) { return 2.0; };
   const std::vector<double> tight_upper = {2.05, -0.01, 300.0};  // a at most +2.5 %
-  CHECK(check_valley({kX, 0, valley_intervals({1.0, 1.0, 0.0}), kLower, tight_upper, 1.0, 0.02, 0.05, 0.1, 12}, f)
+  int runs = 0;
+  const auto counted = [&](const std::vector<double>& p) { return ++runs, f(p); };
+  CHECK(check_valley({kX, 0, valley_intervals({1.0, 1.0, 0.0}), kLower, tight_upper, 1.0, 0.02, 0.05, 0.1, 12}, counted)
             .sides.empty());
+  CHECK(runs == 0);  // not even the side within the box is run
   const auto failing = [](const std::vector<double>&) -> double { throw std::runtime_error("run 3 went unstable"); };
   CHECK_THROWS_WITH(check(valley_intervals({1.0, 1.0, 0.0}), failing), "run 3 went unstable");
 }
