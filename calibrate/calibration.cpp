@@ -7,13 +7,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "calibrate/assessment.hpp"
 #include "calibrate/global_design.hpp"
+#include "calibrate/nlopt_call.hpp"
 #include "calibrate/objective.hpp"
 
 namespace aerobpm {
@@ -76,24 +76,6 @@ void fit_modulus(const CalibrationProblem& p, const CalibrationSpec& spec, Evalu
                spec.max_modulus_runs);
 }
 
-// What NLopt's callback sees: the objective, and what stopped the optimiser, if the objective threw.
-struct NloptCall {
-  Objective& obj;
-  std::exception_ptr error;
-};
-
-// NLopt turns an exception thrown by the objective into a bare "nlopt failure": keep ours (a full disk, a
-// failed run) and stop the optimiser, so that calibrate() can rethrow it with its message.
-double nlopt_objective(const std::vector<double>& x, std::vector<double>&, void* data) {
-  NloptCall& call = *static_cast<NloptCall*>(data);
-  try {
-    return call.obj(x);
-  } catch (...) {
-    call.error = std::current_exception();
-    throw nlopt::forced_stop();
-  }
-}
-
 std::string format_vector(const std::vector<double>& v) {
   std::string out;
   for (double x : v) out += fmt::format(" {:.6g}", x);
@@ -126,7 +108,6 @@ nlopt::opt nelder_mead(std::size_t n, const CalibrationSpec& spec, const std::ve
 // within what is left of the budget. x ends at the best point.
 void run_simplex(Objective& obj, const CalibrationSpec& spec, std::vector<double>& x, CalibrationResult& out) {
   const std::size_t n = x.size();
-  NloptCall call{obj, nullptr};
   for (int round = 0; round <= spec.restarts; ++round) {
     const double before = obj.best_cost();
     const int left = obj.max_evaluations() - obj.evaluations();
@@ -134,15 +115,12 @@ void run_simplex(Objective& obj, const CalibrationSpec& spec, std::vector<double
     const std::vector<double> step = simplex_step(x, round == 0 ? spec.initial_step : spec.restart_step);
     obj.prefetch(obj.simplex_guesses(x, step));
     nlopt::opt opt = nelder_mead(n, spec, step, left, out);
-    opt.set_min_objective(nlopt_objective, &call);
+    NloptCall call(opt, [&obj](const std::vector<double>& p) { return obj(p); });
     double best = 0.0;
     try {
-      out.stop_reason = nlopt_stop_reason(int(opt.optimize(x, best)));
+      out.stop_reason = nlopt_stop_reason(int(call.optimize(opt, x, best)));
     } catch (const nlopt::roundoff_limited&) {
       out.stop_reason = "round-off limited";
-    } catch (const nlopt::forced_stop&) {
-      if (call.error) std::rethrow_exception(call.error);
-      throw;
     } catch (const std::invalid_argument& e) {  // NLopt's own checks: the config's checks should have caught it
       throw std::runtime_error(fmt::format("NLopt refused the simplex ({}): start{}, initial step{}", e.what(),
                                            format_vector(x), format_vector(step)));

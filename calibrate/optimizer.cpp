@@ -18,6 +18,7 @@
 #include <utility>
 
 #include "calibrate/global_design.hpp"
+#include "calibrate/nlopt_call.hpp"
 
 namespace aerobpm {
 
@@ -147,27 +148,11 @@ SearchResult compass(SearchObjective& objective, const UnitCube& cube, const std
   return r;
 }
 
-struct NloptData {
-  SearchObjective* objective;
-  const UnitCube* cube;
-  int max_evaluations;
-  std::exception_ptr error;
-  std::vector<double> best_u;  // NLopt leaves its x undefined when it is stopped: the best point is kept here
-  double best = std::numeric_limits<double>::infinity();
+// NLopt leaves its x undefined when it is stopped: the best point is kept here.
+struct NloptBest {
+  std::vector<double> u;
+  double cost = std::numeric_limits<double>::infinity();
 };
-// NLopt's global methods may ask for a point or two beyond their maxeval: the budget is the objective's.
-double nlopt_cost(const std::vector<double>& u, std::vector<double>&, void* data) {
-  auto* d = static_cast<NloptData*>(data);
-  if (d->objective->evaluations() >= d->max_evaluations) throw nlopt::forced_stop();
-  try {
-    const double f = d->objective->cost(d->cube->to_box(u));
-    if (f < d->best) d->best = f, d->best_u = u;
-    return f;
-  } catch (...) {
-    d->error = std::current_exception();
-    throw nlopt::forced_stop();
-  }
-}
 
 SearchResult nlopt_search(SearchObjective& objective, const UnitCube& cube, const std::vector<double>& x0,
                           const SearchSpec& spec) {
@@ -196,21 +181,26 @@ SearchResult nlopt_search(SearchObjective& objective, const UnitCube& cube, cons
   }
   const int left = spec.max_evaluations - objective.evaluations();
   opt.set_maxeval(std::max(left, 1));
-  NloptData data{&objective, &cube, spec.max_evaluations, nullptr};
-  opt.set_min_objective(nlopt_cost, &data);
+  NloptBest best_seen;
+  // NLopt's global methods may ask for a point or two beyond their maxeval: the budget is the objective's.
+  NloptCall call(opt, [&](const std::vector<double>& u) {
+    if (objective.evaluations() >= spec.max_evaluations) throw nlopt::forced_stop();
+    const double f = objective.cost(cube.to_box(u));
+    if (f < best_seen.cost) best_seen.cost = f, best_seen.u = u;
+    return f;
+  });
   std::vector<double> u = cube.to_unit(x0);
   double best = 0.0;
   SearchResult r;
   try {
-    r.stop_reason = nlopt_stop_reason(int(opt.optimize(u, best)));
+    r.stop_reason = nlopt_stop_reason(int(call.optimize(opt, u, best)));
   } catch (const nlopt::roundoff_limited&) {
     r.stop_reason = "round-off limited";
-  } catch (const nlopt::forced_stop&) {
-    if (data.error) std::rethrow_exception(data.error);
+  } catch (const nlopt::forced_stop&) {  // the budget's stop (the objective's own errors are rethrown)
     r.stop_reason = "maximum number of evaluations reached";
   }
-  r.x = cube.to_box(data.best_u.empty() ? u : data.best_u);
-  r.cost = data.best_u.empty() ? best : data.best;
+  r.x = cube.to_box(best_seen.u.empty() ? u : best_seen.u);
+  r.cost = best_seen.u.empty() ? best : best_seen.cost;
   return r;
 }
 }  // namespace

@@ -4,8 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <limits>
+
+#include "calibrate/nlopt_call.hpp"
 
 namespace aerobpm {
 
@@ -16,7 +17,6 @@ struct SideSearch {
   const CostFunction& cost;
   std::vector<double> u0;  // the valley point in relative coordinates
   ValleySide side;
-  std::exception_ptr error;
 
   std::vector<double> point(const std::vector<double>& v) const {
     std::vector<double> p(r.x.size());
@@ -32,16 +32,6 @@ struct SideSearch {
     return c;
   }
 };
-
-double nlopt_side(const std::vector<double>& v, std::vector<double>&, void* data) {
-  SideSearch& s = *static_cast<SideSearch*>(data);
-  try {
-    return s(v);
-  } catch (...) {  // NLopt would turn it into a bare "nlopt failure"
-    s.error = std::current_exception();
-    throw nlopt::forced_stop();
-  }
-}
 
 // The box in relative coordinates: u_j = value / x_j - 1 (x_j may be negative).
 std::pair<double, double> relative_bounds(const ValleyRequest& r, std::size_t j) {
@@ -67,13 +57,10 @@ void minimise_others(SideSearch& s) {
   opt.set_initial_step(step);
   opt.set_stopval(r.best + r.threshold);
   opt.set_maxeval(r.runs_per_side);
-  opt.set_min_objective(nlopt_side, &s);
+  NloptCall call(opt, [&s](const std::vector<double>& u) { return s(u); });
   double f = 0.0;
   try {
-    opt.optimize(v, f);
-  } catch (const nlopt::forced_stop&) {
-    if (s.error) std::rethrow_exception(s.error);
-    throw;
+    call.optimize(opt, v, f);
   } catch (const nlopt::roundoff_limited&) {  // what it found stands
   }
 }
@@ -85,7 +72,7 @@ ValleyCheck check_valley(const ValleyRequest& r, const CostFunction& cost) {
   const auto [lo_k, hi_k] = relative_bounds(r, r.k);
   if (-r.move < lo_k || r.move > hi_k) return out;  // the box cuts the profile: nothing to check
   for (double sign : {-1.0, 1.0}) {
-    SideSearch s{r, cost, std::vector<double>(r.x.size(), 0.0), {}, nullptr};
+    SideSearch s{r, cost, std::vector<double>(r.x.size(), 0.0), {}};
     s.side.move = sign * r.move;
     s.side.cost = std::numeric_limits<double>::infinity();
     for (std::size_t j = 0; j < r.x.size(); ++j) {

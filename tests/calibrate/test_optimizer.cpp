@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <stdexcept>
 
 #include "calibrate/optimizer.hpp"
 
@@ -90,4 +91,28 @@ TEST_CASE("search: method names round-trip, an unknown one is refused", "[search
     CHECK(method_from_name(method_name(m)) == m);
   CHECK_FALSE(method_from_name("simplex"));
   CHECK(method_names().find("cmaes") != std::string::npos);
+}
+
+TEST_CASE("search: NLopt's methods stop at the objective's budget and pass its errors on with their message",
+          "[search]") {
+  for (SearchMethod m : {SearchMethod::sbplx, SearchMethod::bobyqa, SearchMethod::crs2, SearchMethod::mlsl}) {
+    INFO(method_name(m));
+    Recorder budget;
+    const SearchResult r = search(budget, {0.0352, -0.3, 30.0}, spec_for(m, 40));
+    CHECK(budget.calls == 40);
+    CHECK(r.stop_reason == "maximum number of evaluations reached");
+    CHECK(r.cost == valley(r.x));
+
+    struct Failing final : SearchObjective {
+      int calls = 0;
+      double cost(const std::vector<double>& x) override {
+        if (++calls == 5) throw std::runtime_error("disk full while writing log.csv");
+        return valley(x);
+      }
+      void ahead(const std::vector<std::vector<double>>&) override {}
+      int evaluations() const override { return calls; }
+    } failing;
+    CHECK_THROWS_WITH(search(failing, {0.0352, -0.3, 30.0}, spec_for(m, 40)), "disk full while writing log.csv");
+    CHECK(failing.calls == 5);  // CRS2, which draws its first population to the end, runs nothing more
+  }
 }

@@ -7,7 +7,8 @@
 // step 1 is loaded at the speed of its elastic runs. A point passes when each parameter comes back within 2 %
 // (ε_y) or 5 % (β, α), or the tool itself reports it as not determined.
 //   ctest -L slow -R "recovery sweep"      (or: build/tests/calibrate_tests "[sweep]")
-//   AEROBPM_SWEEP_CALIBRATION="restarts = 8" ctest ...   (a setting of [calibration] measured on the same points)
+// The fits' [calibration] tables are recovery_sweep_calibration.toml's: a setting is measured on the same points by
+// writing it there.
 // Each point appends its row to recovery_sweep.md in the working folder (truth, fitted, E_b's error, the errors, the
 // cost in MPa, the verdicts, the stop, the evaluations, minutes).
 // One case on point 8 is in the default suite: on the paper's route (E_b fixed by step 1, modulus_per_law =
@@ -20,9 +21,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "calibrate/cost.hpp"
 #include "calibrate/global_design.hpp"
@@ -62,15 +63,15 @@ const std::string kScene = fmt::format(
 
 void write(const std::filesystem::path& p, const std::string& text) { std::ofstream(p) << text; }
 
-// The main job's box.
-constexpr const char* kBounds =
-    "[calibration.bounds]\nyield_strain = [0.005, 0.2]\nsoftening_ratio = [-3.0, -0.01]\ninterlocking_ratio = [1.0, 300.0]\n";
-
-// AEROBPM_SWEEP_CALIBRATION: more [calibration] lines for the fits (e.g. "restarts = 8"), to measure a setting on the
-// same eight points; the recorded table is the run without it.
-std::string extra_calibration_keys() {
-  const char* keys = std::getenv("AEROBPM_SWEEP_CALIBRATION");
-  return keys ? std::string(keys) + "\n" : "";
+// The fits' [calibration] and [calibration.bounds] tables (recovery_sweep_calibration.toml), with more keys of
+// [calibration] if given.
+std::string calibration_tables(const std::string& more_keys = "") {
+  std::ifstream in(std::string(AEROBPM_SOURCE_DIR) + "/tests/calibrate/recovery_sweep_calibration.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string header = "[calibration]\n";
+  const std::size_t at = text.find(header);
+  REQUIRE(at != std::string::npos);
+  return text.insert(at + header.size(), more_keys) + "\n";
 }
 
 // The curve of the model with law parameters x (E_b = 20 MPa), by `aerobpm compress` into dir/name.
@@ -125,14 +126,7 @@ void run_point(std::size_t k, std::uint64_t seed = kFirstSweep) {
   const Curve target = synthetic_curve(dir, "truth", x);
   const TruthProfile profile = truth_profile(dir / "profile", x, target);
   const auto t0 = std::chrono::steady_clock::now();
-  // The defaults of [calibration] (step 1, E_b tied to each law, step 2 in stages, each with the global phase and
-  // two starts, the assessment, the budget of 200 evaluations per parameter and start) but the box and the
-  // tolerances: the main job's bounds, the recovery tests' tolerances.
-  write(dir / "fit.toml",
-        kScene + model_toml(30.0, start) +
-            fmt::format("[calibration]\nmeasured_curve = \"{}\"\nxtol_rel = 1e-3\nftol_rel = 1e-3\n{}\n{}\n"
-                        "[output]\ndirectory = \"fit\"\n",
-                        (dir / "truth/compression.csv").string(), extra_calibration_keys(), kBounds));
+  write(dir / "fit.toml", kScene + model_toml(30.0, start) + calibration_tables() + "[output]\ndirectory = \"fit\"\n");
   const ProcessResult fit = run_process({aerobpm, "calibrate", (dir / "fit.toml").string(), "-o", (dir / "fit").string()},
                                         (dir / "fit.log").string());
   REQUIRE(fit.ok());
@@ -184,10 +178,9 @@ TEST_CASE("recovery sweep point 8: a check round of step 1 that fits the curve w
                       (dir / "truth.log").string()).ok());
   write(dir / "fit.toml",
         kScene + model_toml(30.0, {0.021372524132090898, -0.40029459099731113, 20.80837945522461}) +
-            fmt::format("[calibration]\nmeasured_curve = \"{}\"\n"
-                        "xtol_rel = 1e-3\nftol_rel = 1e-3\nmodulus_per_law = false\nglobal_points = 0\nstarts = 1\nmax_evaluations = 20\n"
-                        "restarts = 0\nnoise_samples = 0\nassess_uncertainty = false\n\n{}\n[output]\ndirectory = \"fit\"\n",
-                        (dir / "truth/compression.csv").string(), kBounds));
+            calibration_tables("modulus_per_law = false\nglobal_points = 0\nstarts = 1\nmax_evaluations = 20\n"
+                               "restarts = 0\nnoise_samples = 0\nassess_uncertainty = false\n") +
+            "[output]\ndirectory = \"fit\"\n");
   REQUIRE(run_process({aerobpm, "calibrate", (dir / "fit.toml").string(), "-o", (dir / "fit").string()},
                       (dir / "fit.log").string()).ok());
   const ConfigTable fitted = ConfigTable::load((dir / "fit/fitted.toml").string());
