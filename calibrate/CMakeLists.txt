@@ -25,6 +25,8 @@ add_library(aerobpm_calibrate
   report.cpp
   calibration_config.cpp
   calibration_job.cpp
+  posterior.cpp
+  posterior_stage.cpp
   power_law.cpp
   prediction.cpp
   prediction_job.cpp

@@ -15,6 +15,7 @@
 #include "calibrate/global_design.hpp"
 #include "calibrate/nlopt_call.hpp"
 #include "calibrate/objective.hpp"
+#include "calibrate/posterior_stage.hpp"
 
 namespace aerobpm {
 
@@ -470,6 +471,7 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
   if (spec.assess_uncertainty) assess_uncertainty(obj, spec, out);
   judge_starts(obj.best_x(), obj.best_cost(), out);
   record_fit(p, obj, ranks, out);
+  if (spec.assess_uncertainty && spec.posterior_runs > 0) out.posterior = assess_posterior(obj, spec, p.measured, out);
   out.wall_seconds = seconds_since(t0);
   return out;
 }

@@ -22,6 +22,7 @@
 #include "calibrate/measured_curve.hpp"
 #include "calibrate/modulus.hpp"
 #include "calibrate/optimizer.hpp"
+#include "calibrate/posterior.hpp"
 #include "calibrate/uncertainty.hpp"
 #include "experiments/compression.hpp"
 
@@ -97,6 +98,11 @@ struct CalibrationSpec {
   // A parameter that moves the cost alone within the determined width but that the local quadratic reads in a
   // valley: its profile at +-that width checked by runs, at most this many on each side (valley_check.hpp).
   int valley_runs = 12;
+  // After the intervals: the posterior (posterior_stage.hpp) from a Latin hypercube of this many runs over a region
+  // around the optimum, in one or two passes (with the optimum, at least the (n + 1)(n + 2) / 2 terms of a
+  // quadratic; 0: none), checked by fresh runs at posterior_checks of its samples.
+  int posterior_runs = 20;
+  int posterior_checks = 4;
   UncertaintySpec uncertainty;
   std::size_t cost_grid = 2001;
 };
@@ -156,6 +162,7 @@ struct CalibrationResult {
   // better), and the replicate level less the best cost (a rise the truth's own realisations can show).
   double interval_threshold = 0.0;
   std::string interval_threshold_source;  // which of the three, in words (the report's explanation)
+  std::optional<PosteriorResult> posterior;  // with assess_uncertainty and posterior_runs
   Curve fitted_curve;               // mean simulated curve at the optimum
   std::vector<CompressionRun> fitted_runs;
   double wall_seconds = 0.0;

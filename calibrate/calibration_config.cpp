@@ -11,7 +11,7 @@
 namespace aerobpm {
 
 namespace {
-constexpr std::array<Field<CalibrationSpec>, 24> kCalibration{{
+constexpr std::array<Field<CalibrationSpec>, 26> kCalibration{{
     {{"global_points", 1.0, 0, 10000, "the global phase: this many costs on a Latin hypercube over the bounds"},
      &CalibrationSpec::global_points},
     {{"starts", 1.0, 1, 100, "a simplex from the start and from the best (starts - 1) points of the global phase"},
@@ -45,6 +45,11 @@ constexpr std::array<Field<CalibrationSpec>, 24> kCalibration{{
       "the assessment: where the local model reads a valley, its profile at +-5 % checked by up to this many runs a "
       "side (0: off)"},
      &CalibrationSpec::valley_runs},
+    {{"posterior_runs", 1.0, 0, 10000,
+      "the posterior: runs a pass over a region around the optimum for its surrogate, one or two passes (0: none)"},
+     &CalibrationSpec::posterior_runs},
+    {{"posterior_checks", 1.0, 0, 100, "the posterior: fresh runs at its samples that check the surrogate"},
+     &CalibrationSpec::posterior_checks},
     {flag("assess_uncertainty", "after the fit: an interval and a verdict per parameter (design around the optimum)"),
      &CalibrationSpec::assess_uncertainty},
     {flag("fit_modulus", "step 1: fit E_b to the measured modulus first"), &CalibrationSpec::fit_modulus},
@@ -198,6 +203,12 @@ CalibrationConfig read_calibration_config(const ConfigTable& root, const BondLaw
   if (s.starts > 1 + s.global_points)
     t.fail("starts", fmt::format("{} starts need at least {} global_points (the user's start and one design point per "
                                  "further start); found global_points = {}", s.starts, s.starts - 1, s.global_points));
+  // The posterior's surrogate is a full quadratic in the fitted parameters, fitted to the optimum and these runs.
+  const std::size_t n = s.fit.size(), terms = (n + 1) * (n + 2) / 2;
+  if (s.posterior_runs > 0 && std::size_t(s.posterior_runs) + 1 < terms)
+    t.fail("posterior_runs", fmt::format("{} runs cannot fit the posterior's quadratic in {} parameters: it needs at "
+                                         "least {} (with the optimum, {} terms); 0: no posterior",
+                                         s.posterior_runs, n, terms - 1, terms));
   return c;
 }
 

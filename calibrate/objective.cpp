@@ -263,6 +263,34 @@ Objective::Cost Objective::cost_at(const std::vector<double>& x, const std::stri
   return c;
 }
 
+std::vector<Curve> Objective::curves_at(const std::vector<std::vector<double>>& xs, const std::string& stage,
+                                       int first_index) {
+  if (tie_ && (xs.size() > 1 || ranks_->size() > 1)) prefetch_windows(xs);
+  std::vector<ModelSpec> models;
+  for (const auto& x : xs) models.push_back(model_at(x));
+  const auto t0 = Clock::now();
+  std::vector<EnsembleRun> runs;
+  try {
+    runs = run_compression_ensembles(problem_->specimens, models, compression_, *ranks_);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("calibrate: a run of the {} stage's {} point(s) failed: {}", stage, xs.size(),
+                                         e.what()));
+  }
+  const double per_point = seconds_since(t0) / double(std::max<std::size_t>(xs.size(), 1));
+  std::vector<Curve> curves;
+  for (std::size_t j = 0; j < xs.size(); ++j) {
+    const std::vector<double> key = log_key(models[j]);
+    if (!logged(key)) {
+      const CostTerms t = curve_distance(problem_->measured.curve, runs[j].mean, spec_->cost_grid);
+      log_->append({stage, first_index + int(j), key, t.total(), t.load, t.unload, per_point});
+    }
+    curves.push_back(std::move(runs[j].mean));
+  }
+  spdlog::info("{}: {} point(s), {} run(s) over {} rank(s), {:.1f} s", stage, xs.size(),
+               xs.size() * problem_->specimens.size(), ranks_->size(), seconds_since(t0));
+  return curves;
+}
+
 std::string Objective::params_text(const std::vector<double>& x) const {
   std::string params;
   for (std::size_t k = 0; k < x.size(); ++k) params += fmt::format(" {}={:.6g}", names_[k], x[k]);

@@ -56,6 +56,10 @@ class Objective {
   // fitted point is the simplex's whatever the assessment around it finds.
   double extra_cost(const std::vector<double>& x, const std::string& stage, int index, int of);
   Cost cost_at(const std::vector<double>& x, const std::string& stage, int index);
+  // The mean curves at xs, simulated as one batch spread over the ranks whether or not the log holds their costs
+  // (it keeps no curves: a resumed calibration runs them again, to the same bits); each point the log does not
+  // hold yet is logged under `stage`, numbered from first_index.
+  std::vector<Curve> curves_at(const std::vector<std::vector<double>>& xs, const std::string& stage, int first_index);
   // The cost's noise at x: its cost and `count` perturbations of relative size 1e-9 (uncertainty.hpp).
   CostNoise measure_noise(const std::vector<double>& x, double cost_at_x, int count);
 

@@ -50,6 +50,93 @@ std::string uncertainty_toml(const CalibrationResult& r) {
   return s;
 }
 
+// The posterior's summary in fitted.toml: its error model, each parameter's moments and 90 % credible interval,
+// the correlations in the order of the fitted parameters.
+std::string posterior_toml(const CalibrationResult& r) {
+  if (!r.posterior) return "";
+  const Posterior& p = r.posterior->posterior;
+  std::string s = fmt::format(
+      "\n[fit.posterior]\nruns = {}\npasses = {}\nmodel_error_MPa = {:.6g}\ndata_points = {}\neffective_points = {:.4g}\n"
+      "autocorrelation = {:.4g}\nsurrogate_rms_MPa = {:.6g}\nprediction_rms_MPa = {:.6g}\ngrid = {}\nbootstrap = {}\n"
+      "correlation = [",
+      r.posterior->runs, r.posterior->passes, p.model_error * 1e-6, p.data_points, p.effective_points, p.autocorrelation,
+      p.surrogate_rms * 1e-6, p.prediction_rms * 1e-6, p.grid, p.bootstrap);
+  for (std::size_t j = 0; j < p.correlation.size(); ++j) {
+    s += j ? ", [" : "[";
+    for (std::size_t k = 0; k < p.correlation[j].size(); ++k) s += fmt::format("{}{:.4f}", k ? ", " : "", p.correlation[j][k]);
+    s += "]";
+  }
+  s += "]\n";
+  for (std::size_t j = 0; j < p.parameters.size(); ++j) {
+    const ParameterPosterior& q = p.parameters[j];
+    s += fmt::format("\n[fit.posterior.{}]\nmean = {:.6g}\nmedian = {:.6g}\nsd = {:.6g}\nlower_90 = {:.6g}\n"
+                     "upper_90 = {:.6g}\nregion = [{:.6g}, {:.6g}]\ncut_by_region = {}\n",
+                     q.name, q.mean, q.median, q.sd, q.lower, q.upper, p.region.lower[j], p.region.upper[j],
+                     q.reaches_edge);
+  }
+  return s;
+}
+
+// The posterior's samples for the corner plot, with the fit and the intervals in '#' lines.
+std::string posterior_csv(const CalibrationResult& r) {
+  const Posterior& p = r.posterior->posterior;
+  std::string s = "# samples of the calibration's posterior (docs/calibration.md), drawn from its grid\n# fitted =";
+  for (std::size_t j = 0; j < r.fitted.size(); ++j) s += fmt::format("{}{:.10g}", j ? "," : " ", r.fitted[j]);
+  s += "\n";
+  for (const ParameterPosterior& q : p.parameters)
+    s += fmt::format("# interval_{} = {:.10g},{:.10g}\n", q.name, q.lower, q.upper);
+  for (std::size_t j = 0; j < r.names.size(); ++j) s += (j ? "," : "") + r.names[j];
+  s += "\n";
+  for (const auto& x : p.samples) {
+    for (std::size_t j = 0; j < x.size(); ++j) s += fmt::format("{}{:.10g}", j ? "," : "", x[j]);
+    s += "\n";
+  }
+  return s;
+}
+
+std::string posterior_markdown(const CalibrationResult& r, bool plotted) {
+  if (!r.posterior) return "";
+  const PosteriorResult& pr = *r.posterior;
+  const Posterior& p = pr.posterior;
+  std::string md = fmt::format(
+      "## Posterior\n\nThe measured points as the simulated curve plus Gaussian errors: each point's standard error "
+      "(the curve's spread over its samples / sqrt(samples)) and a model error of **{:.3g} MPa** that the data set "
+      "(its maximum-likelihood value at the optimum). The residuals' lag-1 autocorrelation {:.3f} makes the {} "
+      "points count as {:.3g} independent ones. The simulated curve is a quadratic surrogate fitted to the runs over "
+      "the region below ({} runs in {} pass(es); rms residual {:.3g} MPa); the prior is uniform over the region, the density integrated on a "
+      "grid of {} nodes per parameter, averaged over {} residual-bootstrap refits of the surrogate (its own "
+      "uncertainty from the runs' noise).\n\n| parameter | fitted | posterior mean | median | 90 % credible interval | "
+      "region |\n|---|---|---|---|---|---|\n",
+      p.model_error * 1e-6, p.autocorrelation, p.data_points, p.effective_points, pr.runs, pr.passes,
+      p.surrogate_rms * 1e-6,
+      p.grid, p.bootstrap);
+  for (std::size_t j = 0; j < p.parameters.size(); ++j) {
+    const ParameterPosterior& q = p.parameters[j];
+    md += fmt::format("| {} | {:.6g} | {:.6g} | {:.6g} | [{:.6g}, {:.6g}]{} | [{:.6g}, {:.6g}] |\n", q.name,
+                      r.fitted[j], q.mean, q.median, q.lower, q.upper,
+                      q.reaches_edge ? " (cut by the region: wider)" : "", p.region.lower[j], p.region.upper[j]);
+  }
+  md += "\nCorrelations:\n\n|";
+  for (const ParameterPosterior& q : p.parameters) md += " | " + q.name;
+  md += " |\n|---";
+  for (std::size_t j = 0; j < p.parameters.size(); ++j) md += "|---";
+  md += "|\n";
+  for (std::size_t j = 0; j < p.parameters.size(); ++j) {
+    md += "| " + p.parameters[j].name;
+    for (double c : p.correlation[j]) md += fmt::format(" | {:.3f}", c);
+    md += " |\n";
+  }
+  if (!pr.checks.empty()) {
+    md += fmt::format("\nThe surrogate checked by fresh runs at posterior samples: the rms difference of a run's stresses "
+                      "from the surrogate's, against what the fit's residual says a fresh run should differ by "
+                      "({:.3g} MPa: a run's own realisation noise and the fit's error).\n\n| sample | rms (MPa) |\n|---|---|\n",
+                      p.prediction_rms * 1e-6);
+    for (const PosteriorCheck& c : pr.checks) md += fmt::format("| {} | {:.3g} |\n", params_text(r.names, c.x), c.rms * 1e-6);
+  }
+  if (plotted) md += "\n![posterior: samples and marginals](posterior.png)\n";
+  return md + "\n";
+}
+
 std::string history_csv(const EvaluationLog& log, const std::vector<std::string>& names) {
   std::string s = "# every evaluation of the calibration, in order (stages modulus and modulus_check: cost is "
                   "the simulated modulus in MPa; global: the space-filling design of the first phase; noise and "
@@ -179,6 +266,7 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
       r.measured_modulus * 1e-6, r.simulated_modulus * 1e-6, method_name(r.method), r.evaluations, r.stop_reason);
   fitted += step1_and_starts_toml(r);
   fitted += uncertainty_toml(r);
+  fitted += posterior_toml(r);
   OutputSet set;  // every file of the calibration's outputs replaced at once, or none
   set.write(o.fitted_toml, fitted);
   set.write(o.history_csv, history_csv(log, r.names));
@@ -189,6 +277,13 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
   plot_curves(set, fit.png, {{"measured", p.measured.path}, {"fitted (mean of specimens)", fit.csv}},
               fmt::format("calibration: {}{}", params_text(r.names, r.fitted), verdicts_text(r.intervals)));
   if (!run_python_script("plot_history.py", {set.staged(o.history_csv), set.external(o.cost_png)})) o.cost_png.clear();
+  bool posterior_plotted = false;
+  if (r.posterior) {
+    o.posterior_csv = path("posterior.csv"), o.posterior_png = path("posterior.png");
+    set.write(o.posterior_csv, posterior_csv(r));
+    posterior_plotted = run_python_script("plot_posterior.py", {set.staged(o.posterior_csv), set.external(o.posterior_png)});
+    if (!posterior_plotted) o.posterior_png.clear();
+  }
 
   std::string md = fmt::format("# Calibration report\n\nConfig `{}`, measured curve `{}`, {} specimen(s) (seeds:",
                                config_path, p.measured.path, p.specimens.size());
@@ -212,9 +307,11 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
                       "minimised over the other parameters, stays within the threshold below.\n\n",
                       100 * r.design_step) +
           replicate_markdown(r) + intervals_markdown(r.intervals, *r.optimum_noise, r.interval_threshold, r.interval_threshold_source);
+  md += posterior_markdown(r, posterior_plotted);
   md += warnings_markdown(warnings);
   md += "Files: `fitted.toml` (the model), `history.csv` (every evaluation), `fit.csv` / `fit.h5` / `fit.xdmf` (the "
-        "fitted curve and final states), `log.csv` (the resumable evaluation log).\n";
+        "fitted curve and final states), `log.csv` (the resumable evaluation log)" +
+        std::string(r.posterior ? ", `posterior.csv` (samples of the posterior)" : "") + ".\n";
   set.write(o.report_md, md);
   set.commit();
   return o;

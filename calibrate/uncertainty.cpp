@@ -15,16 +15,9 @@ namespace aerobpm {
 namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-// The quadratic's terms at u: 1, u_i, u_i u_j (i <= j).
 Eigen::VectorXd terms(const std::vector<double>& u) {
-  const std::size_t n = u.size();
-  Eigen::VectorXd t(1 + n + n * (n + 1) / 2);
-  std::size_t k = 0;
-  t(k++) = 1.0;
-  for (double v : u) t(k++) = v;
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i; j < n; ++j) t(k++) = u[i] * u[j];
-  return t;
+  const std::vector<double> t = quadratic_terms(u);
+  return Eigen::Map<const Eigen::VectorXd>(t.data(), Eigen::Index(t.size()));
 }
 
 // The Hessian of the fitted quadratic from its coefficients (in the order of terms()).
@@ -83,6 +76,17 @@ std::pair<std::size_t, double> strongest_correlation(const Eigen::MatrixXd& inv,
   return best;
 }
 }  // namespace
+
+std::vector<double> quadratic_terms(const std::vector<double>& u) {
+  const std::size_t n = u.size();
+  std::vector<double> t;
+  t.reserve(1 + n + n * (n + 1) / 2);
+  t.push_back(1.0);
+  for (double v : u) t.push_back(v);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i; j < n; ++j) t.push_back(u[i] * u[j]);
+  return t;
+}
 
 CostNoise cost_noise(std::vector<double> samples) {
   if (samples.size() < 2) throw std::invalid_argument("the cost noise needs at least two samples");

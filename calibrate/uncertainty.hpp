@@ -34,6 +34,9 @@ double prediction_bound(double mean, double sd, std::size_t n);
 // each of the `count` points is a new realisation yet all are the same point to 9 digits.
 std::vector<std::vector<double>> noise_points(const std::vector<double>& x, std::size_t count);
 
+// A full quadratic's terms at u: 1, u_i, u_i u_j (i <= j); (n + 1)(n + 2) / 2 of them.
+std::vector<double> quadratic_terms(const std::vector<double>& u);
+
 // The design in relative coordinates: the centre, +-h along each axis, +h on each pair of axes; 1 + 2n + n(n-1)/2
 // points, as many as a quadratic in n variables has coefficients.
 std::vector<std::vector<double>> local_design(std::size_t n, double h);

@@ -34,6 +34,35 @@ py::dict interval_dict(const ParameterInterval& i) {
   return d;
 }
 
+// The posterior (posterior.hpp) as plain Python: per parameter its summary, the correlations, the error model,
+// the samples as an array (samples x parameters).
+py::object posterior_object(const std::optional<PosteriorResult>& r) {
+  if (!r) return py::none();
+  const Posterior& p = r->posterior;
+  py::dict d, params;
+  for (std::size_t j = 0; j < p.parameters.size(); ++j) {
+    const ParameterPosterior& q = p.parameters[j];
+    py::dict e;
+    e["mean"] = q.mean, e["median"] = q.median, e["sd"] = q.sd, e["lower_90"] = q.lower, e["upper_90"] = q.upper;
+    e["region"] = py::make_tuple(p.region.lower[j], p.region.upper[j]);
+    e["cut_by_region"] = q.reaches_edge;
+    params[py::str(q.name)] = e;
+  }
+  d["parameters"] = params;
+  d["correlation"] = p.correlation;
+  d["model_error"] = p.model_error, d["autocorrelation"] = p.autocorrelation;
+  d["effective_points"] = p.effective_points, d["data_points"] = p.data_points;
+  d["surrogate_rms"] = p.surrogate_rms, d["prediction_rms"] = p.prediction_rms;
+  d["runs"] = r->runs, d["passes"] = r->passes;
+  std::vector<double> flat;
+  for (const auto& x : p.samples) flat.insert(flat.end(), x.begin(), x.end());
+  d["samples"] = copy_of(flat).attr("reshape")(p.samples.size(), p.parameters.size());
+  py::list checks;
+  for (const PosteriorCheck& c : r->checks) checks.append(py::make_tuple(c.x, c.rms));
+  d["checks"] = checks;
+  return d;
+}
+
 // The evaluation log as columns: stage and index, each parameter, the costs and wall times.
 py::dict history_dict(const std::vector<Evaluation>& rows, const std::vector<std::string>& parameters) {
   py::dict d;
@@ -59,6 +88,7 @@ py::dict files_dict(const CalibrationOutputs& f) {
   py::dict d;
   d["fitted_toml"] = f.fitted_toml, d["history_csv"] = f.history_csv, d["fit_csv"] = f.fit_csv;
   d["fit_png"] = f.fit_png, d["cost_png"] = f.cost_png, d["report_md"] = f.report_md;
+  d["posterior_csv"] = f.posterior_csv, d["posterior_png"] = f.posterior_png;
   return d;
 }
 
@@ -94,6 +124,9 @@ void bind_results(py::module_& m) {
         for (const ParameterInterval& i : r.result.intervals) d[py::str(i.name)] = interval_dict(i);
         return d;
       }, "per fitted parameter: value, interval, half-widths, verdict (determined, weakly, not determined), reason")
+      .def_property_readonly("posterior", [](const CalibrationJobResult& r) { return posterior_object(r.result.posterior); },
+                             "the posterior (dict: parameters with mean, median, sd, lower_90, upper_90, region; "
+                             "correlation; model_error (Pa); samples), or None")
       .def_property_readonly("fitted_curve", [](const CalibrationJobResult& r) { return r.result.fitted_curve; })
       .def_property_readonly("history", [](const CalibrationJobResult& r) { return history_dict(r.history, r.parameters); },
                              "every evaluation of the log (log.csv) as columns")

@@ -45,6 +45,7 @@ aerobpm_test_program(calibrate_tests
   calibrate/test_measured_curve.cpp
   calibrate/test_modulus_step.cpp
   calibrate/test_optimizer.cpp
+  calibrate/test_posterior.cpp
   calibrate/test_prediction.cpp
   calibrate/test_report.cpp
   calibrate/test_texture_analyser.cpp
@@ -139,7 +140,7 @@ endif()
 # The Python module's tests (tests/python, pytest under the interpreter the module is built for), one CTest
 # test per file; they compare with the command line's own outputs.
 if(AEROBPM_PYTHON)
-  foreach(area errors specimens compress cost leaks examples)
+  foreach(area errors specimens compress cost posterior leaks examples)
     set(name "python: tests/python/test_${area}.py")
     add_test(NAME "${name}" COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${area}.py)

@@ -82,6 +82,28 @@ void check(const Recovery& r) {
   CHECK(r.result.interval_threshold == std::max({r.result.optimum_noise->threshold(), 1e-3 * r.result.best_cost.total(),
                                                  level - r.result.best_cost.total()}));
   CHECK(r.result.within_replicate);
+  // The posterior (posterior.hpp): the truth inside every parameter's 90 % credible interval, which the region
+  // holds; the surrogate's chi^2 at fresh runs close to theirs.
+  REQUIRE(r.result.posterior);
+  const Posterior& post = r.result.posterior->posterior;
+  for (std::size_t k = 0; k < post.parameters.size(); ++k) {
+    const ParameterPosterior& q = post.parameters[k];
+    std::printf("posterior %s: mean %.6g, median %.6g, 90 %% [%.6g, %.6g]%s; region [%.6g, %.6g]\n", q.name.c_str(),
+                q.mean, q.median, q.lower, q.upper, q.reaches_edge ? " cut" : "", post.region.lower[k],
+                post.region.upper[k]);
+    INFO(q.name << ": truth " << r.truth[k] << ", 90 % interval [" << q.lower << ", " << q.upper << "]");
+    CHECK(q.lower <= r.truth[k]);
+    CHECK(q.upper >= r.truth[k]);
+  }
+  std::printf("model error %.4g MPa, rho %.3f, N_eff %.3g of %zu, surrogate rms %.4g MPa\n", post.model_error * 1e-6,
+              post.autocorrelation, post.effective_points, post.data_points, post.surrogate_rms * 1e-6);
+  // Where the posterior puts its mass, fresh runs differ from the surrogate by what its fit says they should
+  // (their realisation noise and the fit's error), within half as much again.
+  for (const PosteriorCheck& c : r.result.posterior->checks) {
+    std::printf("check: rms %.4g MPa (expected %.4g MPa)\n", c.rms * 1e-6, post.prediction_rms * 1e-6);
+    CHECK(c.rms < 1.5 * post.prediction_rms);
+  }
+  std::printf("posterior: %d runs in %d pass(es)\n", r.result.posterior->runs, r.result.posterior->passes);
 }
 }  // namespace
 

@@ -1,0 +1,64 @@
+"""The posterior of a calibration through Python: `CalibrationResult.posterior` holds what fitted.toml's
+[fit.posterior] tables and posterior.csv hold, and the command line writes the same files to the last byte."""
+import tomllib
+
+import numpy as np
+
+import aerobpm
+from conftest import CG300, COMPRESS_SMALL, run_cli
+
+NAMES = ["yield_strain", "softening_ratio"]
+
+
+def test_posterior_in_python_equals_the_files(tmp_path):
+    run_cli("compress", COMPRESS_SMALL, "-o", tmp_path / "target")
+    config = tmp_path / "calibration.toml"
+    config.write_text(f"""[specimen]
+config = "{CG300}"
+seeds = [1]
+[model]
+bond_youngs_modulus_MPa = 100.0
+[compression]
+max_strain = 0.05
+punch_speed_mm_s = 8000.0
+[calibration]
+measured_curve = "{tmp_path}/target/compression.csv"
+fit = {NAMES}
+fit_modulus = false
+global_points = 0
+starts = 1
+max_evaluations = 12
+restarts = 0
+noise_samples = 0
+replicate_samples = 3
+valley_runs = 0
+loading_first = false
+max_consistency_rounds = 0
+posterior_runs = 8
+posterior_checks = 2
+[calibration.bounds]
+yield_strain = [0.005, 0.2]
+softening_ratio = [-3.0, -0.01]
+""")
+    r = aerobpm.calibrate(config, output=tmp_path / "py")
+    run_cli("calibrate", config, "-o", tmp_path / "cli")
+    for name in ("fitted.toml", "posterior.csv"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes()
+
+    p = r.posterior
+    assert p is not None and list(p["parameters"]) == NAMES
+    assert p["samples"].shape == (2000, 2) and p["runs"] in (8, 16) and len(p["checks"]) == 2
+    table = tomllib.loads((tmp_path / "py" / "fitted.toml").read_text())["fit"]["posterior"]
+    for name in NAMES:
+        q = p["parameters"][name]
+        assert q["lower_90"] <= q["median"] <= q["upper_90"]
+        assert table[name]["median"] == float(f"{q['median']:.6g}")
+        lo, hi = q["region"]
+        assert lo <= p["samples"][:, NAMES.index(name)].min() and p["samples"][:, NAMES.index(name)].max() <= hi
+    c = np.array(p["correlation"])
+    assert np.allclose(np.diag(c), 1.0) and np.allclose(c, c.T)
+    assert r.files["posterior_csv"] == str(tmp_path / "py" / "posterior.csv")
+    rows = [line for line in (tmp_path / "py" / "posterior.csv").read_text().splitlines() if not line.startswith("#")]
+    assert rows[0].split(",") == NAMES
+    samples = np.array([[float(v) for v in line.split(",")] for line in rows[1:]])
+    assert np.allclose(samples, p["samples"], rtol=1e-9)
