@@ -39,6 +39,30 @@ ModelSpec model_at_density(const ModelSpec& calibrated, const PowerLaw& law, dou
 
 PredictionItem predict_one(const std::vector<Specimen>& specimens, const ModelSpec& calibrated, const PowerLaw& law,
                            double rho_ref, const PredictionTarget& target, const CompressionSpec& compression,
-                           Progress& progress = Progress::silent(), double yield_stress_exponent = 0.0);
+                           Progress& progress = Progress::silent(), double yield_stress_exponent = 0.0,
+                           const Ranks& ranks = Ranks::single());
+
+// Samples of the calibration's posterior (posterior.csv beside its fitted.toml): the law parameters by key.
+struct PosteriorSamples {
+  std::string path;
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> values;  // per sample, in the order of names (SI)
+};
+PosteriorSamples read_posterior_samples(const std::string& path);
+
+// The prediction band of a target: the compression of each posterior sample's law (E_b as calibrated), its 5 %,
+// 50 % and 95 % quantiles at every strain of the prediction's own curve, branch by branch.
+struct PredictionBand {
+  std::size_t samples = 0;
+  Curve lower, median, upper;  // stress_std empty
+  std::optional<CostTerms> median_cost;  // the median curve's Eq. 3 distance to the measured one
+  double inside_share = 0.0;             // of the measured points, those inside [lower, upper]
+};
+// The K sample runs are one batch spread over the ranks.
+PredictionBand predict_band(const std::vector<Specimen>& specimens, const PredictionItem& item,
+                            const PosteriorSamples& samples, std::size_t count, const CompressionSpec& compression,
+                            double yield_stress_exponent, const Ranks& ranks = Ranks::single());
+// The q-quantile of values (linear between order statistics; values are sorted in place).
+double quantile(std::vector<double>& values, double q);
 
 }  // namespace aerobpm

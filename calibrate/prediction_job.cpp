@@ -28,8 +28,12 @@ constexpr ParamSpec kDensity{"density_kg_m3", 1.0, 0.1, 2000.0, "aerogel density
 constexpr ParamSpec kReferenceDensity{"reference_density_kg_m3", 1.0, 0.1, 2000.0,
                                       "aerogel density the model was calibrated at",
                                       "from the header of the calibration's curve"};
-constexpr std::array<Field<PredictionConfig>, 2> kPrediction{{
+constexpr std::array<Field<PredictionConfig>, 3> kPrediction{{
     {kReferenceDensity, &PredictionConfig::reference_density},
+    {{"band_samples", 1.0, 0, 10000,
+      "prediction bands: run this many samples of the calibration's posterior (posterior.csv beside the model) per "
+      "target"},
+     &PredictionConfig::band_samples},
     {{"yield_stress_exponent", 1.0, -10.0, 10.0, "aerogel_stress_yield only: sigma_y scales with (E / E_ref)^this"},
      &PredictionConfig::yield_stress_exponent},
 }};
@@ -111,6 +115,16 @@ PredictionConfig read_prediction_config(const ConfigTable& root, const std::stri
                                    c.targets.back().name, c.targets[k].name));
   }
   if (c.targets.empty()) t.fail("target", "no [[prediction.target]] tables: nothing to predict");
+  if (c.band_samples > 0) {
+    const std::string path = (fs::path(c.model_file).parent_path() / "posterior.csv").string();
+    if (!fs::exists(path))
+      t.fail("band_samples", fmt::format("'{}' does not exist: the bands sample the calibration's posterior (calibrate "
+                                         "with posterior_runs > 0, or band_samples = 0)", path));
+    c.posterior = read_posterior_samples(path);
+    if (c.posterior->values.size() < std::size_t(c.band_samples))
+      t.fail("band_samples", fmt::format("{} asked for, but '{}' holds {} samples", c.band_samples, path,
+                                         c.posterior->values.size()));
+  }
   return c;
 }
 
@@ -159,7 +173,22 @@ std::string file_stem(const std::string& name) {
   return s;
 }
 
-std::string prediction_report(const PredictionConfig& c, const std::vector<PredictionItem>& items) {
+std::string band_csv(const PredictionBand& band) {
+  std::string s = fmt::format("# prediction band: {} samples of the calibration's posterior; the 5 %, 50 % and 95 % "
+                              "quantiles of their curves\nstrain,p05_MPa,p50_MPa,p95_MPa,branch\n", band.samples);
+  for (bool unloading : {false, true}) {
+    const CurveBranch &lo = unloading ? band.lower.unload : band.lower.load,
+                      &mid = unloading ? band.median.unload : band.median.load,
+                      &hi = unloading ? band.upper.unload : band.upper.load;
+    for (std::size_t i = 0; i < mid.size(); ++i)
+      s += fmt::format("{:.6g},{:.8g},{:.8g},{:.8g},{}\n", mid.strain[i], lo.stress[i] * 1e-6, mid.stress[i] * 1e-6,
+                       hi.stress[i] * 1e-6, unloading ? "unload" : "load");
+  }
+  return s;
+}
+
+std::string prediction_report(const PredictionConfig& c, const std::vector<PredictionItem>& items,
+                              const std::vector<PredictionBand>& bands) {
   std::string md = fmt::format(
       "# Prediction across densities\n\nModel `{}` calibrated at rho_ref = {:.4g} kg/m^3; moduli scaled by "
       "E(rho)/E(rho_ref), bond law parameters unchanged.\n\n",
@@ -188,13 +217,29 @@ std::string prediction_report(const PredictionConfig& c, const std::vector<Predi
                       item.target.density, item.modulus_ratio, item.simulated_modulus * 1e-6, e_meas,
                       item.residual_strain, measured_residual, distance, rel);
   }
+  if (!bands.empty()) {
+    md += fmt::format("\n**Prediction bands** from {} samples of the calibration's posterior (`{}`): each sample's law "
+                      "run at the target's density, and the 5-95 % range of their curves at every strain.\n\n"
+                      "| target | median curve's Eq. 3 distance (MPa) | / area | measured points inside the band |\n"
+                      "|---|---|---|---|\n",
+                      bands[0].samples, c.posterior ? c.posterior->path : "");
+    for (std::size_t k = 0; k < bands.size() && k < items.size(); ++k) {
+      const PredictionBand& b = bands[k];
+      if (b.median_cost)
+        md += fmt::format("| {} | {:.4g} | {:.3f} | {:.1f} % |\n", items[k].target.name, b.median_cost->total() * 1e-6,
+                          b.median_cost->total() / items[k].measured_area, 100.0 * b.inside_share);
+      else
+        md += fmt::format("| {} | (no measured curve) | | |\n", items[k].target.name);
+    }
+  }
   return md + "\n![measured and predicted curves](prediction.png)\n\n";
 }
 
-PredictionJobResult run_prediction_job(const PredictionJob& job) {
+PredictionJobResult run_prediction_job(const PredictionJob& job, const Ranks& ranks) {
   const ExperimentConfig& c = job.config;
   const PredictionConfig& pc = job.prediction;
-  const FolderLock lock(c.output.directory, "aerobpm predict " + c.path);
+  std::optional<FolderLock> lock;
+  ranks.on_root([&] { lock.emplace(c.output.directory, "aerobpm predict " + c.path); });
   const WarningRecorder warnings;
   if (pc.power_law_data.empty())
     spdlog::info("Eq. 1: ln E = {:.4f} + {:.4f} ln rho (given)", pc.law.a, pc.law.b);
@@ -215,12 +260,25 @@ PredictionJobResult run_prediction_job(const PredictionJob& job) {
   for (const auto& target : pc.targets) {
     Progress progress("predict " + target.name, specimens.size());
     PredictionItem item = predict_one(specimens, c.model, pc.law, pc.reference_density, target, job.compression,
-                                      progress, pc.yield_stress_exponent);
+                                      progress, pc.yield_stress_exponent, ranks);
     progress.finish();
-    out.paths.push_back(write_results(set, c.output.directory, "predicted_" + file_stem(target.name), item.run.mean,
-                                      item.run.runs, {"prediction " + target.name, c.root.text(), c.specimens.seeds, {}}));
-    if (!target.measured_curve.empty()) series.push_back({"measured " + target.name, target.measured_curve});
-    series.push_back({"predicted " + target.name, out.paths.back().csv});
+    if (pc.band_samples > 0) {
+      spdlog::info("{}: the band of {} posterior samples", target.name, pc.band_samples);
+      out.bands.push_back(predict_band(specimens, item, *pc.posterior, std::size_t(pc.band_samples), job.compression,
+                                       pc.yield_stress_exponent, ranks));
+    }
+    ranks.on_root([&] {  // the files: the root's
+      out.paths.push_back(write_results(set, c.output.directory, "predicted_" + file_stem(target.name),
+                                        item.run.mean, item.run.runs,
+                                        {"prediction " + target.name, c.root.text(), c.specimens.seeds, {}}));
+      if (!target.measured_curve.empty()) series.push_back({"measured " + target.name, target.measured_curve});
+      series.push_back({"predicted " + target.name, out.paths.back().csv});
+      if (pc.band_samples > 0) {
+        const std::string band = (fs::path(c.output.directory) / ("band_" + file_stem(target.name) + ".csv")).string();
+        set.write(band, band_csv(out.bands.back()));
+        series.push_back({"band " + target.name, band});
+      }
+    });
     spdlog::info("{}: rho = {:.4g} kg/m^3, E ratio {:.4f}, predicted E = {:.4g} MPa, residual strain {:.4f}{}",
                  target.name, target.density, item.modulus_ratio, item.simulated_modulus * 1e-6, item.residual_strain,
                  item.cost ? fmt::format(", Eq. 3 distance to the measured curve {:.4g} MPa ({:.3f} of its area)",
@@ -230,10 +288,12 @@ PredictionJobResult run_prediction_job(const PredictionJob& job) {
     out.items.push_back(std::move(item));
   }
   out.figure = (fs::path(c.output.directory) / "prediction.png").string();
-  plot_curves(set, out.figure, series, "prediction across crosslinking degrees (Eq. 1)");
   out.report = (fs::path(c.output.directory) / "prediction.md").string();
-  set.write(out.report, prediction_report(pc, out.items) + warnings_markdown(warnings.messages()));
-  set.commit();
+  ranks.on_root([&] {
+    plot_curves(set, out.figure, series, "prediction across crosslinking degrees (Eq. 1)");
+    set.write(out.report, prediction_report(pc, out.items, out.bands) + warnings_markdown(warnings.messages()));
+    set.commit();
+  });
   return out;
 }
 

@@ -19,7 +19,10 @@ struct PredictionConfig {
   std::optional<std::pair<double, double>> data_densities;  // the data's lowest and highest density (kg/m^3)
   double reference_density = 0.0;      // kg/m^3 (0 until read: from the calibration curve's header)
   double yield_stress_exponent = 0.0;  // stress-based yield only: sigma_y ~ (E ratio)^this
+  int band_samples = 0;                // prediction bands from this many posterior samples (0: none)
   std::vector<PredictionTarget> targets;
+  // The posterior's samples (posterior.csv beside the model file), read when band_samples > 0.
+  std::optional<PosteriorSamples> posterior;
 };
 
 // [prediction] of root; model_override (from --model) wins over its `model`.
@@ -42,15 +45,21 @@ PredictionJob read_prediction_job(ConfigTable root, const std::string& path, con
 
 struct PredictionJobResult {
   std::vector<PredictionItem> items;
+  std::vector<PredictionBand> bands;  // per target, with band_samples
   std::vector<ResultPaths> paths;  // per target
   std::string figure, report;      // prediction.png, prediction.md
 };
 
-// Runs every target, writes predicted_<name>.* per target, one figure with every curve and prediction.md.
-PredictionJobResult run_prediction_job(const PredictionJob& job);
+// Runs every target, writes predicted_<name>.* per target (and band_<name>.csv), one figure with every curve and
+// prediction.md. The runs are spread over the ranks; the root writes the files.
+PredictionJobResult run_prediction_job(const PredictionJob& job, const Ranks& ranks = Ranks::single());
 
-// prediction.md: Eq. 1, the model, and a row per target (densities, moduli, residual strains, distances).
-std::string prediction_report(const PredictionConfig& c, const std::vector<PredictionItem>& items);
+// prediction.md: Eq. 1, the model, and a row per target (densities, moduli, residual strains, distances; the
+// bands' when given).
+std::string prediction_report(const PredictionConfig& c, const std::vector<PredictionItem>& items,
+                              const std::vector<PredictionBand>& bands = {});
+// band_<name>.csv: strain, the 5 %, 50 % and 95 % quantiles (MPa), branch.
+std::string band_csv(const PredictionBand& band);
 
 // Eq. 1 is fitted over the data's densities: outside them it is an extrapolation. The densities of the targets
 // and the reference that lie outside, as "0.5 g/L (20 kg/m^3)" phrases; empty when a and b were given.

@@ -2,8 +2,10 @@
 """Plots load/unload (or force-displacement) curves from aerobpm CSV files into one PNG.
 
 Usage: plot_curves.py OUT.png LABEL=FILE.csv [LABEL=FILE.csv ...] [--title T] [--xlabel X] [--ylabel Y]
-A label starting with "measured" is drawn as points with its standard deviation band; others as lines.
-CSV columns: strain (or displacement_mm), stress_MPa (or force_N), stress_std_MPa (or force_std_N), branch.
+A label starting with "measured" is drawn as points with its standard deviation band; one starting with "band" as
+the shaded range of a prediction band with its median; others as lines.
+CSV columns: strain (or displacement_mm), stress_MPa (or force_N), stress_std_MPa (or force_std_N), branch; a band:
+strain, p05_MPa, p50_MPa, p95_MPa, branch.
 Run with /usr/bin/python3 (Debian's matplotlib).
 """
 import csv
@@ -25,7 +27,7 @@ def read(path):
     for r in body:
         if not r:
             continue
-        data.setdefault(r[3], []).append([float(v) for v in r[:3]])
+        data.setdefault(r[-1], []).append([float(v) for v in r[:-1]])
     return header, data
 
 
@@ -46,14 +48,19 @@ def main(argv):
     for n, item in enumerate(series):
         label, path = item.split("=", 1)
         header, data = read(path)
-        c = colors[n % len(colors)]
+        # A band takes the colour of the prediction before it.
+        c = colors[(n - 1 if label.startswith("band") and n > 0 else n) % len(colors)]
         for branch, pts in data.items():
             x = [p[0] * (100.0 if header[0] == "strain" else 1.0) for p in pts]
             y = [p[1] for p in pts]
             s = [p[2] for p in pts]
             name = f"{label} ({branch})" if len(data) > 1 else label
             style = "--" if branch == "unload" else "-"
-            if label.startswith("measured"):
+            if label.startswith("band"):
+                ax.fill_between(x, [p[1] for p in pts], [p[3] for p in pts], color=c, alpha=0.2, lw=0,
+                                label=f"{label}: 5-95 %" if branch == "load" else None)
+                ax.plot(x, [p[2] for p in pts], ":", lw=1.0, color=c)
+            elif label.startswith("measured"):
                 ax.fill_between(x, [a - b for a, b in zip(y, s)], [a + b for a, b in zip(y, s)], color=c, alpha=0.15)
                 ax.plot(x, y, "o", ms=2.0, color=c, label=name)
             else:

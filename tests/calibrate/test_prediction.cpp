@@ -95,3 +95,45 @@ TEST_CASE("stress-based yield in prediction: sigma_y scaled by the modulus ratio
   const ModelSpec by_strain = model_at_density(m, law, 46.5, 66.3, 1.6);
   CHECK(std::get<AerogelLaw>(by_strain.bond_law).eps_y == 0.04);  // strain-based: no effect
 }
+
+TEST_CASE("quantiles: linear between order statistics", "[prediction]") {
+  std::vector<double> v = {4.0, 1.0, 3.0, 2.0, 5.0};
+  CHECK(quantile(v, 0.0) == 1.0);
+  CHECK(quantile(v, 0.5) == 3.0);
+  CHECK(quantile(v, 1.0) == 5.0);
+  CHECK(quantile(v, 0.05) == Approx(1.2));
+  CHECK(quantile(v, 0.95) == Approx(4.8));
+  std::vector<double> one = {7.0};
+  CHECK(quantile(one, 0.95) == 7.0);
+}
+
+// A band of samples that are all the calibrated law collapses onto the prediction itself, bit for bit; samples
+// that differ in eps_y spread it, and the median curve lies inside it.
+TEST_CASE("prediction band: samples of one law give the prediction; others spread around it", "[prediction]") {
+  CompressionSpec spec;
+  spec.punch_speed = 8.0;
+  spec.max_strain = 0.1;
+  const PowerLaw law;
+  const PredictionItem item = predict_one({specimen()}, calibrated(), law, 66.3, {"5 g/L", 66.3, ""}, spec);
+  PosteriorSamples same{"samples", {"yield_strain", "softening_ratio"}, {{0.0352, -0.3}, {0.0352, -0.3}, {0.0352, -0.3}}};
+  const PredictionBand b = predict_band({specimen()}, item, same, 3, spec, 0.0);
+  CHECK(b.lower.load.stress == item.run.mean.load.stress);
+  CHECK(b.upper.load.stress == item.run.mean.load.stress);
+  CHECK(b.median.unload.stress == item.run.mean.unload.stress);
+  CHECK_FALSE(b.median_cost);  // no measured curve
+
+  PosteriorSamples spread{"samples", {"yield_strain"}, {{0.030}, {0.0352}, {0.040}, {0.045}}};
+  const PredictionBand s = predict_band({specimen()}, item, spread, 4, spec, 0.0);
+  double widest = 0.0;
+  for (std::size_t i = 0; i < s.median.load.size(); ++i) {
+    CHECK(s.lower.load.stress[i] <= s.median.load.stress[i]);
+    CHECK(s.median.load.stress[i] <= s.upper.load.stress[i]);
+    widest = std::max(widest, s.upper.load.stress[i] - s.lower.load.stress[i]);
+  }
+  CHECK(widest > 0.0);
+  CHECK_THROWS_WITH(predict_band({specimen()}, item, spread, 5, spec, 0.0),
+                    Catch::Contains("4 samples, fewer than the 5 asked for"));
+  PosteriorSamples unknown{"samples.csv", {"youngs"}, {{1.0}}};
+  CHECK_THROWS_WITH(predict_band({specimen()}, item, unknown, 1, spec, 0.0),
+                    Catch::Contains("samples.csv: 'youngs' is not a parameter of bond law 'aerogel'"));
+}

@@ -36,6 +36,7 @@ same_calibration() {
   diff <(drop_last_column "$1/log.csv") <(drop_last_column "$2/log.csv") || return 1
   diff <(drop_last_column "$1/history.csv") <(drop_last_column "$2/history.csv") || return 1
   cmp "$1/fit.csv" "$2/fit.csv" || return 1
+  if [ -f "$1/posterior.csv" ] || [ -f "$2/posterior.csv" ]; then cmp "$1/posterior.csv" "$2/posterior.csv" || return 1; fi
   same_h5 "$1/fit.h5" "$2/fit.h5" || { echo "fit.h5 differs"; return 1; }
 }
 
@@ -60,7 +61,7 @@ same_calibration_folder() {
         diff <(sed 's/Wall time [0-9]* s\./Wall time (measured) s./' "$a/$name") \
           <(sed 's/Wall time [0-9]* s\./Wall time (measured) s./' "$b/$name") || { echo "$name differs"; return 1; } ;;
       *.h5) same_h5 "$a/$name" "$b/$name" || { echo "$name differs"; return 1; } ;;
-      fitted.toml | fit.csv | fit.xdmf | *.png) cmp "$a/$name" "$b/$name" || return 1 ;;
+      fitted.toml | fit.csv | fit.xdmf | posterior.csv | *.png) cmp "$a/$name" "$b/$name" || return 1 ;;
       *) echo "no rule to compare $name"; return 1 ;;
     esac
   done < <(cd "$a" && find . -type f | sort)

@@ -81,12 +81,14 @@ if wanted calibrate; then
   grep -q "computed ahead" "$work/calibrate_2.log" || fail "calibrate R=2 computed nothing ahead"
   echo "calibrate: identical ($(grep -c '' "$work/calibrate_0/log.csv") log lines)"
 fi
-# calibrate with CMA-ES: each generation one batch of (point, specimen) items over the ranks.
+# calibrate with CMA-ES: each generation one batch of (point, specimen) items over the ranks; then the assessment and
+# the posterior, whose designs are batches too.
 wanted calibrate && for r in "${references[@]}" "${ranks[@]}"; do
   run "$r" calibrate_cmaes calibrate "$data/ranks_calibrate_cmaes.toml"
 done
 wanted calibrate && for r in "${references[@]:1}" "${ranks[@]}"; do
   same_calibration "$work/calibrate_cmaes_0" "$work/calibrate_cmaes_$r" || fail "calibrate with CMA-ES R=$r"
 done
-wanted calibrate && echo "calibrate with CMA-ES: identical ($(grep -c '' "$work/calibrate_cmaes_0/log.csv") log lines)"
+wanted calibrate && { grep -q '^\[fit.posterior\]' "$work/calibrate_cmaes_0/fitted.toml" || fail "calibrate with CMA-ES: no posterior"; }
+wanted calibrate && echo "calibrate with CMA-ES (its assessment and posterior too): identical ($(grep -c '' "$work/calibrate_cmaes_0/log.csv") log lines)"
 echo "$commands: identical for R = ${ranks[*]} and without mpirun${serial:+, and with the build without MPI}"

@@ -3,6 +3,7 @@
 import tomllib
 
 import numpy as np
+import pytest
 
 import aerobpm
 from conftest import CG300, COMPRESS_SMALL, run_cli
@@ -10,7 +11,10 @@ from conftest import CG300, COMPRESS_SMALL, run_cli
 NAMES = ["yield_strain", "softening_ratio"]
 
 
-def test_posterior_in_python_equals_the_files(tmp_path):
+@pytest.fixture(scope="module")
+def fit(tmp_path_factory):
+    """A small calibration with its posterior, through Python (py/) and the command line (cli/)."""
+    tmp_path = tmp_path_factory.mktemp("posterior")
     run_cli("compress", COMPRESS_SMALL, "-o", tmp_path / "target")
     config = tmp_path / "calibration.toml"
     config.write_text(f"""[specimen]
@@ -42,6 +46,11 @@ softening_ratio = [-3.0, -0.01]
 """)
     r = aerobpm.calibrate(config, output=tmp_path / "py")
     run_cli("calibrate", config, "-o", tmp_path / "cli")
+    return tmp_path, r
+
+
+def test_posterior_in_python_equals_the_files(fit):
+    tmp_path, r = fit
     for name in ("fitted.toml", "posterior.csv"):
         assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes()
 
@@ -62,3 +71,37 @@ softening_ratio = [-3.0, -0.01]
     assert rows[0].split(",") == NAMES
     samples = np.array([[float(v) for v in line.split(",")] for line in rows[1:]])
     assert np.allclose(samples, p["samples"], rtol=1e-9)
+
+
+def test_prediction_band_from_the_posterior_in_python_equals_the_cli(fit):
+    """The band of `predict` ([prediction] band_samples) from the posterior's samples: through Python the same files
+    as the command line's; the report gives the median curve's distance and the share of measured points inside."""
+    tmp_path, _ = fit
+    prediction = tmp_path / "prediction.toml"
+    prediction.write_text(f"""[specimen]
+config = "{CG300}"
+seeds = [1]
+[compression]
+max_strain = 0.05
+punch_speed_mm_s = 8000.0
+[prediction]
+model = "{tmp_path}/cli/fitted.toml"
+reference_density_kg_m3 = 66.3
+band_samples = 3
+[prediction.power_law]
+a = 1.0
+b = 2.0
+[[prediction.target]]
+name = "same"
+density_kg_m3 = 66.3
+measured_curve = "{tmp_path}/target/compression.csv"
+""")
+    run_cli("predict", prediction, "-o", tmp_path / "pcli")
+    aerobpm.predict(prediction, output=tmp_path / "ppy")
+    for name in ("prediction.md", "band_same.csv"):
+        assert (tmp_path / "ppy" / name).read_bytes() == (tmp_path / "pcli" / name).read_bytes()
+    report = (tmp_path / "pcli" / "prediction.md").read_text()
+    assert "**Prediction bands** from 3 samples" in report and "| same | " in report
+    rows = [line.split(",") for line in (tmp_path / "pcli" / "band_same.csv").read_text().splitlines()
+            if line and not line.startswith("#")][1:]
+    assert rows and all(float(r[1]) <= float(r[2]) <= float(r[3]) for r in rows)
