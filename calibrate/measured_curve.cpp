@@ -1,5 +1,6 @@
 #include "calibrate/measured_curve.hpp"
 #include "io/input_error.hpp"
+#include "io/text.hpp"
 
 #include <fmt/format.h>
 
@@ -8,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -34,16 +36,10 @@ std::vector<std::string> split(const std::string& line) {
 }
 
 double number(const std::string& cell, const std::string& column, const std::string& source, std::size_t line) {
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(cell, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != cell.size()) fail(source, line, fmt::format("{} '{}' is not a number", column, cell));
-  if (!std::isfinite(v)) fail(source, line, fmt::format("{} '{}' is not finite", column, cell));
-  return v;
+  const std::optional<double> v = whole_number(cell);
+  if (!v) fail(source, line, fmt::format("{} '{}' is not a number", column, cell));
+  if (!std::isfinite(*v)) fail(source, line, fmt::format("{} '{}' is not finite", column, cell));
+  return *v;
 }
 }  // namespace
 

@@ -4,8 +4,11 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
+
+#include "io/text.hpp"
 
 namespace aerobpm {
 
@@ -80,16 +83,10 @@ DensityModulusData parse_density_modulus(const std::string& text, const std::str
     if (cells.size() != ncols)
       throw std::runtime_error(fmt::format("{}:{}: expected {} columns, found {}", source, n, ncols, cells.size()));
     auto num = [&](int c, const char* what) {
-      std::size_t used = 0;
-      double v = 0;
-      try {
-        v = std::stod(cells[c], &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != cells[c].size() || !std::isfinite(v) || v <= 0.0)
+      const std::optional<double> v = whole_number(cells[c]);
+      if (!v || !std::isfinite(*v) || *v <= 0.0)
         throw std::runtime_error(fmt::format("{}:{}: {} '{}' is not a positive number", source, n, what, cells[c]));
-      return v;
+      return *v;
     };
     d.density.push_back(num(col_rho, "density_kg_m3"));
     d.modulus_MPa.push_back(num(col_e, "youngs_modulus_MPa"));

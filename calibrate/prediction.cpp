@@ -10,6 +10,7 @@
 #include "calibrate/measured_curve.hpp"
 #include "calibrate/modulus.hpp"
 #include "io/input_error.hpp"
+#include "io/text.hpp"
 
 namespace aerobpm {
 
@@ -66,16 +67,9 @@ PosteriorSamples read_posterior_samples(const std::string& path) {
       throw InputFileError(fmt::format("{}:{}: {} values for {} parameters", path, number, fields.size(), s.names.size()));
     std::vector<double> v;
     for (const std::string& f : fields) {
-      std::size_t used = 0;
-      double x = 0.0;
-      try {
-        x = std::stod(f, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != f.size() || !std::isfinite(x))
-        throw InputFileError(fmt::format("{}:{}: '{}' is not a finite number", path, number, f));
-      v.push_back(x);
+      const std::optional<double> x = whole_number(f);
+      if (!x || !std::isfinite(*x)) throw InputFileError(fmt::format("{}:{}: '{}' is not a finite number", path, number, f));
+      v.push_back(*x);
     }
     s.values.push_back(std::move(v));
   }

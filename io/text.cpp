@@ -17,4 +17,16 @@ std::string lower(std::string_view s) {
   return out;
 }
 
+std::optional<double> whole_number(const std::string& cell) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(cell, &used);
+  } catch (const std::exception&) {  // no number at all, or out of range
+    return std::nullopt;
+  }
+  if (used == 0 || used != cell.size()) return std::nullopt;
+  return v;
+}
+
 }  // namespace aerobpm

@@ -232,7 +232,7 @@ expect 1 "starts.toml.*starts.*3 starts need at least 2 global_points" "more sta
 calibrate_with unused.toml 's/^global_points = .*/global_points = 5\nstarts = 1/'
 expect 1 "unused.toml.*global_points.*would not be used with starts = 1" "a global design no start uses" -- \
   "$aerobpm" calibrate unused.toml -o "cal$cases"
-calibrate_with fewposterior.toml 's/^global_points = .*/global_points = 0\nstarts = 1\nposterior_runs = 8/'
+calibrate_with fewposterior.toml 's/^posterior_runs = .*/posterior_runs = 8/'
 expect 1 "fewposterior.toml.*posterior_runs.*8 runs cannot fit the posterior's quadratic in 3 parameters: it needs at least 9" \
   "too few posterior runs for its quadratic" -- "$aerobpm" calibrate fewposterior.toml -o "cal$cases"
 calibrate_with ok_cal.toml 's/x/x/'
