@@ -20,6 +20,14 @@ struct PredictionTarget {
   std::string measured_curve;  // optional
 };
 
+// The prediction band of a target: the compression of each posterior sample's law (E_b as calibrated), its 5 %,
+// 50 % and 95 % quantiles at every strain of the prediction's own curve, branch by branch.
+struct PredictionBand {
+  std::size_t samples = 0;
+  Curve lower, median, upper;  // stress_std empty
+  std::optional<CostTerms> median_cost;  // the median curve's Eq. 3 distance to the measured one
+  double inside_share = 0.0;             // of the measured points, those inside [lower, upper]
+};
 struct PredictionItem {
   PredictionTarget target;
   double modulus_ratio = 1.0;  // E(rho) / E(rho_ref)
@@ -30,6 +38,7 @@ struct PredictionItem {
   double measured_residual_strain = 0.0;                   // where the measured unloading ends (with a curve)
   std::optional<CostTerms> cost;
   double measured_area = 0.0;
+  std::optional<PredictionBand> band;  // with [prediction] band_samples
 };
 
 // The model for density rho: moduli scaled by r = law.ratio(rho, rho_ref), everything else unchanged; with the
@@ -50,14 +59,6 @@ struct PosteriorSamples {
 };
 PosteriorSamples read_posterior_samples(const std::string& path);
 
-// The prediction band of a target: the compression of each posterior sample's law (E_b as calibrated), its 5 %,
-// 50 % and 95 % quantiles at every strain of the prediction's own curve, branch by branch.
-struct PredictionBand {
-  std::size_t samples = 0;
-  Curve lower, median, upper;  // stress_std empty
-  std::optional<CostTerms> median_cost;  // the median curve's Eq. 3 distance to the measured one
-  double inside_share = 0.0;             // of the measured points, those inside [lower, upper]
-};
 // The K sample runs are one batch spread over the ranks.
 PredictionBand predict_band(const std::vector<Specimen>& specimens, const PredictionItem& item,
                             const PosteriorSamples& samples, std::size_t count, const CompressionSpec& compression,

@@ -187,8 +187,7 @@ std::string band_csv(const PredictionBand& band) {
   return s;
 }
 
-std::string prediction_report(const PredictionConfig& c, const std::vector<PredictionItem>& items,
-                              const std::vector<PredictionBand>& bands) {
+std::string prediction_report(const PredictionConfig& c, const std::vector<PredictionItem>& items) {
   std::string md = fmt::format(
       "# Prediction across densities\n\nModel `{}` calibrated at rho_ref = {:.4g} kg/m^3; moduli scaled by "
       "E(rho)/E(rho_ref), bond law parameters unchanged.\n\n",
@@ -217,19 +216,20 @@ std::string prediction_report(const PredictionConfig& c, const std::vector<Predi
                       item.target.density, item.modulus_ratio, item.simulated_modulus * 1e-6, e_meas,
                       item.residual_strain, measured_residual, distance, rel);
   }
-  if (!bands.empty()) {
+  if (c.band_samples > 0) {
     md += fmt::format("\n**Prediction bands** from {} samples of the calibration's posterior (`{}`): each sample's law "
                       "run at the target's density, and the 5-95 % range of their curves at every strain.\n\n"
                       "| target | median curve's Eq. 3 distance (MPa) | / area | measured points inside the band |\n"
                       "|---|---|---|---|\n",
-                      bands[0].samples, c.posterior ? c.posterior->path : "");
-    for (std::size_t k = 0; k < bands.size() && k < items.size(); ++k) {
-      const PredictionBand& b = bands[k];
-      if (b.median_cost)
-        md += fmt::format("| {} | {:.4g} | {:.3f} | {:.1f} % |\n", items[k].target.name, b.median_cost->total() * 1e-6,
-                          b.median_cost->total() / items[k].measured_area, 100.0 * b.inside_share);
+                      c.band_samples, c.posterior ? c.posterior->path : "");
+    for (const PredictionItem& item : items) {
+      if (!item.band) continue;
+      if (item.band->median_cost)
+        md += fmt::format("| {} | {:.4g} | {:.3f} | {:.1f} % |\n", item.target.name,
+                          item.band->median_cost->total() * 1e-6, item.band->median_cost->total() / item.measured_area,
+                          100.0 * item.band->inside_share);
       else
-        md += fmt::format("| {} | (no measured curve) | | |\n", items[k].target.name);
+        md += fmt::format("| {} | (no measured curve) | | |\n", item.target.name);
     }
   }
   return md + "\n![measured and predicted curves](prediction.png)\n\n";
@@ -264,8 +264,8 @@ PredictionJobResult run_prediction_job(const PredictionJob& job, const Ranks& ra
     progress.finish();
     if (pc.band_samples > 0) {
       spdlog::info("{}: the band of {} posterior samples", target.name, pc.band_samples);
-      out.bands.push_back(predict_band(specimens, item, *pc.posterior, std::size_t(pc.band_samples), job.compression,
-                                       pc.yield_stress_exponent, ranks));
+      item.band = predict_band(specimens, item, *pc.posterior, std::size_t(pc.band_samples), job.compression,
+                               pc.yield_stress_exponent, ranks);
     }
     ranks.on_root([&] {  // the files: the root's
       out.paths.push_back(write_results(set, c.output.directory, "predicted_" + file_stem(target.name),
@@ -275,7 +275,7 @@ PredictionJobResult run_prediction_job(const PredictionJob& job, const Ranks& ra
       series.push_back({"predicted " + target.name, out.paths.back().csv});
       if (pc.band_samples > 0) {
         const std::string band = (fs::path(c.output.directory) / ("band_" + file_stem(target.name) + ".csv")).string();
-        set.write(band, band_csv(out.bands.back()));
+        set.write(band, band_csv(*item.band));
         series.push_back({"band " + target.name, band});
       }
     });
@@ -291,7 +291,7 @@ PredictionJobResult run_prediction_job(const PredictionJob& job, const Ranks& ra
   out.report = (fs::path(c.output.directory) / "prediction.md").string();
   ranks.on_root([&] {
     plot_curves(set, out.figure, series, "prediction across crosslinking degrees (Eq. 1)");
-    set.write(out.report, prediction_report(pc, out.items, out.bands) + warnings_markdown(warnings.messages()));
+    set.write(out.report, prediction_report(pc, out.items) + warnings_markdown(warnings.messages()));
     set.commit();
   });
   return out;

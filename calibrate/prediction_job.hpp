@@ -45,7 +45,6 @@ PredictionJob read_prediction_job(ConfigTable root, const std::string& path, con
 
 struct PredictionJobResult {
   std::vector<PredictionItem> items;
-  std::vector<PredictionBand> bands;  // per target, with band_samples
   std::vector<ResultPaths> paths;  // per target
   std::string figure, report;      // prediction.png, prediction.md
 };
@@ -56,8 +55,7 @@ PredictionJobResult run_prediction_job(const PredictionJob& job, const Ranks& ra
 
 // prediction.md: Eq. 1, the model, and a row per target (densities, moduli, residual strains, distances; the
 // bands' when given).
-std::string prediction_report(const PredictionConfig& c, const std::vector<PredictionItem>& items,
-                              const std::vector<PredictionBand>& bands = {});
+std::string prediction_report(const PredictionConfig& c, const std::vector<PredictionItem>& items);
 // band_<name>.csv: strain, the 5 %, 50 % and 95 % quantiles (MPa), branch.
 std::string band_csv(const PredictionBand& band);
 

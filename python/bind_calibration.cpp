@@ -141,7 +141,17 @@ void bind_results(py::module_& m) {
       .def_readonly("simulated_modulus", &PredictionItem::simulated_modulus)
       .def_readonly("measured_modulus", &PredictionItem::measured_modulus)
       .def_readonly("residual_strain", &PredictionItem::residual_strain)
-      .def_readonly("cost", &PredictionItem::cost, "Eq. 3 distance to the target's measured curve (None without one)");
+      .def_readonly("cost", &PredictionItem::cost, "Eq. 3 distance to the target's measured curve (None without one)")
+      .def_property_readonly("band", [](const PredictionItem& p) -> py::object {
+        if (!p.band) return py::none();
+        py::dict d;
+        d["samples"] = p.band->samples;
+        d["lower"] = p.band->lower, d["median"] = p.band->median, d["upper"] = p.band->upper;
+        d["median_cost"] = p.band->median_cost ? py::cast(*p.band->median_cost) : py::none();
+        d["inside_share"] = p.band->inside_share;
+        return d;
+      }, "the prediction band ([prediction] band_samples): lower, median, upper (5/50/95 % curves), median_cost, "
+         "inside_share (of the measured points), or None");
 }
 
 // The output folder of a command that writes files: `output`, or the config's [output] directory; a dict has no

@@ -97,7 +97,10 @@ density_kg_m3 = 66.3
 measured_curve = "{tmp_path}/target/compression.csv"
 """)
     run_cli("predict", prediction, "-o", tmp_path / "pcli")
-    aerobpm.predict(prediction, output=tmp_path / "ppy")
+    items = aerobpm.predict(prediction, output=tmp_path / "ppy")
+    band = items[0].band
+    assert band["samples"] == 3 and 0.0 <= band["inside_share"] <= 1.0 and band["median_cost"] is not None
+    assert np.all(np.asarray(band["lower"].load.stress) <= np.asarray(band["upper"].load.stress))
     for name in ("prediction.md", "band_same.csv"):
         assert (tmp_path / "ppy" / name).read_bytes() == (tmp_path / "pcli" / name).read_bytes()
     report = (tmp_path / "pcli" / "prediction.md").read_text()
