@@ -82,6 +82,10 @@ if(AEROBPM_SANITIZE OR AEROBPM_FUZZ)
   target_compile_options(aerobpm_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                   -fno-sanitize-recover=undefined)
   target_link_options(aerobpm_flags INTERFACE -fsanitize=address,undefined)
+  # Eigen stops trusting malloc's 16-byte alignment under AddressSanitizer and over-allocates to align by hand;
+  # pagmo's CMA-ES, built without it, frees such blocks with free() (a false "free of a non-malloc'ed address").
+  # ASan's malloc aligns to 16 bytes as glibc's does: tell Eigen so, and both sides allocate alike.
+  target_compile_definitions(aerobpm_flags INTERFACE EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 if(AEROBPM_TSAN)
   target_compile_options(aerobpm_flags INTERFACE -fsanitize=thread -fno-omit-frame-pointer)

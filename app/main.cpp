@@ -18,7 +18,7 @@ namespace {
 // The commands that spread their work over MPI ranks (docs/cluster.md); under mpirun the others run on rank 0
 // alone while the other ranks end at once.
 bool spreads_work(const std::string& command) {
-  static const std::set<std::string> spreading = {"compress", "bend", "calibrate", "profile", "study"};
+  static const std::set<std::string> spreading = {"compress", "bend", "calibrate", "predict", "profile", "study"};
   return spreading.count(command) > 0;
 }
 }  // namespace

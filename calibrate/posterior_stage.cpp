@@ -71,8 +71,10 @@ PosteriorResult assess_posterior(Objective& obj, const CalibrationSpec& spec, co
     points.insert(points.end(), design.begin(), design.end());
     r.runs += int(design.size());
     std::vector<std::vector<double>> u, y;
+    // The runs inside the region, and the optimum wherever it lies: with it a pass has posterior_runs + 1 >= the
+    // quadratic's terms (the config's check).
     for (std::size_t k = 0; k < points.size(); ++k)
-      if (const std::vector<double> v = region.to_unit(points[k]); inside(v)) u.push_back(v), y.push_back(stresses[k]);
+      if (const std::vector<double> v = region.to_unit(points[k]); k == 0 || inside(v)) u.push_back(v), y.push_back(stresses[k]);
     r.surrogate = std::make_shared<CurveSurrogate>(u, y);
     r.posterior = grid_posterior(*r.surrogate, data, region, region.to_unit(x), out.names, 2000, kSampleSeed, 0, kBootstrap);
     r.passes = pass + 1;

@@ -1,13 +1,24 @@
 find_package(Catch2 2 REQUIRED CONFIG)
 include(Catch)
 
+# A sanitized build runs 5-20 times slower (docs/testing.md): its tests get ten times the time before CTest stops
+# them, so that what they report is the sanitizer's finding, not a timeout.
+if(AEROBPM_SANITIZE OR AEROBPM_TSAN)
+  set(timeout_factor 10)
+else()
+  set(timeout_factor 1)
+endif()
+math(EXPR catch_timeout "900 * ${timeout_factor}")
+math(EXPR catch_slow_timeout "7200 * ${timeout_factor}")
+
 # One test program per library; tests tagged [slow] get the CTest label "slow" and stay out of the default run, the
 # others the program's name (ctest -L kernel_tests).
 function(aerobpm_test_program name)
   add_executable(${name} ${ARGN} test_environment.cpp)
   target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain aerobpm_calibrate aerobpm_source_tree)
-  catch_discover_tests(${name} TEST_SPEC "~[slow]" PROPERTIES LABELS ${name} TIMEOUT 900)
-  catch_discover_tests(${name} TEST_SPEC "[slow]" TEST_SUFFIX " (slow)" PROPERTIES LABELS slow TIMEOUT 7200)
+  catch_discover_tests(${name} TEST_SPEC "~[slow]" PROPERTIES LABELS ${name} TIMEOUT ${catch_timeout})
+  catch_discover_tests(${name} TEST_SPEC "[slow]" TEST_SUFFIX " (slow)" PROPERTIES LABELS slow
+                       TIMEOUT ${catch_slow_timeout})
 endfunction()
 
 aerobpm_test_program(kernel_tests
@@ -118,7 +129,7 @@ if(AEROBPM_MPI)
   set(ranks_faults ${CMAKE_CURRENT_SOURCE_DIR}/parallel/ranks_faults_test.sh)
   add_test(NAME "ranks: a compression of 3 specimens and a bending of 3 beams over 1, 2 and 3 ranks are bitwise those without mpirun"
            COMMAND bash ${ranks_test} $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR} "compress bend")
-  add_test(NAME "ranks: profile, study and calibrate over 1, 2 and 3 ranks are bitwise those without mpirun"
+  add_test(NAME "ranks: profile, study, calibrate (its posterior too) and predict with bands over 1, 2 and 3 ranks are bitwise those without mpirun"
            COMMAND bash ${ranks_test} $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR} "profile study calibrate")
   add_test(NAME "ranks: a failing item is named with its rank, the finished round kept; spare ranks exit cleanly"
            COMMAND bash ${ranks_faults} $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR} "item spare")
@@ -127,7 +138,7 @@ if(AEROBPM_MPI)
   set_tests_properties("ranks: a compression of 3 specimens and a bending of 3 beams over 1, 2 and 3 ranks are bitwise those without mpirun"
                        "ranks: a failing item is named with its rank, the finished round kept; spare ranks exit cleanly"
                        PROPERTIES TIMEOUT 600)
-  set_tests_properties("ranks: profile, study and calibrate over 1, 2 and 3 ranks are bitwise those without mpirun"
+  set_tests_properties("ranks: profile, study, calibrate (its posterior too) and predict with bands over 1, 2 and 3 ranks are bitwise those without mpirun"
                        "ranks: a killed rank ends the job, its log intact, resumed over other ranks like an uninterrupted run"
                        PROPERTIES LABELS slow TIMEOUT 3600)
   # docs/cluster.md's Slurm recipe on a single-node Slurm started by the test (root, slurm-wlm and munge).
@@ -146,5 +157,17 @@ if(AEROBPM_PYTHON)
                                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${area}.py)
     set_tests_properties("${name}" PROPERTIES TIMEOUT 300 ENVIRONMENT
                          "PYTHONPATH=${CMAKE_BINARY_DIR}/python;AEROBPM_EXECUTABLE=$<TARGET_FILE:aerobpm>")
+  endforeach()
+endif()
+
+# The timeouts of the tests added here (the shell and Python tests), scaled like the Catch2 tests' above.
+if(NOT timeout_factor EQUAL 1)
+  get_property(added_tests DIRECTORY PROPERTY TESTS)
+  foreach(t IN LISTS added_tests)
+    get_test_property("${t}" TIMEOUT timeout)
+    if(timeout)
+      math(EXPR timeout "${timeout} * ${timeout_factor}")
+      set_tests_properties("${t}" PROPERTIES TIMEOUT ${timeout})
+    endif()
   endforeach()
 endif()

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The commands that spread their work over MPI ranks give bitwise the same results for R = 1, 2 and 3 ranks as
 # the same executable without mpirun (and, given a third argument, as the executable of a build without MPI):
-# a compression of three specimens, a bending of three beams, a profile, a fidelity study and two calibrations with a global phase
-# (Nelder-Mead and CMA-ES), all on
+# a compression of three specimens, a bending of three beams, a profile, a fidelity study, two calibrations with a global phase
+# (Nelder-Mead and CMA-ES, the latter with its assessment and posterior) and a prediction with bands from that posterior, all on
 # tiny specimens. Wall times and peak memory are measured, not computed, and are left out of the comparison;
 # everything else is compared byte for byte (CSV and TOML files) or value for value at 17 digits (HDF5).
 #   ranks_test.sh AEROBPM SOURCE_DIR [COMMANDS] [SERIAL_AEROBPM]
@@ -91,4 +91,14 @@ wanted calibrate && for r in "${references[@]:1}" "${ranks[@]}"; do
 done
 wanted calibrate && { grep -q '^\[fit.posterior\]' "$work/calibrate_cmaes_0/fitted.toml" || fail "calibrate with CMA-ES: no posterior"; }
 wanted calibrate && echo "calibrate with CMA-ES (its assessment and posterior too): identical ($(grep -c '' "$work/calibrate_cmaes_0/log.csv") log lines)"
+# predict with bands: each target's posterior samples one batch over the ranks (the CMA-ES calibration's model).
+wanted calibrate && for r in "${references[@]}" "${ranks[@]}"; do
+  run "$r" predict predict "$data/ranks_predict.toml" --model "$work/calibrate_cmaes_0/fitted.toml"
+done
+wanted calibrate && for r in "${references[@]:1}" "${ranks[@]}"; do
+  for f in prediction.md band_1_g_L.csv band_5_g_L.csv predicted_1_g_L.csv predicted_5_g_L.csv; do
+    cmp "$work/predict_0/$f" "$work/predict_$r/$f" || fail "predict R=$r: $f"
+  done
+done
+wanted calibrate && echo "predict with bands: identical"
 echo "$commands: identical for R = ${ranks[*]} and without mpirun${serial:+, and with the build without MPI}"
