@@ -170,15 +170,11 @@ double Posterior::chi2(const std::vector<double>& predicted, const LikelihoodDat
   return scale * s;
 }
 
-Posterior grid_posterior(const CurveSurrogate& surrogate, const LikelihoodData& data, const PosteriorRegion& region,
-                         const std::vector<double>& u_best, const std::vector<std::string>& names,
-                         std::size_t samples, std::uint64_t seed, std::size_t grid, std::size_t bootstrap) {
-  const std::size_t d = surrogate.dims(), n = data.stress.size();
-  Posterior p;
-  p.region = region, p.data_points = n, p.surrogate_rms = surrogate.rms_residual();
-  p.prediction_rms = surrogate.expected_prediction_rms();
-
-  // The error model at the optimum.
+namespace {
+// sigma_m, the variances, rho and N_eff from the residuals of the surrogate at the optimum.
+void set_error_model(Posterior& p, const CurveSurrogate& surrogate, const LikelihoodData& data,
+                     const std::vector<double>& u_best) {
+  const std::size_t n = data.stress.size();
   const std::vector<double> best = surrogate(u_best);
   std::vector<double> residual(n);
   for (std::size_t i = 0; i < n; ++i) residual[i] = best[i] - data.stress[i];
@@ -197,42 +193,59 @@ Posterior grid_posterior(const CurveSurrogate& surrogate, const LikelihoodData& 
   p.autocorrelation = branch_autocorrelation(z, data.unloading);
   p.effective_points = double(n) * (1.0 - p.autocorrelation) / (1.0 + p.autocorrelation);
   p.scale = p.effective_points / double(n);
+}
 
-  // The grid: cell centres of G cells per parameter over [-1, 1].
-  std::size_t g = grid;
-  if (g == 0) g = std::clamp<std::size_t>(std::size_t(std::pow(70000.0, 1.0 / double(d))), 11, 401);
-  if (g % 2 == 0) ++g;
-  p.grid = g;
-  std::size_t nodes = 1;
-  for (std::size_t j = 0; j < d; ++j) nodes *= g;
-  const auto node_unit = [&](std::size_t node) {
-    std::vector<double> u(d);
-    for (std::size_t j = 0; j < d; ++j, node /= g) u[j] = -1.0 + (2.0 * double(node % g) + 1.0) / double(g);
+// The grid: cell centres of g cells per parameter over [-1, 1]; node k's index along parameter j is digit j of k
+// in base g.
+struct Grid {
+  std::size_t dims, cells, nodes;
+  std::vector<double> unit(std::size_t node) const {
+    std::vector<double> u(dims);
+    for (std::size_t j = 0; j < dims; ++j, node /= cells) u[j] = -1.0 + (2.0 * double(node % cells) + 1.0) / double(cells);
     return u;
-  };
-  // The density at every node, normalised; averaged over the surrogate and its bootstrap refits.
-  std::vector<double> weight(nodes, 0.0), log_density(nodes);
+  }
+};
+
+Grid make_grid(std::size_t dims, std::size_t cells) {
+  if (cells == 0) cells = std::clamp<std::size_t>(std::size_t(std::pow(70000.0, 1.0 / double(dims))), 11, 401);
+  if (cells % 2 == 0) ++cells;
+  std::size_t nodes = 1;
+  for (std::size_t j = 0; j < dims; ++j) nodes *= cells;
+  return {dims, cells, nodes};
+}
+
+// The posterior's weight at every node (summing to 1): the mean of the normalised densities of the surrogate and
+// of `bootstrap` refits of it.
+std::vector<double> node_weights(const Posterior& p, const CurveSurrogate& surrogate, const LikelihoodData& data,
+                                 const Grid& grid, std::size_t bootstrap, std::uint64_t seed) {
+  std::vector<double> weight(grid.nodes, 0.0), log_density(grid.nodes);
   std::mt19937_64 refits(seed ^ 0x9e3779b97f4a7c15ULL);
   for (std::size_t b = 0; b <= bootstrap; ++b) {
     const CurveSurrogate s = b == 0 ? surrogate : surrogate.resampled(refits);
-    for (std::size_t node = 0; node < nodes; ++node) log_density[node] = -0.5 * p.chi2(s(node_unit(node)), data);
+    for (std::size_t node = 0; node < grid.nodes; ++node) log_density[node] = -0.5 * p.chi2(s(grid.unit(node)), data);
     const double top = *std::max_element(log_density.begin(), log_density.end());
     double sum = 0.0;
-    for (std::size_t node = 0; node < nodes; ++node) sum += std::exp(log_density[node] - top);
-    for (std::size_t node = 0; node < nodes; ++node) weight[node] += std::exp(log_density[node] - top) / sum;
+    for (std::size_t node = 0; node < grid.nodes; ++node) sum += std::exp(log_density[node] - top);
+    for (std::size_t node = 0; node < grid.nodes; ++node) weight[node] += std::exp(log_density[node] - top) / sum;
   }
-  p.bootstrap = bootstrap;
   double total = 0.0;
   for (double w : weight) total += w;
+  for (double& w : weight) w /= total;
+  return weight;
+}
 
-  // Marginals, moments and correlations (in values).
-  std::vector<std::vector<double>> marginal(d, std::vector<double>(g, 0.0));
+// Each parameter's marginal, moments, quantiles and edge, and the correlations.
+void summarise(Posterior& p, const std::vector<double>& weight, const Grid& grid,
+               const std::vector<std::string>& names) {
+  const std::size_t d = grid.dims;
+  const PosteriorRegion& region = p.region;
+  std::vector<std::vector<double>> marginal(d, std::vector<double>(grid.cells, 0.0));
   std::vector<double> mean(d, 0.0);
   std::vector<std::vector<double>> moment(d, std::vector<double>(d, 0.0));
-  for (std::size_t node = 0; node < nodes; ++node) {
-    const double w = weight[node] / total;
-    const std::vector<double> x = region.to_values(node_unit(node));
-    for (std::size_t j = 0, rest = node; j < d; ++j, rest /= g) marginal[j][rest % g] += w;
+  for (std::size_t node = 0; node < grid.nodes; ++node) {
+    const double w = weight[node];
+    const std::vector<double> x = region.to_values(grid.unit(node));
+    for (std::size_t j = 0, rest = node; j < d; ++j, rest /= grid.cells) marginal[j][rest % grid.cells] += w;
     for (std::size_t j = 0; j < d; ++j) {
       mean[j] += w * x[j];
       for (std::size_t k = 0; k < d; ++k) moment[j][k] += w * x[j] * x[k];
@@ -250,10 +263,11 @@ Posterior grid_posterior(const CurveSurrogate& surrogate, const LikelihoodData& 
     q.name = j < names.size() ? names[j] : "";
     q.mean = mean[j];
     q.sd = std::sqrt(std::max(0.0, moment[j][j] - mean[j] * mean[j]));
-    const double u05 = marginal_quantile(marginal[j], 0.05), u95 = marginal_quantile(marginal[j], 0.95);
-    const auto value = [&](double u) { return 0.5 * (region.lower[j] + region.upper[j]) + 0.5 * (region.upper[j] - region.lower[j]) * u; };
+    const auto value = [&](double u) {
+      return 0.5 * (region.lower[j] + region.upper[j]) + 0.5 * (region.upper[j] - region.lower[j]) * u;
+    };
     q.median = value(marginal_quantile(marginal[j], 0.5));
-    q.lower = value(u05), q.upper = value(u95);
+    q.lower = value(marginal_quantile(marginal[j], 0.05)), q.upper = value(marginal_quantile(marginal[j], 0.95));
     // Cut by the region: its density at an edge that is not the box's is a tenth of its peak or more (a Gaussian
     // cut within 2.1 sd of its mode; the 90 % interval would reach beyond it).
     const double tiny = 1e-12 * (std::abs(region.lower[j]) + std::abs(region.upper[j]));
@@ -262,20 +276,40 @@ Posterior grid_posterior(const CurveSurrogate& surrogate, const LikelihoodData& 
                      (marginal[j].back() >= 0.1 * peak && region.upper[j] < region.box_upper[j] - tiny);
     p.parameters.push_back(q);
   }
+}
 
-  // Samples: a node by its weight, then a uniform position inside its cell.
-  std::vector<double> cumulative(nodes);
+// Samples: a node by its weight, then a uniform position inside its cell.
+std::vector<std::vector<double>> draw_samples(const std::vector<double>& weight, const Grid& grid,
+                                              const PosteriorRegion& region, std::size_t samples, std::uint64_t seed) {
+  std::vector<double> cumulative(grid.nodes);
   double run = 0.0;
-  for (std::size_t node = 0; node < nodes; ++node) cumulative[node] = run += weight[node];
+  for (std::size_t node = 0; node < grid.nodes; ++node) cumulative[node] = run += weight[node];
   std::mt19937_64 gen(seed);
+  std::vector<std::vector<double>> out;
   for (std::size_t s = 0; s < samples; ++s) {
     const double r = uniform(gen) * run;
-    const std::size_t node =
-        std::min<std::size_t>(nodes - 1, std::size_t(std::upper_bound(cumulative.begin(), cumulative.end(), r) - cumulative.begin()));
-    std::vector<double> u = node_unit(node);
-    for (double& v : u) v += (uniform(gen) - 0.5) * 2.0 / double(g);
-    p.samples.push_back(region.to_values(u));
+    const std::size_t node = std::min<std::size_t>(
+        grid.nodes - 1, std::size_t(std::upper_bound(cumulative.begin(), cumulative.end(), r) - cumulative.begin()));
+    std::vector<double> u = grid.unit(node);
+    for (double& v : u) v += (uniform(gen) - 0.5) * 2.0 / double(grid.cells);
+    out.push_back(region.to_values(u));
   }
+  return out;
+}
+}  // namespace
+
+Posterior grid_posterior(const CurveSurrogate& surrogate, const LikelihoodData& data, const PosteriorRegion& region,
+                         const std::vector<double>& u_best, const std::vector<std::string>& names,
+                         std::size_t samples, std::uint64_t seed, std::size_t grid_cells, std::size_t bootstrap) {
+  Posterior p;
+  p.region = region, p.data_points = data.stress.size(), p.bootstrap = bootstrap;
+  p.surrogate_rms = surrogate.rms_residual(), p.prediction_rms = surrogate.expected_prediction_rms();
+  set_error_model(p, surrogate, data, u_best);
+  const Grid grid = make_grid(surrogate.dims(), grid_cells);
+  p.grid = grid.cells;
+  const std::vector<double> weight = node_weights(p, surrogate, data, grid, bootstrap, seed);
+  summarise(p, weight, grid, names);
+  p.samples = draw_samples(weight, grid, region, samples, seed);
   return p;
 }
 
