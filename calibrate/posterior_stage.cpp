@@ -3,8 +3,8 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
-#include <memory>
 #include <limits>
+#include <memory>
 
 #include "calibrate/global_design.hpp"
 
@@ -45,6 +45,35 @@ bool worth_a_second_pass(const PosteriorRegion& from, const PosteriorRegion& to)
     if (to.upper[j] - to.lower[j] < (from.upper[j] - from.lower[j]) / 3.0) return true;
   return false;
 }
+
+// A Latin hypercube of `runs` points over the region (global_design.hpp's, from the unit cube).
+std::vector<std::vector<double>> latin_hypercube_over(const PosteriorRegion& region, std::size_t runs,
+                                                      std::uint64_t seed) {
+  std::vector<std::vector<double>> design;
+  for (const auto& c : latin_hypercube(runs, region.lower.size(), seed)) {
+    std::vector<double> v(c.size());
+    for (std::size_t j = 0; j < c.size(); ++j) v[j] = 2.0 * c[j] - 1.0;
+    design.push_back(region.to_values(v));
+  }
+  return design;
+}
+
+// The check: fresh runs at the first samples against the surrogate there, as rms differences over the points,
+// against what the fit's residual says a fresh run should differ by (CurveSurrogate::expected_prediction_rms).
+void check_surrogate(Objective& obj, const CalibrationSpec& spec, const LikelihoodData& data, PosteriorResult& r) {
+  const Posterior& p = r.posterior;
+  const std::size_t checks = std::min<std::size_t>(std::size_t(spec.posterior_checks), p.samples.size());
+  if (checks == 0) return;
+  const std::vector<std::vector<double>> at(p.samples.begin(), p.samples.begin() + std::ptrdiff_t(checks));
+  const std::vector<Curve> fresh = obj.curves_at(at, "posterior", r.runs + 1);
+  for (std::size_t c = 0; c < checks; ++c) {
+    const std::vector<double> predicted = (*r.surrogate)(p.region.to_unit(at[c]));
+    const std::vector<double> run = stress_at_points(fresh[c], data);
+    double sum = 0.0;
+    for (std::size_t i = 0; i < run.size(); ++i) sum += (run[i] - predicted[i]) * (run[i] - predicted[i]);
+    r.checks.push_back({at[c], std::sqrt(sum / double(run.size()))});
+  }
+}
 }  // namespace
 
 PosteriorResult assess_posterior(Objective& obj, const CalibrationSpec& spec, const MeasuredCurve& measured,
@@ -61,12 +90,8 @@ PosteriorResult assess_posterior(Objective& obj, const CalibrationSpec& spec, co
   std::vector<std::vector<double>> points = {x}, stresses = {stress_at_points(out.fitted_curve, data)};
   PosteriorResult r;
   for (int pass = 0; pass < 2; ++pass) {
-    std::vector<std::vector<double>> design;
-    for (const auto& c : latin_hypercube(std::size_t(spec.posterior_runs), n, kDesignSeed + std::uint64_t(pass))) {
-      std::vector<double> v(n);
-      for (std::size_t j = 0; j < n; ++j) v[j] = 2.0 * c[j] - 1.0;
-      design.push_back(region.to_values(v));
-    }
+    const std::vector<std::vector<double>> design =
+        latin_hypercube_over(region, std::size_t(spec.posterior_runs), kDesignSeed + std::uint64_t(pass));
     for (const Curve& c : obj.curves_at(design, "posterior", r.runs + 1)) stresses.push_back(stress_at_points(c, data));
     points.insert(points.end(), design.begin(), design.end());
     r.runs += int(design.size());
@@ -82,23 +107,8 @@ PosteriorResult assess_posterior(Objective& obj, const CalibrationSpec& spec, co
     if (pass == 1 || !worth_a_second_pass(region, next)) break;
     region = next;
   }
-  const Posterior& p = r.posterior;
-
-  // The check: fresh runs at the first samples against the surrogate there, as rms differences over the points,
-  // against what the fit's residual says a fresh run should differ by (CurveSurrogate::expected_prediction_rms).
-  const std::size_t checks = std::min<std::size_t>(std::size_t(spec.posterior_checks), p.samples.size());
-  if (checks > 0) {
-    const std::vector<std::vector<double>> at(p.samples.begin(), p.samples.begin() + std::ptrdiff_t(checks));
-    const std::vector<Curve> fresh = obj.curves_at(at, "posterior", r.runs + 1);
-    for (std::size_t c = 0; c < checks; ++c) {
-      const std::vector<double> predicted = (*r.surrogate)(p.region.to_unit(at[c]));
-      const std::vector<double> run = stress_at_points(fresh[c], data);
-      double sum = 0.0;
-      for (std::size_t i = 0; i < run.size(); ++i) sum += (run[i] - predicted[i]) * (run[i] - predicted[i]);
-      r.checks.push_back({at[c], std::sqrt(sum / double(run.size()))});
-    }
-  }
-  for (const ParameterPosterior& q : p.parameters)
+  check_surrogate(obj, spec, data, r);
+  for (const ParameterPosterior& q : r.posterior.parameters)
     spdlog::info("posterior: {} mean {:.6g}, median {:.6g}, 90 % in [{:.6g}, {:.6g}]{}", q.name, q.mean, q.median,
                  q.lower, q.upper, q.reaches_edge ? " (cut by the region)" : "");
   return r;
