@@ -11,7 +11,8 @@
 //           global design (a Latin hypercube over the box), then a search from the configured start and from the
 //           best design points by the configured method (optimizer.hpp: Nelder-Mead with restarts as in the
 //           paper, or a method of pagmo2 or NLopt); the lowest optimum is the result. Then an interval and a
-//           verdict per parameter against the cost's noise and the replicate level (assessment.hpp).
+//           verdict per parameter against the cost's noise and the replicate level (assessment.hpp), and the
+//           posterior of the parameters given the measured curve's spread (posterior_stage.hpp).
 // Every evaluation is logged as it finishes (evaluation_log.hpp); a restarted calibration replays the log.
 #include <optional>
 #include <string>
