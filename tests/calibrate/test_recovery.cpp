@@ -23,7 +23,7 @@ struct Recovery {
 
 // Only the parameters `fit` (indices of the law's) vary; the others are held at the truth.
 Recovery recover(const std::vector<double>& truth, const std::vector<double>& start, const std::string& tag,
-                 const std::vector<std::size_t>& fit = {0, 1, 2}) {
+                 const std::vector<std::size_t>& fit = {0, 1, 2}, int posterior_runs = CalibrationSpec{}.posterior_runs) {
   CalibrationProblem p;
   p.specimens.push_back(generate(load_generator_spec(std::string(AEROBPM_SOURCE_DIR) + "/configs/specimens/cg_300.toml")));
   p.model.bond_youngs = 20e6;
@@ -46,6 +46,7 @@ Recovery recover(const std::vector<double>& truth, const std::vector<double>& st
   spec.xtol_rel = 1e-3;
   spec.ftol_rel = 1e-3;
   spec.max_evaluations = 250;
+  spec.posterior_runs = posterior_runs;
   const std::string log_path = (std::filesystem::temp_directory_path() / ("aerobpm_recovery_" + tag + "_" + std::to_string(::getpid()) + ".csv")).string();
   std::filesystem::remove(log_path);
   EvaluationLog log(log_path, "recovery-" + tag, log_columns(p.model.bond_law));
@@ -121,7 +122,8 @@ TEST_CASE("recovery: a second point (4.5 %, -0.5, 20) from (3.5 %, -0.35, 28)", 
 // A partial fit: eps_y alone, beta and alpha held at their true values (the log still keys every row by all
 // three, so that the log of a partial fit cannot be replayed by a fit of other parameters).
 TEST_CASE("recovery: eps_y alone (3.52 %) from 2.5 %, beta and alpha held", "[recovery]") {
-  const Recovery r = recover({0.0352, -0.3, 30.0}, {0.025, -0.3, 30.0}, "partial", {0});
+  // No posterior: the partial fit is about the log's keys, and check() (which asks for one) is not called.
+  const Recovery r = recover({0.0352, -0.3, 30.0}, {0.025, -0.3, 30.0}, "partial", {0}, 0);
   REQUIRE(r.result.fitted.size() == 1);
   CHECK(std::abs(r.result.fitted[0] / 0.0352 - 1.0) <= 0.02);
   CHECK(r.result.stop_reason.find("maximum number of evaluations") == std::string::npos);
