@@ -28,6 +28,8 @@ add_library(aerobpm_calibrate
   posterior.cpp
   posterior_stage.cpp
   power_law.cpp
+  power_law_config.cpp
+  joint_curves.cpp
   prediction.cpp
   prediction_job.cpp
   profile.cpp

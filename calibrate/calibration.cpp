@@ -380,10 +380,13 @@ void record_fit(const CalibrationProblem& p, Objective& obj, const Ranks& ranks,
   if (best.in_memory) {
     out.fitted_curve = std::move(best.curve);
     out.fitted_runs = std::move(best.runs);
+    out.fitted_joint = std::move(best.joint);
   } else {  // the optimum came from the log: run it once more for the curve and the final states
     EnsembleRun r = run_compression_ensemble(p.specimens, out.model, obj.compression(), Progress::silent(), ranks);
     out.fitted_curve = r.mean;
     out.fitted_runs = std::move(r.runs);
+    for (const JointCurve& j : p.joint)
+      out.fitted_joint.push_back(std::move(simulate_joint_curve(j, {out.model}, p.specimens, ranks).front()));
   }
 }
 
@@ -471,7 +474,7 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
   if (spec.assess_uncertainty) assess_uncertainty(obj, spec, out);
   judge_starts(obj.best_x(), obj.best_cost(), out);
   record_fit(p, obj, ranks, out);
-  if (spec.assess_uncertainty && spec.posterior_runs > 0) out.posterior = assess_posterior(obj, spec, p.measured, out);
+  if (spec.assess_uncertainty && spec.posterior_runs > 0) out.posterior = assess_posterior(obj, spec, p, out);
   out.wall_seconds = seconds_since(t0);
   return out;
 }

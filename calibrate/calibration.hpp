@@ -20,6 +20,7 @@
 
 #include "calibrate/cost.hpp"
 #include "calibrate/evaluation_log.hpp"
+#include "calibrate/joint_curves.hpp"
 #include "calibrate/measured_curve.hpp"
 #include "calibrate/modulus.hpp"
 #include "calibrate/optimizer.hpp"
@@ -113,6 +114,7 @@ struct CalibrationProblem {
   std::vector<Specimen> specimens;  // generated once, reused by every evaluation
   ModelSpec model;                  // the starting point: law parameters x0 and the first E_b
   CompressionSpec compression;
+  std::vector<JointCurve> joint;    // fitted together with `measured` (joint_curves.hpp), their specimens made
 };
 
 // One simplex of the global phase: where it started and where it ended.
@@ -166,6 +168,7 @@ struct CalibrationResult {
   std::optional<PosteriorResult> posterior;  // with assess_uncertainty and posterior_runs
   Curve fitted_curve;               // mean simulated curve at the optimum
   std::vector<CompressionRun> fitted_runs;
+  std::vector<Curve> fitted_joint;  // each joint curve's at the optimum (CalibrationProblem::joint)
   double wall_seconds = 0.0;
 };
 

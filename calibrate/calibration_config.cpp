@@ -6,6 +6,7 @@
 #include <array>
 #include <filesystem>
 
+#include "calibrate/joint_curves.hpp"
 #include "experiments/specimen_source.hpp"
 
 namespace aerobpm {
@@ -220,7 +221,13 @@ std::string describe_calibration_keys() {
   rows.push_back(key_row(kBounds, "the declared ranges"));
   rows.push_back(key_row(kMethod, std::string(method_name(defaults.method))));
   rows.push_back(key_row(kModulusWindow, fmt::format("[{}, {}]", defaults.window.from, defaults.window.to)));
-  return "[calibration]\n" + key_table(rows);
+  return "[calibration]\n" + key_table(rows) + describe_joint_keys();
+}
+
+std::string describe_joint_keys() {
+  return "\n[calibration.power_law] (joint curves at other densities: Eq. 1)\n" + key_table(power_law_key_rows()) +
+         "\n[[calibration.curve]] (one table per curve fitted together with measured_curve)\n" +
+         key_table(joint_curve_key_rows());
 }
 
 }  // namespace aerobpm

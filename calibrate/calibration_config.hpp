@@ -17,6 +17,9 @@ struct CalibrationConfig {
   std::string measured_curve;  // resolved path
 };
 
+// The key tables of [calibration.power_law] and [[calibration.curve]] (joint_curves.hpp) for --help.
+std::string describe_joint_keys();
+
 // The declared scalar keys of [calibration].
 Fields<CalibrationSpec> calibration_params();
 CalibrationConfig read_calibration_config(const ConfigTable& root, const BondLaw& law, const std::string& base_dir);

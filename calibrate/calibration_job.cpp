@@ -57,7 +57,7 @@ CalibrationJob read_calibration_job(const std::string& path, const CalibrationOv
 CalibrationJob read_calibration_job(ConfigTable root_table, const std::string& path, const std::string& base_dir,
                                     const CalibrationOverrides& o) {
   CalibrationJob job{read_experiment_config(std::move(root_table), path, base_dir, {o.start_model, o.output}),
-                     {}, {}, {}, {}, o.restart};
+                     {}, {}, {}, {}, {}, o.restart};
   const ConfigTable& root = job.config.root;
   job.compression = read_compression_spec(root);
   job.calibration = read_calibration_config(root, job.config.model.bond_law, job.config.base_dir);
@@ -65,16 +65,26 @@ CalibrationJob read_calibration_job(ConfigTable root_table, const std::string& p
     job.calibration.spec.initial_step =
         option_value(declared(calibration_params(), "initial_step"), *o.initial_step, "--initial-step");
   check_evaluation_budget(root.table("calibration"), job.calibration.spec);
-  root.finish();
   // A test without unloading ([compression] unload = false) is fitted to the loading branch alone: a curve
   // measured in loading only needs no unloading branch, and one that has it is compared over its loading part.
   job.measured = read_measured_curve(job.calibration.measured_curve,
                                      job.compression.unload ? RequiredBranches::both : RequiredBranches::loading);
   if (!job.compression.unload) job.measured.curve.unload = {};
   check_covers_curve(root, job.compression, job.measured);
+  job.joint = read_joint_curves(root.table("calibration"), job.config.base_dir, job.measured, job.compression,
+                                job.calibration.spec.cost_grid);
+  root.finish();
   if (!o.start_model.empty()) job.start_model_text = file_text(o.start_model);
   for (const std::string& f : job.config.specimens.files) job.inputs.push_back({"specimen", f, sha256_file(f)});
   job.inputs.push_back({"measured_curve", job.calibration.measured_curve, sha256_file(job.calibration.measured_curve)});
+  if (!job.joint.power_law.data.empty())
+    job.inputs.push_back({"power_law_data", job.joint.power_law.data, sha256_file(job.joint.power_law.data)});
+  for (const JointCurve& j : job.joint.curves) {
+    job.inputs.push_back({"joint_curve", j.measured.path, sha256_file(j.measured.path)});
+    if (!j.source.config_path.empty())
+      job.inputs.push_back({"joint_specimen_config", j.source.config_path, sha256_file(j.source.config_path)});
+    for (const std::string& f : j.source.files) job.inputs.push_back({"joint_specimen", f, sha256_file(f)});
+  }
   return job;
 }
 
@@ -101,7 +111,7 @@ CalibrationJobResult run_calibration_job(const CalibrationJob& job, const Ranks&
     lock.emplace(c.output.directory, "aerobpm calibrate " + c.path);
     if (job.restart) std::filesystem::remove(log_path);
   });
-  CalibrationProblem problem{job.measured, {}, c.model, job.compression};
+  CalibrationProblem problem{job.measured, {}, c.model, job.compression, {}};
   const CalibrationSpec& spec = job.calibration.spec;
   const std::vector<std::string> columns = log_columns(problem.model.bond_law);
   EvaluationLog log(log_path, calibration_fingerprint(job), columns, job.inputs, ranks);
@@ -111,6 +121,13 @@ CalibrationJobResult run_calibration_job(const CalibrationJob& job, const Ranks&
   log_model(problem.model);
   problem.specimens = make_specimens_logged(c.specimens);
   check_punch_speed(c.root, problem.specimens, problem.model, problem.compression);
+  JointCurves joint = job.joint;
+  make_joint_specimens(joint, c.root.table("calibration"), problem.model);
+  problem.joint = std::move(joint.curves);
+  for (const JointCurve& j : problem.joint)
+    spdlog::info("jointly with {} ({}, {:.4g} kg/m^3: moduli x {:.4g}; weight {}, its distance x {:.4g})",
+                 j.measured.path, j.experiment == CurveExperiment::bending ? "bending" : "compression", j.density,
+                 j.modulus_ratio, j.weight, j.scale);
   spdlog::info("calibrating against {} with {} specimen(s); punch {} mm/s; simplex over {} parameter(s)",
                job.calibration.measured_curve, problem.specimens.size(), problem.compression.punch_speed * 1e3,
                spec.fit.size());

@@ -23,6 +23,7 @@ struct CalibrationJob {
   CalibrationConfig calibration;
   CompressionSpec compression;
   MeasuredCurve measured;
+  JointCurves joint;             // fitted together with `measured`; their specimens are made by the run
   std::string start_model_text;  // the --start file, verbatim (part of the fingerprint)
   bool restart = false;
   // The files the costs depend on, with the SHA-256 of their bytes (the specimen files, the measured curve): the

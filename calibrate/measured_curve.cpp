@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -16,7 +17,16 @@
 namespace aerobpm {
 
 namespace {
-constexpr double kMaxStress = 1e10;  // Pa
+// A curve file's columns: the abscissa, the value and its spread, with their factors to SI and the largest value.
+struct Layout {
+  CurveQuantity quantity;
+  const char *x, *y, *y_std, *y_unit;
+  double x_to_si, y_to_si, y_max;
+};
+constexpr std::array<Layout, 2> kLayouts{{
+    {CurveQuantity::stress_strain, "strain", "stress_MPa", "stress_std_MPa", "MPa", 1.0, 1e6, 1e10},
+    {CurveQuantity::force_displacement, "displacement_mm", "force_N", "force_std_N", "N", 1e-3, 1.0, 1e6},
+}};
 
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r");
@@ -63,6 +73,7 @@ MeasuredCurve parse_measured_curve(const std::string& text, const std::string& s
   std::string line;
   std::size_t n = 0;
   bool header = false, has_std = false;
+  const Layout* l = nullptr;
   std::size_t last_line[2] = {0, 0};
   for (; std::getline(in, line);) {
     ++n;
@@ -75,10 +86,15 @@ MeasuredCurve parse_measured_curve(const std::string& text, const std::string& s
     }
     const auto cells = split(t);
     if (!header) {
-      const bool ok = (cells.size() == 3 || cells.size() == 4) && cells[0] == "strain" && cells[1] == "stress_MPa" &&
-                      cells.back() == "branch" && (cells.size() == 3 || cells[2] == "stress_std_MPa");
-      if (!ok)
-        fail(source, n, fmt::format("expected the header 'strain,stress_MPa[,stress_std_MPa],branch', found '{}'", t));
+      const auto layout = std::find_if(kLayouts.begin(), kLayouts.end(), [&](const Layout& l) {
+        return (cells.size() == 3 || cells.size() == 4) && cells[0] == l.x && cells[1] == l.y &&
+               cells.back() == "branch" && (cells.size() == 3 || cells[2] == l.y_std);
+      });
+      if (layout == kLayouts.end())
+        fail(source, n, fmt::format("expected the header 'strain,stress_MPa[,stress_std_MPa],branch' (compression) or "
+                                    "'displacement_mm,force_N[,force_std_N],branch' (bending), found '{}'", t));
+      l = &*layout;
+      m.quantity = l->quantity;
       has_std = cells.size() == 4;
       header = true;
       continue;
@@ -89,14 +105,16 @@ MeasuredCurve parse_measured_curve(const std::string& text, const std::string& s
     if (branch != "load" && branch != "unload")
       fail(source, n, fmt::format("branch '{}' is neither 'load' nor 'unload'", branch));
     const bool loading = branch == "load";
-    const double strain = number(cells[0], "strain", source, n);
-    const double stress = number(cells[1], "stress_MPa", source, n) * 1e6;
-    const double sd = has_std ? number(cells[2], "stress_std_MPa", source, n) * 1e6 : 0.0;
-    if (strain < 0.0) fail(source, n, fmt::format("negative strain {}", strain));
-    if (strain >= 1.0) fail(source, n, fmt::format("strain {} is not a compressive strain (below 1)", strain));
+    const double strain = number(cells[0], l->x, source, n) * l->x_to_si;
+    const double stress = number(cells[1], l->y, source, n) * l->y_to_si;
+    const double sd = has_std ? number(cells[2], l->y_std, source, n) * l->y_to_si : 0.0;
+    if (strain < 0.0) fail(source, n, fmt::format("negative {} {}", l->x, cells[0]));
+    if (l->quantity == CurveQuantity::stress_strain && strain >= 1.0)
+      fail(source, n, fmt::format("strain {} is not a compressive strain (below 1)", strain));
     // Far above any aerogel (and any solid), yet small enough that the areas of the cost stay finite.
-    if (std::abs(stress) > kMaxStress)
-      fail(source, n, fmt::format("stress_MPa {} is outside [-{:g}, {:g}] MPa", cells[1], kMaxStress * 1e-6, kMaxStress * 1e-6));
+    if (std::abs(stress) > l->y_max)
+      fail(source, n, fmt::format("{} {} is outside [-{:g}, {:g}] {}", l->y, cells[1], l->y_max / l->y_to_si,
+                                  l->y_max / l->y_to_si, l->y_unit));
     CurveBranch& b = loading ? m.curve.load : m.curve.unload;
     if (!b.empty()) {
       const double prev = b.strain.back();
@@ -107,12 +125,15 @@ MeasuredCurve parse_measured_curve(const std::string& text, const std::string& s
     last_line[loading ? 0 : 1] = n;
     b.push(strain, stress, sd);
   }
-  if (!header) fail(source, n, "no header line 'strain,stress_MPa,stress_std_MPa,branch' found");
+  if (!header)
+    fail(source, n, "no header line 'strain,stress_MPa,stress_std_MPa,branch' (or 'displacement_mm,force_N,"
+                    "force_std_N,branch') found");
   if (m.curve.load.size() < 2) fail(source, n, "the loading branch ('load' rows) is missing or has fewer than 2 points");
   if (required == RequiredBranches::both && m.curve.unload.size() < 2)
     fail(source, n, "the unloading branch ('unload' rows) is missing or has fewer than 2 points");
   if (std::all_of(m.curve.load.stress.begin(), m.curve.load.stress.end(), [](double v) { return v == 0.0; }))
-    fail(source, n, "every stress of the loading branch is zero: there is no curve to compare with");
+    fail(source, n, fmt::format("every {} of the loading branch is zero: there is no curve to compare with",
+                                m.quantity == CurveQuantity::stress_strain ? "stress" : "force"));
   return m;
 }
 

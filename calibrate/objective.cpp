@@ -52,20 +52,37 @@ Objective::Objective(const CalibrationProblem& problem, const CalibrationSpec& s
 }
 
 Objective::Best Objective::take_best() {
-  Best b{best_, best_x_, best_terms_, std::move(best_curve_), std::move(best_runs_), best_in_memory_};
+  Best b{best_, best_x_, best_terms_, std::move(best_curve_), std::move(best_runs_), std::move(best_joint_),
+         best_in_memory_};
   forget_best();
   return b;
 }
 
 void Objective::restore_best(Best b) {
   best_ = b.cost, best_x_ = std::move(b.x), best_terms_ = b.terms, best_curve_ = std::move(b.curve);
-  best_runs_ = std::move(b.runs), best_in_memory_ = b.in_memory;
+  best_runs_ = std::move(b.runs), best_joint_ = std::move(b.joint), best_in_memory_ = b.in_memory;
 }
 
 void Objective::forget_best() {
   best_ = std::numeric_limits<double>::infinity();
   best_in_memory_ = false;
-  best_curve_ = {}, best_runs_.clear();
+  best_curve_ = {}, best_runs_.clear(), best_joint_.clear();
+}
+
+std::vector<std::vector<Curve>> Objective::joint_curves(const std::vector<ModelSpec>& models) const {
+  std::vector<std::vector<Curve>> out(models.size());
+  for (const JointCurve& j : problem_->joint) {
+    std::vector<Curve> curves = simulate_joint_curve(j, models, problem_->specimens, *ranks_);
+    for (std::size_t m = 0; m < models.size(); ++m) out[m].push_back(std::move(curves[m]));
+  }
+  return out;
+}
+
+CostTerms Objective::cost_of(const Curve& curve, const std::vector<Curve>& joint) const {
+  CostTerms t = curve_distance(problem_->measured.curve, curve, spec_->cost_grid);
+  const CostTerms j = joint_distance(problem_->joint, joint, spec_->cost_grid);
+  t.load += j.load, t.unload += j.unload;
+  return t;
 }
 
 ModelSpec Objective::law_at(const std::vector<double>& x) const {
@@ -203,8 +220,10 @@ void Objective::prefetch(const std::vector<std::vector<double>>& xs) {
   if (models.empty()) return;
   const auto t0 = Clock::now();
   std::vector<EnsembleRun> runs;
+  std::vector<std::vector<Curve>> joint;
   try {
     runs = run_compression_ensembles(problem_->specimens, models, compression_, *ranks_);
+    joint = joint_curves(models);
   } catch (const std::exception& e) {
     // A batch is only a guess at what comes next: when one of its runs fails, the points are evaluated one by
     // one on request instead, so that every point before the failing one is logged and the error names it.
@@ -214,8 +233,8 @@ void Objective::prefetch(const std::vector<std::vector<double>>& xs) {
   }
   const double per_point = seconds_since(t0) / double(models.size());
   for (std::size_t j = 0; j < models.size(); ++j) {
-    const CostTerms terms = curve_distance(problem_->measured.curve, runs[j].mean, spec_->cost_grid);
-    ahead_[keys[j]] = {terms, std::move(runs[j]), per_point};
+    const CostTerms terms = cost_of(runs[j].mean, joint[j]);
+    ahead_[keys[j]] = {terms, std::move(runs[j]), std::move(joint[j]), per_point};
   }
   spdlog::info("{} evaluation(s) computed ahead, {} run(s) over {} rank(s), {:.1f} s", models.size(),
                models.size() * problem_->specimens.size(), ranks_->size(), per_point * double(models.size()));
@@ -244,18 +263,20 @@ Objective::Cost Objective::cost_at(const std::vector<double>& x, const std::stri
     }
   double secs = 0.0;
   if (auto a = ahead_.find(key); a != ahead_.end()) {
-    c.run = std::move(a->second.run), c.terms = a->second.terms, secs = a->second.seconds;
+    c.run = std::move(a->second.run), c.joint = std::move(a->second.joint), c.terms = a->second.terms;
+    secs = a->second.seconds;
     ahead_.erase(a);
   } else {
     const auto t0 = Clock::now();
     try {
       c.run = run_compression_ensemble(problem_->specimens, m, compression_, Progress::silent(), *ranks_);
+      c.joint = std::move(joint_curves({m}).front());
     } catch (const std::exception& e) {
       throw std::runtime_error(fmt::format("calibrate: the run of {} evaluation {} at{} (E_b = {:.6g} MPa) "
                                            "failed: {}", stage, index, params_text(x), m.bond_youngs * 1e-6,
                                            e.what()));
     }
-    c.terms = curve_distance(problem_->measured.curve, c.run.mean, spec_->cost_grid);
+    c.terms = cost_of(c.run.mean, c.joint);
     secs = seconds_since(t0);
   }
   log_->append({stage, index, key, c.terms.total(), c.terms.load, c.terms.unload, secs});
@@ -263,28 +284,32 @@ Objective::Cost Objective::cost_at(const std::vector<double>& x, const std::stri
   return c;
 }
 
-std::vector<Curve> Objective::curves_at(const std::vector<std::vector<double>>& xs, const std::string& stage,
-                                       int first_index) {
+std::vector<PointCurves> Objective::curves_at(const std::vector<std::vector<double>>& xs, const std::string& stage,
+                                             int first_index) {
   if (tie_ && (xs.size() > 1 || ranks_->size() > 1)) prefetch_windows(xs);
   std::vector<ModelSpec> models;
   for (const auto& x : xs) models.push_back(model_at(x));
   const auto t0 = Clock::now();
   std::vector<EnsembleRun> runs;
+  std::vector<std::vector<Curve>> joint;
   try {
     runs = run_compression_ensembles(problem_->specimens, models, compression_, *ranks_);
+    joint = joint_curves(models);
   } catch (const std::exception& e) {
     throw std::runtime_error(fmt::format("calibrate: a run of the {} stage's {} point(s) failed: {}", stage, xs.size(),
                                          e.what()));
   }
   const double per_point = seconds_since(t0) / double(std::max<std::size_t>(xs.size(), 1));
-  std::vector<Curve> curves;
+  std::vector<PointCurves> curves;
   for (std::size_t j = 0; j < xs.size(); ++j) {
     const std::vector<double> key = log_key(models[j]);
     if (!logged(key)) {
-      const CostTerms t = curve_distance(problem_->measured.curve, runs[j].mean, spec_->cost_grid);
+      const CostTerms t = cost_of(runs[j].mean, joint[j]);
       log_->append({stage, first_index + int(j), key, t.total(), t.load, t.unload, per_point});
     }
-    curves.push_back(std::move(runs[j].mean));
+    PointCurves c = {std::move(runs[j].mean)};
+    for (Curve& k : joint[j]) c.push_back(std::move(k));
+    curves.push_back(std::move(c));
   }
   spdlog::info("{}: {} point(s), {} run(s) over {} rank(s), {:.1f} s", stage, xs.size(),
                xs.size() * problem_->specimens.size(), ranks_->size(), seconds_since(t0));
@@ -313,7 +338,7 @@ double Objective::operator()(const std::vector<double>& x) {
   if (cost < best_) {
     best_ = cost, best_x_ = x, best_terms_ = c.terms;
     best_in_memory_ = c.ran;
-    if (c.ran) best_curve_ = c.run.mean, best_runs_ = std::move(c.run.runs);
+    if (c.ran) best_curve_ = c.run.mean, best_runs_ = std::move(c.run.runs), best_joint_ = std::move(c.joint);
   }
   const double per_eval = simulated_ ? simulated_seconds_ / simulated_ : 0.0;
   spdlog::info("step 2, evaluation {}{}:{} {}cost {:.6g} MPa (best {:.6g}); {:.1f} s/evaluation, at most {} left",
@@ -339,13 +364,16 @@ CostNoise Objective::replicate_distances(int count) {
   for (const ModelSpec& m : models)
     if (!log_->contains(std::string(kReplicateStage), log_key(m))) missing.push_back(m);
   std::vector<EnsembleRun> runs;
+  std::vector<std::vector<Curve>> joint;
   if (!missing.empty()) {
     if (!best_in_memory_) {  // the best's own curve (from the log so far): kept for the outputs as well
-      EnsembleRun r = run_compression_ensemble(problem_->specimens, model_at(best_x_), compression_,
-                                               Progress::silent(), *ranks_);
-      best_curve_ = r.mean, best_runs_ = std::move(r.runs), best_in_memory_ = true;
+      const ModelSpec best = model_at(best_x_);
+      EnsembleRun r = run_compression_ensemble(problem_->specimens, best, compression_, Progress::silent(), *ranks_);
+      best_curve_ = r.mean, best_runs_ = std::move(r.runs), best_joint_ = std::move(joint_curves({best}).front());
+      best_in_memory_ = true;
     }
     runs = run_compression_ensembles(problem_->specimens, missing, compression_, *ranks_);
+    joint = joint_curves(missing);
   }
   std::vector<double> distances;
   std::size_t next = 0;
@@ -355,7 +383,13 @@ CostNoise Objective::replicate_distances(int count) {
       distances.push_back(logged->cost);
       continue;
     }
-    const CostTerms t = curve_distance(best_curve_, runs[next++].mean, spec_->cost_grid);
+    // Between the optimum's curves and its realisation's, each joint curve weighted as in the cost.
+    CostTerms t = curve_distance(best_curve_, runs[next].mean, spec_->cost_grid);
+    for (std::size_t k = 0; k < problem_->joint.size(); ++k) {
+      const CostTerms d = curve_distance(best_joint_[k], joint[next][k], spec_->cost_grid);
+      t.load += problem_->joint[k].scale * d.load, t.unload += problem_->joint[k].scale * d.unload;
+    }
+    ++next;
     log_->append({std::string(kReplicateStage), int(j) + 1, key, t.total(), t.load, t.unload, 0.0});
     distances.push_back(t.total());
   }

@@ -24,6 +24,9 @@ std::vector<double> log_key(const ModelSpec& model);
 // The field indices of the fitted parameters: the spec's, or every parameter of the law.
 std::vector<std::size_t> fit_indices(const BondLaw& law, const CalibrationSpec& spec);
 
+// A point's mean simulated curves: the measured curve's, then one per joint curve (CalibrationProblem::joint).
+using PointCurves = std::vector<Curve>;
+
 class Objective {
  public:
   // The Eq. 3 cost at x (the fitted parameters), from the log when any curve stage holds it (the simplex, the
@@ -33,6 +36,7 @@ class Objective {
     bool ran = false;
     std::string logged_as;  // the stage of the log row it came from
     EnsembleRun run;
+    std::vector<Curve> joint;  // the joint curves' (when ran)
   };
 
   // The best point of one start, kept while the others run.
@@ -42,6 +46,7 @@ class Objective {
     CostTerms terms;
     Curve curve;
     std::vector<CompressionRun> runs;
+    std::vector<Curve> joint;
     bool in_memory;
   };
 
@@ -59,7 +64,8 @@ class Objective {
   // The mean curves at xs, simulated as one batch spread over the ranks whether or not the log holds their costs
   // (it keeps no curves: a resumed calibration runs them again, to the same bits); each point the log does not
   // hold yet is logged under `stage`, numbered from first_index.
-  std::vector<Curve> curves_at(const std::vector<std::vector<double>>& xs, const std::string& stage, int first_index);
+  std::vector<PointCurves> curves_at(const std::vector<std::vector<double>>& xs, const std::string& stage,
+                                    int first_index);
   // The cost's noise at x: its cost and `count` perturbations of relative size 1e-9 (uncertainty.hpp).
   CostNoise measure_noise(const std::vector<double>& x, double cost_at_x, int count);
 
@@ -126,6 +132,10 @@ class Objective {
   static constexpr int kTieRuns = 2;
   std::optional<double> tied_youngs(const std::vector<double>& x, bool may_run, ModelSpec* missing = nullptr);
   std::vector<double> fitted_values(const ModelSpec& m) const;
+  // The joint curves of each model (one batch over the ranks per joint curve): per model, one curve per joint curve.
+  std::vector<std::vector<Curve>> joint_curves(const std::vector<ModelSpec>& models) const;
+  // The Eq. 3 cost of a point's curves: the measured curve's distance plus the joint curves' (joint_distance).
+  CostTerms cost_of(const Curve& curve, const std::vector<Curve>& joint) const;
   void prefetch_windows(const std::vector<std::vector<double>>& xs);
 
   struct Tie {
@@ -144,6 +154,7 @@ class Objective {
   struct Ahead {
     CostTerms terms;
     EnsembleRun run;
+    std::vector<Curve> joint;
     double seconds = 0.0;  // the batch's wall time per evaluation
   };
 
@@ -161,6 +172,7 @@ class Objective {
   CostTerms best_terms_, first_terms_;
   Curve best_curve_;
   std::vector<CompressionRun> best_runs_;
+  std::vector<Curve> best_joint_;
   bool best_in_memory_ = false;
   double simulated_seconds_ = 0.0;
   int simulated_ = 0;

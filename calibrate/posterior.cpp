@@ -32,26 +32,44 @@ double marginal_quantile(const std::vector<double>& marginal, double q) {
 }
 }  // namespace
 
-LikelihoodData likelihood_data(const MeasuredCurve& measured) {
+LikelihoodData likelihood_data(const MeasuredCurve& measured, std::size_t index) {
   const double samples = measured.number("samples").value_or(1.0);
   if (!(samples >= 1.0))
     throw std::invalid_argument(measured.path + ": '# samples' must be at least 1 for the posterior's standard errors");
   LikelihoodData d;
+  d.curves = index + 1;
   for (const CurveBranch* b : {&measured.curve.load, &measured.curve.unload}) {
     for (std::size_t i = 0; i < b->strain.size(); ++i) {
       d.strain.push_back(b->strain[i]);
       d.stress.push_back(b->stress[i]);
       d.standard_error.push_back(i < b->stress_std.size() ? b->stress_std[i] / std::sqrt(samples) : 0.0);
       d.unloading.push_back(b == &measured.curve.unload);
+      d.curve.push_back(index);
     }
   }
   return d;
 }
 
-std::vector<double> stress_at_points(const Curve& c, const LikelihoodData& d) {
+LikelihoodData joined(const std::vector<LikelihoodData>& parts) {
+  LikelihoodData d;
+  d.curves = 0;
+  for (const LikelihoodData& p : parts) {
+    d.strain.insert(d.strain.end(), p.strain.begin(), p.strain.end());
+    d.stress.insert(d.stress.end(), p.stress.begin(), p.stress.end());
+    d.standard_error.insert(d.standard_error.end(), p.standard_error.begin(), p.standard_error.end());
+    d.unloading.insert(d.unloading.end(), p.unloading.begin(), p.unloading.end());
+    d.curve.insert(d.curve.end(), p.curve.begin(), p.curve.end());
+    d.curves = std::max(d.curves, p.curves);
+  }
+  return d;
+}
+
+std::vector<double> stress_at_points(const std::vector<Curve>& curves, const LikelihoodData& d) {
   std::vector<double> s(d.strain.size());
-  for (std::size_t i = 0; i < s.size(); ++i)
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const Curve& c = curves.at(d.curve.empty() ? 0 : d.curve[i]);
     s[i] = branch_value(d.unloading[i] ? c.unload : c.load, d.strain[i], d.unloading[i]);
+  }
   return s;
 }
 
@@ -166,33 +184,47 @@ double branch_autocorrelation(const std::vector<double>& z, const std::vector<bo
 
 double Posterior::chi2(const std::vector<double>& predicted, const LikelihoodData& d) const {
   double s = 0.0;
-  for (std::size_t i = 0; i < predicted.size(); ++i) s += square(predicted[i] - d.stress[i]) / variance[i];
-  return scale * s;
+  for (std::size_t i = 0; i < predicted.size(); ++i) s += weight[i] * square(predicted[i] - d.stress[i]) / variance[i];
+  return s;
 }
 
 namespace {
-// sigma_m, the variances, rho and N_eff from the residuals of the surrogate at the optimum.
+// Each curve's sigma_m, rho and N_eff, and every point's variance and weight, from the residuals of the surrogate
+// at the optimum.
 void set_error_model(Posterior& p, const CurveSurrogate& surrogate, const LikelihoodData& data,
                      const std::vector<double>& u_best) {
   const std::size_t n = data.stress.size();
   const std::vector<double> best = surrogate(u_best);
-  std::vector<double> residual(n);
-  for (std::size_t i = 0; i < n; ++i) residual[i] = best[i] - data.stress[i];
-  double largest_stress = 0.0;
-  for (double s : data.stress) largest_stress = std::max(largest_stress, std::abs(s));
-  // A floor far below any measurable stress keeps every variance positive (a synthetic curve without spread
-  // reproduced exactly).
-  const double sigma2 = std::max(model_error_variance(residual, data.standard_error), square(1e-9 * largest_stress));
-  p.model_error = std::sqrt(sigma2);
-  p.variance.resize(n);
-  std::vector<double> z(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    p.variance[i] = square(data.standard_error[i]) + sigma2;
-    z[i] = residual[i] / std::sqrt(p.variance[i]);
+  p.variance.assign(n, 0.0), p.weight.assign(n, 1.0);
+  p.curves.assign(data.curves, {});
+  for (std::size_t c = 0; c < data.curves; ++c) {
+    std::vector<std::size_t> at;
+    for (std::size_t i = 0; i < n; ++i)
+      if ((data.curve.empty() ? 0 : data.curve[i]) == c) at.push_back(i);
+    std::vector<double> residual, standard_error;
+    double largest_stress = 0.0;
+    for (std::size_t i : at) {
+      residual.push_back(best[i] - data.stress[i]), standard_error.push_back(data.standard_error[i]);
+      largest_stress = std::max(largest_stress, std::abs(data.stress[i]));
+    }
+    // A floor far below any measurable stress keeps every variance positive (a synthetic curve without spread
+    // reproduced exactly).
+    const double sigma2 = std::max(model_error_variance(residual, standard_error), square(1e-9 * largest_stress));
+    std::vector<double> z;
+    std::vector<bool> unloading;
+    for (std::size_t k = 0; k < at.size(); ++k) {
+      p.variance[at[k]] = square(standard_error[k]) + sigma2;
+      z.push_back(residual[k] / std::sqrt(p.variance[at[k]])), unloading.push_back(data.unloading[at[k]]);
+    }
+    CurveErrorModel& e = p.curves[c];
+    e.model_error = std::sqrt(sigma2), e.data_points = at.size();
+    e.autocorrelation = branch_autocorrelation(z, unloading);
+    e.effective_points = double(at.size()) * (1.0 - e.autocorrelation) / (1.0 + e.autocorrelation);
+    for (std::size_t i : at) p.weight[i] = e.effective_points / double(at.size());
   }
-  p.autocorrelation = branch_autocorrelation(z, data.unloading);
-  p.effective_points = double(n) * (1.0 - p.autocorrelation) / (1.0 + p.autocorrelation);
-  p.scale = p.effective_points / double(n);
+  const CurveErrorModel& m = p.curves.front();
+  p.model_error = m.model_error, p.autocorrelation = m.autocorrelation, p.effective_points = m.effective_points;
+  p.data_points = m.data_points;
 }
 
 // The grid: cell centres of g cells per parameter over [-1, 1]; node k's index along parameter j is digit j of k
@@ -302,7 +334,7 @@ Posterior grid_posterior(const CurveSurrogate& surrogate, const LikelihoodData& 
                          const std::vector<double>& u_best, const std::vector<std::string>& names,
                          std::size_t samples, std::uint64_t seed, std::size_t grid_cells, std::size_t bootstrap) {
   Posterior p;
-  p.region = region, p.data_points = data.stress.size(), p.bootstrap = bootstrap;
+  p.region = region, p.bootstrap = bootstrap;
   p.surrogate_rms = surrogate.rms_residual(), p.prediction_rms = surrogate.expected_prediction_rms();
   set_error_model(p, surrogate, data, u_best);
   const Grid grid = make_grid(surrogate.dims(), grid_cells);

@@ -2,10 +2,12 @@
 // The posterior of the fitted parameters given the measured curve (docs/calibration.md, "The posterior").
 //   Likelihood: each measured point (both branches) is the simulated stress there plus a Gaussian error whose
 //   variance is the point's standard error squared (the curve's standard deviation over its samples, divided by
-//   the square root of their number) plus a model error sigma_m^2, the same at every point. sigma_m is what the
-//   data set: its maximum-likelihood value at the optimum. Neighbouring points' errors are correlated (the model's
-//   misfit is smooth along the curve), so the log-likelihood counts N_eff = N (1 - rho) / (1 + rho) independent
-//   points, rho the lag-1 autocorrelation of the normalised residuals at the optimum (an AR(1) error).
+//   the square root of their number) plus a model error sigma_m^2, the same at every point of a curve. sigma_m is
+//   what the data set: its maximum-likelihood value at the optimum. Neighbouring points' errors are correlated (the
+//   model's misfit is smooth along the curve), so the log-likelihood counts N_eff = N (1 - rho) / (1 + rho)
+//   independent points, rho the lag-1 autocorrelation of the normalised residuals at the optimum (an AR(1) error).
+//   A joint calibration's curves (other densities, bending) each have their own sigma_m, rho and N_eff: their
+//   scales differ by orders of magnitude and their misfits are independent of each other.
 //   Surrogate: the simulated stress at each measured point as a full quadratic in the region's coordinates,
 //   fitted by least squares to a Latin hypercube of runs over the region; checked against fresh runs.
 //   Prior: uniform over the region (inside the calibration's box), the posterior truncated at its edges; a
@@ -25,16 +27,25 @@
 
 namespace aerobpm {
 
-// The likelihood's data: the measured points of both branches, in the file's order.
+// The likelihood's data: the measured points of both branches, in the file's order; in a joint calibration the
+// points of every curve, curve after curve, each with its own model error and correlation (set_error_model).
 struct LikelihoodData {
   std::vector<double> strain, stress, standard_error;  // SI
   std::vector<bool> unloading;
+  std::vector<std::size_t> curve;  // the point's curve: 0 the measured one, k the k-th joint curve
+  std::size_t curves = 1;
 };
-// From a measured curve: its stress_std column over sqrt(samples) (the "# samples = n" line; 1 without it; 0
-// without the column, the model error then carries the whole scale).
-LikelihoodData likelihood_data(const MeasuredCurve& measured);
-// A curve's stress at the data's points (cost.hpp's branch_value: the same reading of a branch as Eq. 3's).
-std::vector<double> stress_at_points(const Curve& c, const LikelihoodData& d);
+// From a measured curve (curve `index` of a joint calibration): its stress_std column over sqrt(samples) (the
+// "# samples = n" line; 1 without it; 0 without the column, the model error then carries the whole scale).
+LikelihoodData likelihood_data(const MeasuredCurve& measured, std::size_t index = 0);
+// The points of several curves' data, in order (part k's points belong to curve k).
+LikelihoodData joined(const std::vector<LikelihoodData>& parts);
+// The curves' values at the data's points, each point read on its own curve (cost.hpp's branch_value: the same
+// reading of a branch as Eq. 3's).
+std::vector<double> stress_at_points(const std::vector<Curve>& curves, const LikelihoodData& d);
+inline std::vector<double> stress_at_points(const Curve& c, const LikelihoodData& d) {
+  return stress_at_points(std::vector<Curve>{c}, d);
+}
 
 // The stress at every data point as a full quadratic in u (the region's coordinates, [-1, 1] per parameter).
 class CurveSurrogate {
@@ -82,13 +93,23 @@ struct ParameterPosterior {
   bool reaches_edge = false;  // cut by an edge of the region that is not the box's (the density there >= peak / 10)
 };
 
+// The error model of one curve's points: its model error, the correlation of its residuals and what that leaves.
+struct CurveErrorModel {
+  double model_error = 0.0;       // sigma_m (the curve's unit: Pa, or N)
+  double autocorrelation = 0.0;   // rho
+  double effective_points = 0.0;  // N_eff
+  std::size_t data_points = 0;    // N
+};
+
 struct Posterior {
   std::vector<ParameterPosterior> parameters;
   std::vector<std::vector<double>> correlation;
+  // The measured curve's error model (curves[0]); with joint curves, curves[k] is the k-th one's.
   double model_error = 0.0;        // sigma_m (Pa)
   double autocorrelation = 0.0;    // rho
   double effective_points = 0.0;   // N_eff
   std::size_t data_points = 0;     // N
+  std::vector<CurveErrorModel> curves;
   double surrogate_rms = 0.0;      // the surrogate's fit residual (Pa)
   double prediction_rms = 0.0;     // what a fresh run should differ from it by (CurveSurrogate)
   std::size_t bootstrap = 0;       // the surrogate's refits averaged over
@@ -97,8 +118,8 @@ struct Posterior {
   std::vector<std::vector<double>> samples;  // drawn from the grid, in values
   // -2 log likelihood (up to a constant) at u: the quantity the checks compare between surrogate and runs.
   double chi2(const std::vector<double>& predicted, const LikelihoodData& d) const;
-  std::vector<double> variance;  // per data point: standard error^2 + sigma_m^2
-  double scale = 1.0;            // N_eff / N
+  std::vector<double> variance;  // per data point: standard error^2 + its curve's sigma_m^2
+  std::vector<double> weight;    // per data point: its curve's N_eff / N
 };
 
 // sigma_m^2 >= 0 maximising the Gaussian likelihood of residuals r with known variances e^2 + sigma_m^2.

@@ -65,7 +65,7 @@ void check_surrogate(Objective& obj, const CalibrationSpec& spec, const Likeliho
   const std::size_t checks = std::min<std::size_t>(std::size_t(spec.posterior_checks), p.samples.size());
   if (checks == 0) return;
   const std::vector<std::vector<double>> at(p.samples.begin(), p.samples.begin() + std::ptrdiff_t(checks));
-  const std::vector<Curve> fresh = obj.curves_at(at, "posterior", r.runs + 1);
+  const std::vector<PointCurves> fresh = obj.curves_at(at, "posterior", r.runs + 1);
   for (std::size_t c = 0; c < checks; ++c) {
     const std::vector<double> predicted = (*r.surrogate)(p.region.to_unit(at[c]));
     const std::vector<double> run = stress_at_points(fresh[c], data);
@@ -76,7 +76,7 @@ void check_surrogate(Objective& obj, const CalibrationSpec& spec, const Likeliho
 }
 }  // namespace
 
-PosteriorResult assess_posterior(Objective& obj, const CalibrationSpec& spec, const MeasuredCurve& measured,
+PosteriorResult assess_posterior(Objective& obj, const CalibrationSpec& spec, const CalibrationProblem& problem,
                                  const CalibrationResult& out) {
   const std::vector<double> x = obj.best_x();
   const std::size_t n = x.size();
@@ -84,15 +84,20 @@ PosteriorResult assess_posterior(Objective& obj, const CalibrationSpec& spec, co
   for (std::size_t k = 0; k < out.intervals.size() && k < n; ++k) widths[k] = out.intervals[k].profile_half_width;
   const double inf = std::numeric_limits<double>::infinity();
   PosteriorRegion region = posterior_region(x, widths, bound_or(spec.lower, n, -inf), bound_or(spec.upper, n, inf));
-  const LikelihoodData data = likelihood_data(measured);
+  std::vector<LikelihoodData> parts = {likelihood_data(problem.measured)};
+  for (std::size_t k = 0; k < problem.joint.size(); ++k) parts.push_back(likelihood_data(problem.joint[k].measured, k + 1));
+  const LikelihoodData data = joined(parts);
 
-  // Every run so far (the optimum's curve is the fit's own), for the surrogate of each pass's region.
-  std::vector<std::vector<double>> points = {x}, stresses = {stress_at_points(out.fitted_curve, data)};
+  // Every run so far (the optimum's curves are the fit's own), for the surrogate of each pass's region.
+  PointCurves fitted = {out.fitted_curve};
+  fitted.insert(fitted.end(), out.fitted_joint.begin(), out.fitted_joint.end());
+  std::vector<std::vector<double>> points = {x}, stresses = {stress_at_points(fitted, data)};
   PosteriorResult r;
   for (int pass = 0; pass < 2; ++pass) {
     const std::vector<std::vector<double>> design =
         latin_hypercube_over(region, std::size_t(spec.posterior_runs), kDesignSeed + std::uint64_t(pass));
-    for (const Curve& c : obj.curves_at(design, "posterior", r.runs + 1)) stresses.push_back(stress_at_points(c, data));
+    for (const PointCurves& c : obj.curves_at(design, "posterior", r.runs + 1))
+      stresses.push_back(stress_at_points(c, data));
     points.insert(points.end(), design.begin(), design.end());
     r.runs += int(design.size());
     std::vector<std::vector<double>> u, y;

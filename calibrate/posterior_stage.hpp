@@ -5,13 +5,14 @@
 // posterior fills less than a third of the region along some parameter, a second pass: as many runs over +-5 sd
 // around its mean, the surrogate refitted to the runs inside (a quadratic over mostly empty space would carry its
 // lack of fit there into the posterior). Then fresh runs at some of its samples check the surrogate where the
-// posterior puts its mass.
+// posterior puts its mass. With joint curves the surrogate covers every curve's points and each curve has its own
+// error model (posterior.hpp).
 #include "calibrate/calibration.hpp"
 #include "calibrate/objective.hpp"
 
 namespace aerobpm {
 
-PosteriorResult assess_posterior(Objective& obj, const CalibrationSpec& spec, const MeasuredCurve& measured,
+PosteriorResult assess_posterior(Objective& obj, const CalibrationSpec& spec, const CalibrationProblem& problem,
                                  const CalibrationResult& out);
 
 }  // namespace aerobpm

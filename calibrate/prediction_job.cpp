@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "calibrate/measured_curve.hpp"
+#include "calibrate/power_law_config.hpp"
 #include "experiments/compression_config.hpp"
 #include "experiments/model_file.hpp"
 #include "experiments/run_log.hpp"
@@ -21,11 +22,9 @@ namespace aerobpm {
 namespace {
 namespace fs = std::filesystem;
 
-// An aerogel is lighter than the solid it is made of (alginate about 1,600 kg/m^3): a density beyond that is a
-// typo or a wrong unit.
-constexpr ParamSpec kDensity{"density_kg_m3", 1.0, 0.1, 2000.0, "aerogel density of the target",
-                             "from its curve's header"};
-constexpr ParamSpec kReferenceDensity{"reference_density_kg_m3", 1.0, 0.1, 2000.0,
+constexpr ParamSpec kDensity{"density_kg_m3", 1.0, kAerogelDensity.min, kAerogelDensity.max,
+                             "aerogel density of the target", "from its curve's header"};
+constexpr ParamSpec kReferenceDensity{"reference_density_kg_m3", 1.0, kAerogelDensity.min, kAerogelDensity.max,
                                       "aerogel density the model was calibrated at",
                                       "from the header of the calibration's curve"};
 constexpr std::array<Field<PredictionConfig>, 3> kPrediction{{
@@ -37,47 +36,18 @@ constexpr std::array<Field<PredictionConfig>, 3> kPrediction{{
     {{"yield_stress_exponent", 1.0, -10.0, 10.0, "aerogel_stress_yield only: sigma_y scales with (E / E_ref)^this"},
      &PredictionConfig::yield_stress_exponent},
 }};
-// a and b when they are given, not fitted (b > 0: any aerogel's modulus rises with its density).
-constexpr std::array<Field<PowerLaw>, 2> kPowerLaw{{
-    {{"a", 1.0, -100.0, 100.0, "Eq. 1, ln E = a + b ln rho (E in MPa, rho in kg/m^3): the intercept"},
-     &PowerLaw::a},
-    {{"b", 1.0, 0.1, 20.0, "Eq. 1: the exponent of the density"}, &PowerLaw::b},
-}};
 constexpr std::array<Field<PredictionTarget>, 1> kTarget{{{kDensity, &PredictionTarget::density}}};
 
 // The keys that are not single numbers.
 constexpr KeyDoc kModel{"model", "path", "the calibrated model (fitted.toml of `aerobpm calibrate`)"};
-constexpr KeyDoc kData{"data", "path", "(density, modulus) CSV that a and b are fitted to (replaces a and b)"};
 constexpr KeyDoc kName{"name", "text", "the target's name in the files and the report"};
 constexpr KeyDoc kMeasuredCurve{"measured_curve", "path",
                                 "the target's measured curve: the Eq. 3 distance to it, its density header"};
-
-// The density in a curve's `# density_kg_m3 = ...` header (0 when there is none), inside kDensity's range.
-double density_from_curve(const std::string& path) {
-  const auto d = read_measured_curve(path).number("density_kg_m3");
-  if (d && !(*d >= kDensity.min && *d <= kDensity.max))
-    throw std::invalid_argument(fmt::format("{}: header density_kg_m3 = {} is outside the valid range [{}, {}]", path,
-                                            *d, kDensity.min, kDensity.max));
-  return d ? *d : 0.0;
-}
 
 // The density in the header of the curve the model was calibrated on ([fit] measured_curve of fitted.toml).
 double calibration_density(const std::string& model_file) {
   const ConfigTable fit = ConfigTable::load(model_file).table("fit");
   return fit.has("measured_curve") ? density_from_curve(fit.string("measured_curve")) : 0.0;
-}
-
-PowerLaw read_power_law(const ConfigTable& t, const std::string& base, PredictionConfig& c) {
-  PowerLaw law;
-  if (t.has(kData.key)) {
-    c.power_law_data = resolve_path(base, t.string(kData.key));
-    const DensityModulusData d = read_density_modulus(c.power_law_data);
-    const auto [lo, hi] = std::minmax_element(d.density.begin(), d.density.end());
-    if (lo != d.density.end()) c.data_densities = {*lo, *hi};
-    return fit_power_law(d.density, d.modulus_MPa);
-  }
-  t.read(kPowerLaw, law);
-  return law;
 }
 
 PredictionTarget read_target(const ConfigTable& g, const std::string& base) {
@@ -102,7 +72,8 @@ PredictionConfig read_prediction_config(const ConfigTable& root, const std::stri
   if (!fs::exists(c.model_file))
     t.fail(kModel.key,
            fmt::format("calibrated model '{}' does not exist (run `aerobpm calibrate` first)", c.model_file));
-  c.law = read_power_law(t.table("power_law"), base, c);
+  PowerLawConfig law = read_power_law_config(t.table("power_law"), base);
+  c.law = law.law, c.power_law_data = std::move(law.data), c.data_densities = law.data_densities;
   t.read(kPrediction, c);
   if (!t.has(kReferenceDensity.key)) c.reference_density = calibration_density(c.model_file);
   if (!(c.reference_density > 0.0))
@@ -131,8 +102,7 @@ PredictionConfig read_prediction_config(const ConfigTable& root, const std::stri
 std::string describe_prediction_keys() {
   std::vector<KeyRow> prediction = key_rows(kPrediction, PredictionConfig{});
   prediction.push_back(key_row(kModel, "(required, or --model)"));
-  std::vector<KeyRow> power_law = key_rows(kPowerLaw, PowerLaw{});
-  power_law.push_back(key_row(kData, "none: a and b"));
+  const std::vector<KeyRow> power_law = power_law_key_rows();
   std::vector<KeyRow> target = key_rows(kTarget, PredictionTarget{});
   target.push_back(key_row(kName, "(required)"));
   target.push_back(key_row(kMeasuredCurve, "none"));

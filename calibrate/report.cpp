@@ -12,6 +12,8 @@
 namespace aerobpm {
 
 namespace {
+constexpr std::size_t kReportGrid = 2001;  // the cost's default grid
+
 std::string params_text(const std::vector<std::string>& names, const std::vector<double>& v) {
   std::string s;
   for (std::size_t k = 0; k < names.size(); ++k) s += fmt::format("{}{} = {:.6g}", k ? ", " : "", names[k], v[k]);
@@ -240,6 +242,61 @@ std::string starts_markdown(const CalibrationResult& r) {
   }
   return md + "\n";
 }
+// A joint curve's columns in its file: as the measured curve's (stress against strain, or force against displacement).
+CurveColumns joint_columns(const JointCurve& j) {
+  if (j.measured.quantity == CurveQuantity::stress_strain) return {};
+  return {"displacement_mm", "force_N", "force_std_N", 1e3, 1.0};
+}
+const char* unit_of(const JointCurve& j) { return j.measured.quantity == CurveQuantity::stress_strain ? "MPa" : "N mm"; }
+double to_unit(const JointCurve& j) { return j.measured.quantity == CurveQuantity::stress_strain ? 1e-6 : 1e3; }
+const char* experiment_name(const JointCurve& j) {
+  return j.experiment == CurveExperiment::bending ? "bending" : "compression";
+}
+
+// Each joint curve's distance at the optimum: as fitted.toml tables, and as the report's table.
+std::string joint_toml(const CalibrationResult& r, const CalibrationProblem& p, std::size_t grid) {
+  std::string s;
+  for (std::size_t k = 0; k < p.joint.size() && k < r.fitted_joint.size(); ++k) {
+    const JointCurve& j = p.joint[k];
+    const CostTerms t = curve_distance(j.measured.curve, r.fitted_joint[k], grid);
+    s += fmt::format("\n[fit.joint.{}]\nexperiment = \"{}\"\nmeasured_curve = \"{}\"\ndensity_kg_m3 = {:.6g}\n"
+                     "modulus_ratio = {:.10g}\nweight = {:.6g}\nscale = {:.10g}\ndistance = {:.10g}  # {}\n"
+                     "relative_distance = {:.6g}\n",
+                     j.name, experiment_name(j), j.measured.path, j.density, j.modulus_ratio, j.weight, j.scale,
+                     t.total() * to_unit(j), unit_of(j), t.total() / curve_area(j.measured.curve, grid));
+    if (r.posterior && k + 1 < r.posterior->posterior.curves.size()) {  // its own error model in the posterior
+      const CurveErrorModel& e = r.posterior->posterior.curves[k + 1];
+      const bool stress = j.measured.quantity == CurveQuantity::stress_strain;
+      s += fmt::format("posterior_model_error_{} = {:.6g}\nposterior_autocorrelation = {:.4g}\n"
+                       "posterior_effective_points = {:.4g}\nposterior_data_points = {}\n",
+                       stress ? "MPa" : "N", e.model_error * (stress ? 1e-6 : 1.0), e.autocorrelation,
+                       e.effective_points, e.data_points);
+    }
+  }
+  return s;
+}
+
+std::string joint_markdown(const CalibrationResult& r, const CalibrationProblem& p, std::size_t grid) {
+  if (p.joint.empty()) return "";
+  std::string md = fmt::format(
+      "## Joint curves\n\nFitted together with `{}` (one bond law; moduli scaled by Eq. 1 to each curve's density): "
+      "the cost is that curve's Eq. 3 distance plus each curve's weight x its distance x (area under the measured "
+      "curve / area under its own).\n\n| curve | experiment | density (kg/m^3) | E / E_ref | weight | Eq. 3 distance | "
+      "/ its area | share of the cost |\n|---|---|---|---|---|---|---|---|\n",
+      p.measured.path);
+  const CostTerms main = curve_distance(p.measured.curve, r.fitted_curve, grid);
+  md += fmt::format("| `{}` | compression | | 1 | 1 | {:.4g} MPa | {:.4f} | {:.1f} % |\n", p.measured.path,
+                    main.total() * 1e-6, main.total() / r.measured_area, 100 * main.total() / r.best_cost.total());
+  for (std::size_t k = 0; k < p.joint.size() && k < r.fitted_joint.size(); ++k) {
+    const JointCurve& j = p.joint[k];
+    const CostTerms t = curve_distance(j.measured.curve, r.fitted_joint[k], grid);
+    md += fmt::format("| `{}` | {} | {:.4g} | {:.4g} | {:.3g} | {:.4g} {} | {:.4f} | {:.1f} % |\n", j.measured.path,
+                      experiment_name(j), j.density, j.modulus_ratio, j.weight, t.total() * to_unit(j), unit_of(j),
+                      t.total() / curve_area(j.measured.curve, grid), 100 * j.scale * t.total() / r.best_cost.total());
+  }
+  for (const JointCurve& j : p.joint) md += fmt::format("\n![{0}: measured and fitted](joint_{0}.png)\n", j.name);
+  return md + "\n";
+}
 }  // namespace
 
 CalibrationOutputs write_calibration_outputs(const std::string& dir, const CalibrationResult& r,
@@ -267,6 +324,7 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
   fitted += step1_and_starts_toml(r);
   fitted += uncertainty_toml(r);
   fitted += posterior_toml(r);
+  fitted += joint_toml(r, p, kReportGrid);
   OutputSet set;  // every file of the calibration's outputs replaced at once, or none
   set.write(o.fitted_toml, fitted);
   set.write(o.history_csv, history_csv(log, r.names));
@@ -276,6 +334,14 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
   o.fit_csv = fit.csv, o.fit_png = fit.png;
   plot_curves(set, fit.png, {{"measured", p.measured.path}, {"fitted (mean of specimens)", fit.csv}},
               fmt::format("calibration: {}{}", params_text(r.names, r.fitted), verdicts_text(r.intervals)));
+  for (std::size_t k = 0; k < p.joint.size() && k < r.fitted_joint.size(); ++k) {
+    const JointCurve& j = p.joint[k];
+    const std::string csv = path(("joint_" + j.name + ".csv").c_str()), png = path(("joint_" + j.name + ".png").c_str());
+    set.write(csv, curve_csv(r.fitted_joint[k], {"joint curve " + j.name + " at the optimum (mean of specimens)"},
+                             joint_columns(j)));
+    plot_curves(set, png, {{"measured", j.measured.path}, {"fitted (mean of specimens)", csv}},
+                fmt::format("joint curve {}: {}", j.name, params_text(r.names, r.fitted)));
+  }
   if (!run_python_script("plot_history.py", {set.staged(o.history_csv), set.external(o.cost_png)})) o.cost_png.clear();
   bool posterior_plotted = false;
   if (r.posterior) {
@@ -307,6 +373,7 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
                       "minimised over the other parameters, stays within the threshold below.\n\n",
                       100 * r.design_step) +
           replicate_markdown(r) + intervals_markdown(r.intervals, *r.optimum_noise, r.interval_threshold, r.interval_threshold_source);
+  md += joint_markdown(r, p, kReportGrid);
   md += posterior_markdown(r, posterior_plotted);
   md += warnings_markdown(warnings);
   md += "Files: `fitted.toml` (the model), `history.csv` (every evaluation), `fit.csv` / `fit.h5` / `fit.xdmf` (the "

@@ -61,7 +61,7 @@ TEST_CASE("posterior: the grid's mean, sd, 90 % interval and correlation are a l
   // First pass to learn the variances, then a region of +-7 sd around the least-squares point.
   Posterior first = grid_posterior(s, c.data, wide, wide.to_unit({0.5, -0.2}), {"a", "b"}, 0, 1, 101);
   Eigen::VectorXd w(60), y(60);
-  for (int i = 0; i < 60; ++i) w(i) = first.scale / first.variance[i], y(i) = c.data.stress[i] - c.offset(i);
+  for (int i = 0; i < 60; ++i) w(i) = first.weight[i] / first.variance[i], y(i) = c.data.stress[i] - c.offset(i);
   const Eigen::Matrix2d precision = c.jacobian.transpose() * w.asDiagonal() * c.jacobian;
   const Eigen::Vector2d mean = precision.ldlt().solve(c.jacobian.transpose() * w.asDiagonal() * y);
   const Eigen::Matrix2d cov = precision.inverse();
@@ -71,7 +71,7 @@ TEST_CASE("posterior: the grid's mean, sd, 90 % interval and correlation are a l
   const CurveSurrogate st = surrogate_of(c, tight);
   // sigma_m and rho fixed as in the first pass: taken at the same optimum.
   const Posterior p = grid_posterior(st, c.data, tight, tight.to_unit({0.5, -0.2}), {"a", "b"}, 20000, 7, 201);
-  REQUIRE(p.scale == Approx(first.scale).epsilon(1e-9));
+  REQUIRE(p.weight[0] == Approx(first.weight[0]).epsilon(1e-9));
   CHECK(p.parameters[0].mean == Approx(mean(0)).margin(0.01 * sd0));
   CHECK(p.parameters[1].mean == Approx(mean(1)).margin(0.01 * sd1));
   CHECK(p.parameters[0].sd == Approx(sd0).epsilon(0.01));
