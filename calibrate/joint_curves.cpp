@@ -37,9 +37,8 @@ CurveExperiment read_experiment(const ConfigTable& g) {
   g.fail(kExperiment.key, fmt::format("'{}' is not an experiment; the experiments: compression, bending", e));
 }
 
-// The curve's density and its modulus ratio by Eq. 1 (the power law read the first time a density differs).
-void set_density(JointCurve& j, JointCurves& joint, const ConfigTable& calibration, const ConfigTable& g,
-                 const std::string& base, bool& law_read) {
+// The curve's density and its modulus ratio by Eq. 1.
+void set_density(JointCurve& j, JointCurves& joint, const ConfigTable& calibration, const ConfigTable& g) {
   j.density = j.measured.number(std::string(kAerogelDensity.key)).value_or(joint.reference_density);
   if (!(j.density >= kAerogelDensity.min && j.density <= kAerogelDensity.max))
     g.fail(kMeasuredCurve.key, fmt::format("{}: density_kg_m3 = {} is outside [{}, {}] (or neither it nor the measured "
@@ -53,7 +52,6 @@ void set_density(JointCurve& j, JointCurves& joint, const ConfigTable& calibrati
     g.fail(kMeasuredCurve.key, fmt::format("{} is at {} kg/m^3, the measured curve at {} kg/m^3: give Eq. 1 as "
                                            "[calibration.power_law] (data = \"modulus_vs_density.csv\", or a and b)",
                                            j.measured.path, j.density, joint.reference_density));
-  if (!law_read) joint.power_law = read_power_law_config(calibration.table("power_law"), base), law_read = true;
   j.modulus_ratio = joint.power_law.law.ratio(j.density, joint.reference_density);
 }
 }  // namespace
@@ -62,7 +60,7 @@ JointCurves read_joint_curves(const ConfigTable& calibration, const std::string&
                               const CompressionSpec& compression, std::size_t cost_grid) {
   JointCurves joint;
   joint.reference_density = measured.number(std::string(kAerogelDensity.key)).value_or(0.0);
-  bool law_read = false;
+  if (calibration.has("power_law")) joint.power_law = read_power_law_config(calibration.table("power_law"), base);
   const double reference_area = curve_area(measured.curve, cost_grid);
   for (const ConfigTable& g : calibration.tables("curve")) {
     JointCurve j;
@@ -71,9 +69,7 @@ JointCurves read_joint_curves(const ConfigTable& calibration, const std::string&
     const std::string path = resolve_path(base, g.string(kMeasuredCurve.key));
     if (!std::filesystem::exists(path)) g.fail(kMeasuredCurve.key, fmt::format("file '{}' does not exist", path));
     if (bending) j.bending = read_bending_spec(g);
-    const bool unload = bending ? j.bending.unload : compression.unload;
-    j.measured = read_measured_curve(path, unload ? RequiredBranches::both : RequiredBranches::loading);
-    if (!unload) j.measured.curve.unload = {};
+    j.measured = read_measured_curve(path, RequiredBranches::loading);
     const CurveQuantity expected = bending ? CurveQuantity::force_displacement : CurveQuantity::stress_strain;
     if (j.measured.quantity != expected)
       g.fail(kMeasuredCurve.key, fmt::format("{} holds {}, but the curve's experiment is {}", path,
@@ -81,23 +77,32 @@ JointCurves read_joint_curves(const ConfigTable& calibration, const std::string&
                                                  ? "stress against strain (a compression curve)"
                                                  : "force against displacement (a bending curve)",
                                              bending ? "bending" : "compression"));
+    const bool unload = bending ? j.bending.unload : compression.unload;
+    if (unload && j.measured.curve.unload.size() < 2)
+      g.fail(kMeasuredCurve.key, fmt::format("{} has no unloading branch (2 'unload' rows or more), but the {} test "
+                                             "unloads ({} unload = true)", path, bending ? "bending" : "compression",
+                                             bending ? "[calibration.curve.bending]" : "[compression]"));
+    if (!unload) j.measured.curve.unload = {};
     g.read(kCurve, j);
     j.name = stem(path);
     for (const JointCurve& other : joint.curves)
       if (other.name == j.name)
         g.fail(kMeasuredCurve.key, fmt::format("'{}' would write the same files as the curve '{}': give every curve a "
                                                "file name of its own", path, other.measured.path));
-    set_density(j, joint, calibration, g, base, law_read);
+    set_density(j, joint, calibration, g);
     const double area = curve_area(j.measured.curve, cost_grid);
     if (!(area > 0.0)) g.fail(kMeasuredCurve.key, fmt::format("{}: the area under the curve is zero", path));
     j.scale = j.weight * reference_area / area;
     if (bending) {
-      j.source = read_specimen_source(g, base);
       const double largest = j.measured.curve.load.strain.back();
       if (j.bending.max_displacement + 0.5 * j.bending.spacing < largest)
         g.table(kBending.key).fail("max_displacement_mm",
                                    fmt::format("{} mm is below the largest displacement {} mm of {}",
                                                j.bending.max_displacement * 1e3, largest * 1e3, path));
+      if (!g.has(kSpecimen.key))
+        g.fail(kSpecimen.key, "a bending curve needs its own specimens: give [calibration.curve.specimen] with config "
+                              "and seeds (or files), as a bending config's [specimen]");
+      j.source = read_specimen_source(g, base);
     } else {
       j.compression = compression;
       j.compression.punch_speed *= std::sqrt(j.modulus_ratio);

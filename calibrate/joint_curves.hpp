@@ -44,7 +44,7 @@ struct JointCurve {
 };
 
 struct JointCurves {
-  PowerLawConfig power_law;  // read only when a curve's density differs from the measured curve's
+  PowerLawConfig power_law;  // the paper's a and b unless [calibration.power_law] is given (needed for other densities)
   double reference_density = 0.0;
   std::vector<JointCurve> curves;
 };

@@ -53,6 +53,7 @@ aerobpm_test_program(calibrate_tests
   calibrate/test_global_design.cpp
   calibrate/test_inputs.cpp
   calibrate/test_jobs.cpp
+  calibrate/test_joint_curves.cpp
   calibrate/test_measured_curve.cpp
   calibrate/test_modulus_step.cpp
   calibrate/test_optimizer.cpp

@@ -236,6 +236,34 @@ calibrate_with fewposterior.toml 's/^posterior_runs = .*/posterior_runs = 8/'
 expect 1 "fewposterior.toml.*posterior_runs.*8 runs cannot fit the posterior's quadratic in 3 parameters: it needs at least 9" \
   "too few posterior runs for its quadratic" -- "$aerobpm" calibrate fewposterior.toml -o "cal$cases"
 calibrate_with ok_cal.toml 's/x/x/'
+# --- joint calibration: further curves
+printf 'displacement_mm,force_N,branch\n0,0,load\n1,2,load\n2,3,load\n' > bend_curve.csv
+calibrate_with joint_density.toml 's/x/x/' '[[calibration.curve]]' "measured_curve = \"$src/configs/curves/alginate_1gL.csv\""
+expect 1 "joint_density.toml.*\[calibration.curve\[0\]\] measured_curve.*is at 53 kg/m\^3, the measured curve at 66.3 kg/m\^3: give Eq. 1 as \[calibration.power_law\]" \
+  "a joint curve at another density without Eq. 1" -- "$aerobpm" calibrate joint_density.toml -o "cal$cases"
+calibrate_with joint_kind.toml 's/x/x/' '[[calibration.curve]]' "measured_curve = \"$work/bend_curve.csv\""
+expect 1 "joint_kind.toml.*measured_curve.*holds force against displacement \(a bending curve\), but the curve's experiment is compression" \
+  "a bending curve named as a compression" -- "$aerobpm" calibrate joint_kind.toml -o "cal$cases"
+calibrate_with joint_experiment.toml 's/x/x/' '[[calibration.curve]]' 'experiment = "tension"' \
+  "measured_curve = \"$work/bend_curve.csv\""
+expect 1 "joint_experiment.toml.*experiment.*'tension' is not an experiment; the experiments: compression, bending" \
+  "an unknown experiment" -- "$aerobpm" calibrate joint_experiment.toml -o "cal$cases"
+calibrate_with joint_twice.toml 's/x/x/' '[calibration.power_law]' 'b = 3.11' \
+  '[[calibration.curve]]' "measured_curve = \"$src/configs/curves/alginate_1gL.csv\"" \
+  '[[calibration.curve]]' "measured_curve = \"$src/configs/curves/alginate_1gL.csv\""
+expect 1 "joint_twice.toml.*would write the same files as the curve" "the same joint curve twice" -- \
+  "$aerobpm" calibrate joint_twice.toml -o "cal$cases"
+calibrate_with joint_beam.toml 's/x/x/' '[[calibration.curve]]' 'experiment = "bending"' \
+  "measured_curve = \"$work/bend_curve.csv\""
+expect 1 "joint_beam.toml.*a bending curve needs its own specimens" "a bending curve without its specimens" -- \
+  "$aerobpm" calibrate joint_beam.toml -o "cal$cases"
+calibrate_with joint_far.toml 's/x/x/' '[[calibration.curve]]' 'experiment = "bending"' \
+  "measured_curve = \"$work/bend_curve.csv\"" '[calibration.curve.bending]' 'max_displacement_mm = 1.0'
+expect 1 "joint_far.toml.*max_displacement_mm.*1 mm is below the largest displacement 2 mm" \
+  "a bending protocol shorter than its curve" -- "$aerobpm" calibrate joint_far.toml -o "cal$cases"
+calibrate_with joint_missing.toml 's/x/x/' '[[calibration.curve]]' 'measured_curve = "nowhere.csv"'
+expect 1 "joint_missing.toml.*\[calibration.curve\[0\]\] measured_curve.*nowhere.csv' does not exist" "a joint curve file missing" -- \
+  "$aerobpm" calibrate joint_missing.toml -o "cal$cases"
 calibrate_with foldercurve.toml "s|^measured_curve = .*|measured_curve = \"$work\"|"
 expect 1 "$work: is a folder, not a curve file" "a measured curve that is a folder" -- "$aerobpm" calibrate foldercurve.toml -o "cal$cases"
 expect 1 "no_model.toml.*\[model\]" "--start file without [model]" -- "$aerobpm" calibrate ok_cal.toml --start no_model.toml -o "cal$cases"

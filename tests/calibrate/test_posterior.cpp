@@ -125,6 +125,51 @@ TEST_CASE("posterior: the model error and the residuals' autocorrelation are rec
   CHECK(branch_autocorrelation(z, unloading) < 0.03);
 }
 
+TEST_CASE("posterior: joint curves each get their own model error and correlation, and weigh by their own N_eff",
+          "[posterior]") {
+  // Two curves, 2,000 points each, one in MPa, the other a thousand times smaller, their residuals drawn with
+  // sigma_m 2e5 Pa and rho 0.8 on the first, 50 Pa and white on the second; the model's curves do not depend on
+  // u (a surrogate of constant curves), so the residuals at the optimum are the draws.
+  std::mt19937_64 gen(5);
+  std::normal_distribution<double> normal;
+  const std::size_t n = 2000;
+  std::vector<LikelihoodData> parts(2);
+  std::vector<double> model;
+  double prev = 0.0;
+  for (std::size_t c = 0; c < 2; ++c) {
+    parts[c].curves = c + 1;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double s = (c == 0 ? 1e6 : 1e3) * std::sin(1e-3 * double(i));
+      prev = c == 0 ? 0.8 * prev + std::sqrt(1 - 0.64) * normal(gen) : normal(gen);
+      parts[c].strain.push_back(1e-4 * double(i)), parts[c].unloading.push_back(false), parts[c].curve.push_back(c);
+      parts[c].stress.push_back(s + (c == 0 ? 2e5 : 50.0) * prev), parts[c].standard_error.push_back(0.0);
+      model.push_back(s);
+    }
+  }
+  const LikelihoodData data = joined(parts);
+  REQUIRE(data.curves == 2);
+  REQUIRE(data.stress.size() == 2 * n);
+  const CurveSurrogate flat({{-1.0}, {0.0}, {1.0}}, {model, model, model});
+  const PosteriorRegion region{{0.0}, {1.0}, {0.0}, {1.0}};
+  const Posterior p = grid_posterior(flat, data, region, {0.0}, {"a"}, 0, 1, 11);
+  REQUIRE(p.curves.size() == 2);
+  CHECK(p.curves[0].model_error == Approx(2e5).epsilon(0.1));
+  CHECK(p.curves[1].model_error == Approx(50.0).epsilon(0.05));
+  CHECK(p.curves[0].autocorrelation == Approx(0.8).margin(0.03));
+  CHECK(p.curves[1].autocorrelation < 0.06);
+  CHECK(p.curves[0].data_points == n);
+  CHECK(p.model_error == p.curves[0].model_error);  // the measured curve's, as without joint curves
+  // Each point counts by its own curve's N_eff / N.
+  CHECK(p.weight[0] == Approx(p.curves[0].effective_points / double(n)));
+  CHECK(p.weight[n] == Approx(p.curves[1].effective_points / double(n)));
+  CHECK(p.weight[n] > 5 * p.weight[0]);
+  // A point is read on its own curve.
+  const Curve a{{{0.0, 1.0}, {0.0, 1.0}, {}}, {}}, b{{{0.0, 1.0}, {0.0, 7.0}, {}}, {}};
+  LikelihoodData two;
+  two.strain = {0.5, 0.5}, two.unloading = {false, false}, two.curve = {0, 1}, two.curves = 2;
+  CHECK(stress_at_points(std::vector<Curve>{a, b}, two) == std::vector<double>{0.5, 3.5});
+}
+
 TEST_CASE("posterior: the surrogate is exact on a quadratic; the region follows the profile, inside the box",
           "[posterior]") {
   const auto f = [](const std::vector<double>& u) {
