@@ -91,6 +91,14 @@ add_test(NAME "calibration with CMA-ES: killed inside a generation and restarted
 set_tests_properties("calibration with CMA-ES: killed inside a generation and restarted, it ends like an uninterrupted run"
                      PROPERTIES TIMEOUT 600)
 
+if(AEROBPM_PYTHON)  # the driver is a Python script (tomllib: Python >= 3.11)
+  set(joint_test "joint calibration: at four known points the truth inside the 90 % intervals, each added curve (1 g/L, bending) narrowing or keeping them")
+  add_test(NAME "${joint_test}"
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/calibrate/joint_determines.py
+                   $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/joint_determines)
+  set_tests_properties("${joint_test}" PROPERTIES LABELS slow TIMEOUT 7200 RUN_SERIAL TRUE)
+endif()
+
 add_test(NAME "study: a row per setting, errors against the reference, resumes without rerunning, partial report"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibrate/study_test.sh $<TARGET_FILE:aerobpm>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/study_small.toml)

@@ -3,8 +3,10 @@
 #include <catch2/catch.hpp>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 
+#include "calibrate/calibration_job.hpp"
 #include "calibrate/joint_curves.hpp"
 #include "calibrate/objective.hpp"
 #include "calibrate/prediction.hpp"
@@ -107,4 +109,28 @@ TEST_CASE("joint curves: the cost is the measured curve's distance plus each cur
   // The log answers a repeated point without a run.
   CHECK(obj.cost_at(x, "simplex", 3).logged_as == "simplex");
   std::filesystem::remove(log_path);
+}
+
+TEST_CASE("joint curves: the shipped joint config has each curve at its density, moduli and punch speed by Eq. 1",
+          "[joint]") {
+  const std::string src = AEROBPM_SOURCE_DIR;
+  const CalibrationJob job = read_calibration_job(src + "/configs/calibration/alginate_joint_cg1k.toml");
+  REQUIRE(job.joint.curves.size() == 2);
+  CHECK(job.joint.reference_density == 66.3);
+  const PowerLaw& law = job.joint.power_law.law;
+  CHECK(law.points > 10);
+  const double area = curve_area(job.measured.curve);
+  for (const auto& [k, rho] : {std::pair{0, 53.0}, std::pair{1, 46.5}}) {
+    const JointCurve& c = job.joint.curves[std::size_t(k)];
+    CHECK(c.experiment == CurveExperiment::compression);
+    CHECK(c.density == rho);
+    CHECK(c.modulus_ratio == Approx(std::pow(rho / 66.3, law.b)).epsilon(1e-12));
+    CHECK(c.modulus_ratio < 1.0);
+    CHECK(c.compression.punch_speed == Approx(job.compression.punch_speed * std::sqrt(c.modulus_ratio)));
+    CHECK(c.scale == Approx(area / curve_area(c.measured.curve)));
+  }
+  // The log's fingerprint covers the curves' and the Eq. 1 data's bytes.
+  std::size_t hashed = 0;
+  for (const LogInput& in : job.inputs) hashed += in.role == "joint_curve" || in.role == "power_law_data";
+  CHECK(hashed == 3);
 }
