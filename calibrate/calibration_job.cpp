@@ -133,6 +133,13 @@ CalibrationJobResult run_calibration_job(const CalibrationJob& job, const Ranks&
                spec.fit.size());
   CalibrationJobResult out;
   out.result = calibrate(problem, spec, log, ranks);
+  for (std::size_t k = 0; k < problem.joint.size() && k < out.result.fitted_joint.size(); ++k) {
+    const JointCurve& j = problem.joint[k];
+    out.joint.push_back({j.name, j.experiment == CurveExperiment::bending ? "bending" : "compression", j.measured.path,
+                         j.density, j.modulus_ratio, j.weight, j.scale,
+                         curve_distance(j.measured.curve, out.result.fitted_joint[k], spec.cost_grid),
+                         out.result.fitted_joint[k]});
+  }
   out.history = log.entries();
   out.parameters = columns;
   ranks.on_root([&] {

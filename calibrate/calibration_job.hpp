@@ -46,8 +46,17 @@ void check_covers_curve(const ConfigTable& root, const CompressionSpec& compress
 // another fingerprint is not replayed.
 std::string calibration_fingerprint(const CalibrationJob& job);
 
+// A joint curve at the optimum: what it is, its Eq. 3 distance (its own units) and the fitted curve.
+struct JointFit {
+  std::string name, experiment, measured_curve;
+  double density = 0.0, modulus_ratio = 1.0, weight = 1.0, scale = 1.0;
+  CostTerms distance;
+  Curve curve;
+};
+
 struct CalibrationJobResult {
   CalibrationResult result;
+  std::vector<JointFit> joint;          // per [[calibration.curve]], in order
   CalibrationOutputs files;
   std::vector<Evaluation> history;      // every row of the evaluation log, replayed ones included
   std::vector<std::string> parameters;  // the names of each row's params (log_columns)

@@ -39,11 +39,12 @@ CurveExperiment read_experiment(const ConfigTable& g) {
 
 // The curve's density and its modulus ratio by Eq. 1.
 void set_density(JointCurve& j, JointCurves& joint, const ConfigTable& calibration, const ConfigTable& g) {
-  j.density = j.measured.number(std::string(kAerogelDensity.key)).value_or(joint.reference_density);
+  const std::optional<double> own = j.measured.number(std::string(kAerogelDensity.key));
+  j.density = own.value_or(joint.reference_density);
+  if (!own) return;  // without a header: at the measured curve's density
   if (!(j.density >= kAerogelDensity.min && j.density <= kAerogelDensity.max))
-    g.fail(kMeasuredCurve.key, fmt::format("{}: density_kg_m3 = {} is outside [{}, {}] (or neither it nor the measured "
-                                           "curve has a density header)", j.measured.path, j.density,
-                                           kAerogelDensity.min, kAerogelDensity.max));
+    g.fail(kMeasuredCurve.key, fmt::format("{}: header density_kg_m3 = {} is outside [{}, {}]", j.measured.path,
+                                           j.density, kAerogelDensity.min, kAerogelDensity.max));
   if (j.density == joint.reference_density) return;
   if (!(joint.reference_density > 0.0))
     g.fail(kMeasuredCurve.key, fmt::format("{} is at {} kg/m^3, but the calibration's measured curve has no "

@@ -128,6 +128,18 @@ void bind_results(py::module_& m) {
                              "the posterior (dict: parameters with mean, median, sd, lower_90, upper_90, region; "
                              "correlation; model_error (Pa); samples), or None")
       .def_property_readonly("fitted_curve", [](const CalibrationJobResult& r) { return r.result.fitted_curve; })
+      .def_property_readonly("joint", [](const CalibrationJobResult& r) {
+        py::list l;
+        for (const JointFit& j : r.joint) {
+          py::dict d;
+          d["name"] = j.name, d["experiment"] = j.experiment, d["measured_curve"] = j.measured_curve;
+          d["density"] = j.density, d["modulus_ratio"] = j.modulus_ratio, d["weight"] = j.weight;
+          d["scale"] = j.scale, d["distance"] = j.distance, d["curve"] = j.curve;
+          l.append(d);
+        }
+        return l;
+      }, "per [[calibration.curve]]: name, experiment, measured_curve, density (kg/m^3), modulus_ratio, weight, "
+         "scale, distance (CostTerms, the curve's own SI units) and the fitted curve")
       .def_property_readonly("history", [](const CalibrationJobResult& r) { return history_dict(r.history, r.parameters); },
                              "every evaluation of the log (log.csv) as columns")
       .def_property_readonly("files", [](const CalibrationJobResult& r) { return files_dict(r.files); })

@@ -160,7 +160,7 @@ endif()
 # The Python module's tests (tests/python, pytest under the interpreter the module is built for), one CTest
 # test per file; they compare with the command line's own outputs.
 if(AEROBPM_PYTHON)
-  foreach(area errors specimens compress cost posterior leaks examples)
+  foreach(area errors specimens compress cost posterior joint leaks examples)
     set(name "python: tests/python/test_${area}.py")
     add_test(NAME "${name}" COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${area}.py)
