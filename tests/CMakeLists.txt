@@ -91,6 +91,12 @@ add_test(NAME "calibration with CMA-ES: killed inside a generation and restarted
 set_tests_properties("calibration with CMA-ES: killed inside a generation and restarted, it ends like an uninterrupted run"
                      PROPERTIES TIMEOUT 600)
 
+add_test(NAME "joint calibration: killed and restarted, it resumes and ends like an uninterrupted run"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibrate/resume_test.sh $<TARGET_FILE:aerobpm>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/calibrate_resume_joint.toml)
+set_tests_properties("joint calibration: killed and restarted, it resumes and ends like an uninterrupted run"
+                     PROPERTIES LABELS slow TIMEOUT 1200)
+
 if(AEROBPM_PYTHON)  # the driver is a Python script (tomllib: Python >= 3.11)
   set(joint_test "joint calibration: at four known points the truth inside the 90 % intervals, each added curve (1 g/L, bending) narrowing or keeping them")
   add_test(NAME "${joint_test}"
