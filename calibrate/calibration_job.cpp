@@ -123,6 +123,7 @@ CalibrationJobResult run_calibration_job(const CalibrationJob& job, const Ranks&
   check_punch_speed(c.root, problem.specimens, problem.model, problem.compression);
   JointCurves joint = job.joint;
   make_joint_specimens(joint, c.root.table("calibration"), problem.model);
+  for (JointCurve& j : joint.curves) j.compression.unstable_retries = spec.unstable_retries;
   problem.joint = std::move(joint.curves);
   for (const JointCurve& j : problem.joint)
     spdlog::info("jointly with {} ({}, {:.4g} kg/m^3: moduli x {:.4g}; weight {}, its distance x {:.4g})",

@@ -81,6 +81,9 @@ ProfileJob read_profile_job(const std::string& path, const ExperimentOverrides& 
   const ConfigTable& root = job.config.root;
   job.compression = read_compression_spec(root);
   job.calibration = read_calibration_config(root, job.config.model.bond_law, job.config.base_dir);
+  if (const ConfigTable t = root.table("calibration"); t.has("curve"))
+    t.fail("curve", "profile computes the cost of the measured curve alone: a joint calibration's curves are not "
+                    "profiled (remove the [[calibration.curve]] tables, or profile a config without them)");
   root.finish();
   check_covers_curve(root, job.compression, read_measured_curve(job.calibration.measured_curve));
   check_profile_steps(job.config.model, job.calibration.spec.fit, job.steps);

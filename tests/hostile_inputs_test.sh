@@ -261,6 +261,8 @@ calibrate_with joint_far.toml 's/x/x/' '[[calibration.curve]]' 'experiment = "be
   "measured_curve = \"$work/bend_curve.csv\"" '[calibration.curve.bending]' 'max_displacement_mm = 1.0'
 expect 1 "joint_far.toml.*max_displacement_mm.*1 mm is below the largest displacement 2 mm" \
   "a bending protocol shorter than its curve" -- "$aerobpm" calibrate joint_far.toml -o "cal$cases"
+expect 1 "joint_twice.toml.*\\[calibration\\] curve.*profile computes the cost of the measured curve alone" \
+  "profile of a joint calibration" -- "$aerobpm" profile joint_twice.toml -o "prof$cases"
 calibrate_with joint_missing.toml 's/x/x/' '[[calibration.curve]]' 'measured_curve = "nowhere.csv"'
 expect 1 "joint_missing.toml.*\[calibration.curve\[0\]\] measured_curve.*nowhere.csv' does not exist" "a joint curve file missing" -- \
   "$aerobpm" calibrate joint_missing.toml -o "cal$cases"
