@@ -6,7 +6,8 @@
 //           is then proportional to E_b). By default this E_b is only the reference: step 2 gives every law it
 //           evaluates its own E_b, from that law's modulus in the same window (modulus_per_law).
 //   Step 2: the search over the bond law parameters (eps_y, beta, alpha) within bounds, minimising the Eq. 3 cost
-//           of the full load/unload curve averaged over K specimens with fixed seeds; by default in stages (the
+//           of the full load/unload curve averaged over K specimens with fixed seeds (with joint curves, plus
+//           each one's scaled distance: joint_curves.hpp); by default in stages (the
 //           loading parameters against the loading branch with alpha held, then alpha, then all). Each stage: a
 //           global design (a Latin hypercube over the box), then a search from the configured start and from the
 //           best design points by the configured method (optimizer.hpp: Nelder-Mead with restarts as in the

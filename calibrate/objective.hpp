@@ -1,6 +1,6 @@
 #pragma once
 // The cost of the fitted parameters as step 2 and the assessment after it see it (calibration.hpp): the Eq. 3
-// cost at a point, from the log when it holds it, else simulated (or taken from a batch computed ahead) and
+// cost at a point (of the measured curve, plus the joint curves' scaled distances: joint_curves.hpp), from the log when it holds it, else simulated (or taken from a batch computed ahead) and
 // logged; the best point of the search so far, and the search's budget of evaluations.
 #include <limits>
 #include <map>
@@ -61,7 +61,8 @@ class Objective {
   // fitted point is the simplex's whatever the assessment around it finds.
   double extra_cost(const std::vector<double>& x, const std::string& stage, int index, int of);
   Cost cost_at(const std::vector<double>& x, const std::string& stage, int index);
-  // The mean curves at xs, simulated as one batch spread over the ranks whether or not the log holds their costs
+  // The mean curves at xs (the measured curve's and each joint curve's), simulated as one batch spread over the
+  // ranks whether or not the log holds their costs
   // (it keeps no curves: a resumed calibration runs them again, to the same bits); each point the log does not
   // hold yet is logged under `stage`, numbered from first_index.
   std::vector<PointCurves> curves_at(const std::vector<std::vector<double>>& xs, const std::string& stage,
