@@ -1,7 +1,8 @@
 #pragma once
 // The cost of the fitted parameters as step 2 and the assessment after it see it (calibration.hpp): the Eq. 3
-// cost at a point (of the measured curve, plus the joint curves' scaled distances: joint_curves.hpp), from the log when it holds it, else simulated (or taken from a batch computed ahead) and
-// logged; the best point of the search so far, and the search's budget of evaluations.
+// cost at a point (of the measured curve, plus the joint curves' scaled distances: joint_curves.hpp), from the
+// log when it holds it, else simulated (or taken from a batch computed ahead) and logged; the best point of the
+// search so far, and the search's budget of evaluations.
 #include <limits>
 #include <map>
 #include <optional>
