@@ -55,6 +55,55 @@ void set_density(JointCurve& j, JointCurves& joint, const ConfigTable& calibrati
                                            j.measured.path, j.density, joint.reference_density));
   j.modulus_ratio = joint.power_law.law.ratio(j.density, joint.reference_density);
 }
+
+// A curve table's experiment, measured curve (its quantity and branches checked against the experiment) and weight.
+JointCurve read_curve(const ConfigTable& g, const std::string& base, const CompressionSpec& compression) {
+  JointCurve j;
+  j.experiment = read_experiment(g);
+  const bool bending = j.experiment == CurveExperiment::bending;
+  const std::string path = resolve_path(base, g.string(kMeasuredCurve.key));
+  if (!std::filesystem::exists(path)) g.fail(kMeasuredCurve.key, fmt::format("file '{}' does not exist", path));
+  if (bending) j.bending = read_bending_spec(g);
+  j.measured = read_measured_curve(path, RequiredBranches::loading);
+  const CurveQuantity expected = bending ? CurveQuantity::force_displacement : CurveQuantity::stress_strain;
+  if (j.measured.quantity != expected)
+    g.fail(kMeasuredCurve.key, fmt::format("{} holds {}, but the curve's experiment is {}", path,
+                                           j.measured.quantity == CurveQuantity::stress_strain
+                                               ? "stress against strain (a compression curve)"
+                                               : "force against displacement (a bending curve)",
+                                           bending ? "bending" : "compression"));
+  const bool unload = bending ? j.bending.unload : compression.unload;
+  if (unload && j.measured.curve.unload.size() < 2)
+    g.fail(kMeasuredCurve.key, fmt::format("{} has no unloading branch (2 'unload' rows or more), but the {} test "
+                                           "unloads ({} unload = true)", path, bending ? "bending" : "compression",
+                                           bending ? "[calibration.curve.bending]" : "[compression]"));
+  if (!unload) j.measured.curve.unload = {};
+  g.read(kCurve, j);
+  j.name = stem(path);
+  return j;
+}
+
+// How curve j is run: a bending curve by its own protocol and specimens, a compression curve by the calibration's
+// [compression] at the punch speed of its density; either must reach the curve's end.
+void read_run(JointCurve& j, const ConfigTable& g, const std::string& base, const CompressionSpec& compression) {
+  const double largest = j.measured.curve.load.strain.back();
+  if (j.experiment == CurveExperiment::compression) {
+    j.compression = compression;
+    j.compression.punch_speed *= std::sqrt(j.modulus_ratio);
+    if (compression.max_strain + 0.5 * compression.strain_spacing < largest)
+      g.fail(kMeasuredCurve.key, fmt::format("its largest strain {} is beyond [compression] max_strain {}", largest,
+                                             compression.max_strain));
+    return;
+  }
+  if (j.bending.max_displacement + 0.5 * j.bending.spacing < largest)
+    g.table(kBending.key).fail("max_displacement_mm", fmt::format("{} mm is below the largest displacement {} mm of {}",
+                                                                  j.bending.max_displacement * 1e3, largest * 1e3,
+                                                                  j.measured.path));
+  if (!g.has(kSpecimen.key))
+    g.fail(kSpecimen.key, "a bending curve needs its own specimens: give [calibration.curve.specimen] with config "
+                          "and seeds (or files), as a bending config's [specimen]");
+  j.source = read_specimen_source(g, base);
+}
 }  // namespace
 
 JointCurves read_joint_curves(const ConfigTable& calibration, const std::string& base, const MeasuredCurve& measured,
@@ -64,53 +113,16 @@ JointCurves read_joint_curves(const ConfigTable& calibration, const std::string&
   if (calibration.has("power_law")) joint.power_law = read_power_law_config(calibration.table("power_law"), base);
   const double reference_area = curve_area(measured.curve, cost_grid);
   for (const ConfigTable& g : calibration.tables("curve")) {
-    JointCurve j;
-    j.experiment = read_experiment(g);
-    const bool bending = j.experiment == CurveExperiment::bending;
-    const std::string path = resolve_path(base, g.string(kMeasuredCurve.key));
-    if (!std::filesystem::exists(path)) g.fail(kMeasuredCurve.key, fmt::format("file '{}' does not exist", path));
-    if (bending) j.bending = read_bending_spec(g);
-    j.measured = read_measured_curve(path, RequiredBranches::loading);
-    const CurveQuantity expected = bending ? CurveQuantity::force_displacement : CurveQuantity::stress_strain;
-    if (j.measured.quantity != expected)
-      g.fail(kMeasuredCurve.key, fmt::format("{} holds {}, but the curve's experiment is {}", path,
-                                             j.measured.quantity == CurveQuantity::stress_strain
-                                                 ? "stress against strain (a compression curve)"
-                                                 : "force against displacement (a bending curve)",
-                                             bending ? "bending" : "compression"));
-    const bool unload = bending ? j.bending.unload : compression.unload;
-    if (unload && j.measured.curve.unload.size() < 2)
-      g.fail(kMeasuredCurve.key, fmt::format("{} has no unloading branch (2 'unload' rows or more), but the {} test "
-                                             "unloads ({} unload = true)", path, bending ? "bending" : "compression",
-                                             bending ? "[calibration.curve.bending]" : "[compression]"));
-    if (!unload) j.measured.curve.unload = {};
-    g.read(kCurve, j);
-    j.name = stem(path);
+    JointCurve j = read_curve(g, base, compression);
     for (const JointCurve& other : joint.curves)
       if (other.name == j.name)
         g.fail(kMeasuredCurve.key, fmt::format("'{}' would write the same files as the curve '{}': give every curve a "
-                                               "file name of its own", path, other.measured.path));
+                                               "file name of its own", j.measured.path, other.measured.path));
     set_density(j, joint, calibration, g);
     const double area = curve_area(j.measured.curve, cost_grid);
-    if (!(area > 0.0)) g.fail(kMeasuredCurve.key, fmt::format("{}: the area under the curve is zero", path));
+    if (!(area > 0.0)) g.fail(kMeasuredCurve.key, fmt::format("{}: the area under the curve is zero", j.measured.path));
     j.scale = j.weight * reference_area / area;
-    if (bending) {
-      const double largest = j.measured.curve.load.strain.back();
-      if (j.bending.max_displacement + 0.5 * j.bending.spacing < largest)
-        g.table(kBending.key).fail("max_displacement_mm",
-                                   fmt::format("{} mm is below the largest displacement {} mm of {}",
-                                               j.bending.max_displacement * 1e3, largest * 1e3, path));
-      if (!g.has(kSpecimen.key))
-        g.fail(kSpecimen.key, "a bending curve needs its own specimens: give [calibration.curve.specimen] with config "
-                              "and seeds (or files), as a bending config's [specimen]");
-      j.source = read_specimen_source(g, base);
-    } else {
-      j.compression = compression;
-      j.compression.punch_speed *= std::sqrt(j.modulus_ratio);
-      if (compression.max_strain + 0.5 * compression.strain_spacing < j.measured.curve.load.strain.back())
-        g.fail(kMeasuredCurve.key, fmt::format("its largest strain {} is beyond [compression] max_strain {}",
-                                               j.measured.curve.load.strain.back(), compression.max_strain));
-    }
+    read_run(j, g, base, compression);
     joint.curves.push_back(std::move(j));
   }
   return joint;
