@@ -5,15 +5,16 @@ At known points (E_b 20 MPa, the 300-particle specimen of seed 171, 2 m/s) synth
 `aerobpm compress` and `aerobpm bend`: the 5 g/L compression (66.3 kg/m^3), the 1 g/L compression (53 kg/m^3, the
 moduli scaled by Eq. 1 with the paper's a and b and the punch speed by the square root of that ratio, as the joint
 calibration scales them) and a three-point bending to 4 mm and back on a ~500-particle beam. Each point is calibrated
-three times from the same start (the truth moved by +8 %, -8 %, +15 %), with the default route but one start and no
-global phase: against the 5 g/L curve alone, with the 1 g/L curve, with the bending curve. The table gives each
-parameter's verdict and 90 % credible interval per combination.
+three times (the truth moved by +8 %, -8 %, +15 %), with the default route but one start and no global phase:
+against the 5 g/L curve alone, with the 1 g/L curve, with the bending curve; and each of these again from that
+start x (1 + r 1e-9), r = 1 .. replicates - 1: a different realisation of every run, whose intervals say how much a
+single calibration's posterior moves by itself. The table gives each run's verdicts and 90 % credible intervals.
 
 It checks what the joint calibration promises: the truth inside the 90 % interval of every parameter in >= 90 % of
-the cases, and an added curve narrows or keeps each interval (its width at most 1.25 times the width with the
-5 g/L curve alone: the posterior's own spread between two runs of the grid's surrogate is of that order).
+the runs, and an added curve narrows or keeps each interval within the posterior's own spread: a curve widens an
+interval only when every replicate's width with it exceeds every replicate's width with the 5 g/L curve alone.
 
-usage: joint_determines.py AEROBPM SOURCE_DIR WORK_DIR [--points K] [--jobs J]
+usage: joint_determines.py AEROBPM SOURCE_DIR WORK_DIR [--points K] [--jobs J] [--replicates R (default 2)]
 """
 import concurrent.futures
 import os
@@ -93,8 +94,8 @@ def truths(exe, src, d, p):
         with_density(f"{d}/truth_{name}/{out}", f"{d}/{name}.csv", rho)
 
 
-def calibration(d, p, src, combo, curves):
-    start = [p[k] * START[k] for k in range(3)]
+def calibration(d, p, src, combo, curves, replicate):
+    start = [p[k] * START[k] * (1.0 + replicate * 1e-9) for k in range(3)]
     text = f'[specimen]\nconfig = "{src}/configs/specimens/cg_300.toml"\nseeds = [171]\n'
     text += MODEL.format(E=30.0, e=start[0], b=start[1], a=start[2]) + COMPRESSION.format(v=2000.0)
     text += ('[calibration]\nmeasured_curve = "c5.csv"\nglobal_points = 0\nstarts = 1\nloading_first = false\n'
@@ -108,7 +109,7 @@ def calibration(d, p, src, combo, curves):
             text += ('[[calibration.curve]]\nexperiment = "bending"\nmeasured_curve = "cb.csv"\n'
                      '[calibration.curve.specimen]\nconfig = "../bending_cg_500.toml"\nseeds = [1]\n'
                      '[calibration.curve.bending]\n' + BENDING)
-    tag = combo.replace(" ", "").replace("/", "").replace("+", "with_")
+    tag = combo.replace(" ", "").replace("/", "").replace("+", "with_") + (f"_r{replicate}" if replicate else "")
     text += f'[output]\ndirectory = "{d}/cal_{tag}"\n'
     path = f"{d}/cal_{tag}.toml"
     open(path, "w").write(text)
@@ -131,22 +132,26 @@ def main():
         beam.replace("target_particles = 2000", "target_particles = 500"))
     env_threads = {"OMP_NUM_THREADS": "1"} if jobs > 1 else {}
     os.environ.update(env_threads)
+    replicates = int(sys.argv[sys.argv.index("--replicates") + 1]) if "--replicates" in sys.argv else 2
     tasks = []
     for i, p in enumerate(POINTS[:points]):
         d = f"{work}/point{i + 1}"
         os.makedirs(d, exist_ok=True)
         truths(exe, src, d, p)
-        for combo, curves in COMBOS.items():
-            tasks.append((i, combo) + calibration(d, p, src, combo, curves))
+        for r in range(replicates):
+            for combo, curves in COMBOS.items():
+                tasks.append((i, combo, r) + calibration(d, p, src, combo, curves, r))
     with concurrent.futures.ThreadPoolExecutor(jobs) as pool:
-        fits = dict(zip([(i, c) for i, c, _, _ in tasks],
-                        pool.map(lambda t: calibrate(exe, t[2], t[3]), tasks)))
+        fits = dict(zip([t[:3] for t in tasks], pool.map(lambda t: calibrate(exe, t[3], t[4]), tasks)))
 
-    print("| point | truth | curves | verdicts | 90 % intervals | truth inside | widths / 5 g/L alone |")
-    print("|---|---|---|---|---|---|---|")
+    def width(i, combo, r, n):
+        q = fits[(i, combo, r)]["posterior"][n]
+        return q["upper_90"] - q["lower_90"]
+
+    print("| point | truth | curves | replicate | verdicts | 90 % intervals | truth inside | widths / 5 g/L alone's |")
+    print("|---|---|---|---|---|---|---|---|")
     inside = cases = 0
-    wider = []
-    for (i, combo), fit in fits.items():
+    for (i, combo, r), fit in fits.items():
         p = POINTS[i]
         post = fit["posterior"]
         verdicts = "".join(fit["interval"][n]["verdict"][0] for n in NAMES)
@@ -159,19 +164,22 @@ def main():
             ins.append("y" if ok else "**n**")
             scale = 100.0 if k == 0 else 1.0
             ivs.append(f"[{lo * scale:.4g}, {hi * scale:.4g}]" + (" %" if k == 0 else ""))
-            base = fits[(i, "5 g/L")]["posterior"][n]
-            ratio = (hi - lo) / (base["upper_90"] - base["lower_90"])
-            ratios.append(f"{ratio:.2f}")
-            if combo != "5 g/L" and ratio > 1.25:
-                wider.append(f"point {i + 1} {combo} {n}: {ratio:.2f}")
+            ratios.append(f"{width(i, combo, r, n) / width(i, '5 g/L', 0, n):.2f}")
         truth = f"{100 * p[0]:.4g} %, {p[1]:.4g}, {p[2]:.4g}"
-        print(f"| {i + 1} | {truth} | {combo} | {verdicts} | {'; '.join(ivs)} | {', '.join(ins)} | "
+        print(f"| {i + 1} | {truth} | {combo} | {r} | {verdicts} | {'; '.join(ivs)} | {', '.join(ins)} | "
               f"{', '.join(ratios)} |")
+    wider = []
+    for i in range(points):
+        for combo in list(COMBOS)[1:]:
+            for n in NAMES:
+                with_curve = [width(i, combo, r, n) for r in range(replicates)]
+                alone = [width(i, "5 g/L", r, n) for r in range(replicates)]
+                if min(with_curve) > max(alone):
+                    wider.append(f"point {i + 1} {combo} {n}: {min(with_curve) / max(alone):.2f} x the widest alone")
     print(f"\ntruth inside the 90 % interval: {inside} of {cases}")
-    ok = inside >= 0.9 * cases and not wider
     for w in wider:
         print("wider with the added curve:", w)
-    sys.exit(0 if ok else 1)
+    sys.exit(0 if inside >= 0.9 * cases and not wider else 1)
 
 
 if __name__ == "__main__":
