@@ -8,9 +8,7 @@
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
-#include <map>
 #include <memory>
-#include <utility>
 
 #include "bench_scene.hpp"
 
@@ -32,19 +30,8 @@ void BM_Step(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
   const double squeeze = 0.01 * double(state.range(2));
-  // Squeezing takes far longer than the timed steps and Google Benchmark calls this function several times
-  // (to pick the iteration count), so every call starts from a copy of one squeezed state. Results do not
-  // depend on the thread count, so one state serves every count.
-  static std::map<std::pair<std::size_t, double>, std::unique_ptr<Simulation>> cache;
-  auto& start = cache[{n, squeeze}];
-  if (!start) {
-    ModelSpec m;
-    m.effects = ModelSpec::quasi_static_effects();
-    omp_set_num_threads(omp_get_num_procs());  // the squeeze on every core: its result does not depend on them
-    start = bench::squeezed(n, m, squeeze);
-  }
   omp_set_num_threads(threads);
-  auto sim = std::make_unique<Simulation>(*start);
+  auto sim = std::make_unique<Simulation>(bench::squeezed_once(n, squeeze));
   const std::size_t contacts = sim->active_contacts();
   std::uint64_t steps = 0;
   for (auto _ : state) {

@@ -2,10 +2,13 @@
 // The benchmark scene shared by bench_kernel and bench_effects: the compression cylinder coarse-grained to about
 // n particles, squeezed by 2 % so that contacts exist, then moving on at the speed of the experiment. Uses only
 // the Simulation API, so that bench/compare_kernels.sh can build it against older kernels too.
+#include <omp.h>
+
 #include <algorithm>
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "experiments/model.hpp"
 #include "kernel/simulation.hpp"
@@ -51,6 +54,23 @@ inline std::unique_ptr<Simulation> squeezed(std::size_t n, const ModelSpec& m, d
   auto sim = std::make_unique<Simulation>(compression_scene(m, n, lo, hi));
   squeeze(*sim, lo, hi, strain);
   return sim;
+}
+
+// The quasi-static scene of n particles squeezed by `strain`, computed once per (n, strain) on every core (the
+// state does not depend on the thread count): squeezing takes far longer than the timed steps, and Google Benchmark
+// calls a benchmark several times to pick its iteration count, so each call copies this state.
+inline const Simulation& squeezed_once(std::size_t n, double strain) {
+  static std::map<std::pair<std::size_t, double>, std::unique_ptr<Simulation>> cache;
+  auto& start = cache[{n, strain}];
+  if (!start) {
+    ModelSpec m;
+    m.effects = ModelSpec::quasi_static_effects();
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(omp_get_num_procs());
+    start = squeezed(n, m, strain);
+    omp_set_num_threads(threads);
+  }
+  return *start;
 }
 
 }  // namespace aerobpm::bench
