@@ -3,9 +3,9 @@
 #   1. calibrates the model on 5 g/L (step 1: bond modulus; step 2: Nelder-Mead over eps_y, beta, alpha),
 #   2. fits Eq. 1 (ln E = a + b ln rho) to the (density, modulus) data and predicts 0.5 and 1 g/L,
 #   3. writes results/main/report.md with the parameters, costs and figures.
-# About 17 minutes on two cores once built (the calibration's search and assessment 880 s at c321cb8, its posterior
-# 136 s more at 83a61f3, each beside other jobs; README.md); a fresh clone adds the build (~5-6 minutes) and, on a
-# bare machine, the packages.
+# About 16.5 minutes from a fresh clone on two cores with the packages installed (2026-12-24: the build 3 min, the
+# calibration 9.3 min with its posterior, the prediction with its bands 3 min; README.md); on a bare machine add the
+# packages.
 # Results go to results/main/ (override: AEROBPM_RESULTS).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)

@@ -26,6 +26,22 @@ def what_the_curve_determines(fit):
     return lines
 
 
+def posterior_summary(fit):
+    """The posterior's medians and 90 % credible intervals (calibration/report.md has the rest)."""
+    post = fit.get("posterior")
+    if not post:
+        return []
+    lines = [f"Posterior from the measured curve's spread and a model error of {post['model_error_MPa']:.3g} MPa "
+             f"({post['effective_points']:.3g} effective of {post['data_points']} points; corner plot "
+             "[calibration/posterior.png](calibration/posterior.png)):", "",
+             "| parameter | median | 90 % credible interval | |", "|---|---|---|---|"]
+    for name, q in post.items():
+        if isinstance(q, dict):
+            cut = "cut by the region sampled" if q.get("cut_by_region") else ""
+            lines.append(f"| {name} | {q['median']:.4g} | {q['lower_90']:.4g} .. {q['upper_90']:.4g} | {cut} |")
+    return lines + [""]
+
+
 def main(out):
     cal = os.path.join(out, "calibration")
     pred = os.path.join(out, "prediction")
@@ -59,6 +75,7 @@ def main(out):
         "",
     ]
     lines += what_the_curve_determines(fit)
+    lines += posterior_summary(fit)
     lines += [
         "![calibration](calibration/fit.png)",
         "",

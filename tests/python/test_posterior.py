@@ -108,3 +108,24 @@ measured_curve = "{tmp_path}/target/compression.csv"
     rows = [line.split(",") for line in (tmp_path / "pcli" / "band_same.csv").read_text().splitlines()
             if line and not line.startswith("#")][1:]
     assert rows and all(float(r[1]) <= float(r[2]) <= float(r[3]) for r in rows)
+
+
+def test_main_report_gives_the_posterior(fit, tmp_path):
+    """scripts/main_report.py puts the posterior's medians and 90 % intervals beside the verdicts."""
+    import shutil
+    import subprocess
+    import sys
+
+    from conftest import SOURCE
+
+    fit_dir, _ = fit
+    shutil.copytree(fit_dir / "cli", tmp_path / "calibration")
+    (tmp_path / "prediction").mkdir()
+    (tmp_path / "prediction" / "prediction.md").write_text("# Prediction\nbody\n")
+    subprocess.run([sys.executable, SOURCE / "scripts" / "main_report.py", tmp_path], check=True)
+    report = (tmp_path / "report.md").read_text()
+    posterior = tomllib.loads((tmp_path / "calibration" / "fitted.toml").read_text())["fit"]["posterior"]
+    assert "| parameter | median | 90 % credible interval | |" in report
+    for name in NAMES:
+        q = posterior[name]
+        assert f"| {name} | {q['median']:.4g} | {q['lower_90']:.4g} .. {q['upper_90']:.4g} |" in report
