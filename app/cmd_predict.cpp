@@ -4,6 +4,8 @@
 #include <spdlog/spdlog.h>
 
 #include <memory>
+#include <optional>
+#include <string>
 
 #include "app/commands.hpp"
 #include "app/common.hpp"
@@ -16,6 +18,7 @@ namespace {
 struct PredictOptions {
   std::string config;
   ExperimentOverrides overrides;
+  std::optional<std::string> band_samples;  // checked as the key's value by read_prediction_job
 };
 }  // namespace
 
@@ -33,11 +36,14 @@ void add_predict_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--model", opt->overrides.model_file, "calibrated model (fitted.toml), instead of [prediction] model")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--band-samples", opt->band_samples,
+                  "prediction bands from this many posterior samples per target (overrides [prediction] band_samples; "
+                  "0: none)");
   cmd->add_option("-o,--output", opt->overrides.output, "output folder (default: [output] directory of the config)");
   cmd->footer(
       experiment_keys_help(describe_prediction_keys() + "\n[compression]\n" + describe(compression_params())));
   cmd->callback([opt] {
-    const PredictionJobResult r = run_prediction_job(read_prediction_job(opt->config, opt->overrides), Ranks::world());
+    const PredictionJobResult r = run_prediction_job(read_prediction_job(opt->config, opt->overrides, opt->band_samples), Ranks::world());
     spdlog::info("wrote {} and {}", r.figure, r.report);
   });
 }

@@ -27,12 +27,12 @@ constexpr ParamSpec kDensity{"density_kg_m3", 1.0, kAerogelDensity.min, kAerogel
 constexpr ParamSpec kReferenceDensity{"reference_density_kg_m3", 1.0, kAerogelDensity.min, kAerogelDensity.max,
                                       "aerogel density the model was calibrated at",
                                       "from the header of the calibration's curve"};
+constexpr ParamSpec kBandSamples{"band_samples", 1.0, 0, 10000,
+                                 "prediction bands: run this many samples of the calibration's posterior "
+                                 "(posterior.csv beside the model) per target"};
 constexpr std::array<Field<PredictionConfig>, 3> kPrediction{{
     {kReferenceDensity, &PredictionConfig::reference_density},
-    {{"band_samples", 1.0, 0, 10000,
-      "prediction bands: run this many samples of the calibration's posterior (posterior.csv beside the model) per "
-      "target"},
-     &PredictionConfig::band_samples},
+    {kBandSamples, &PredictionConfig::band_samples},
     {{"yield_stress_exponent", 1.0, -10.0, 10.0, "aerogel_stress_yield only: sigma_y scales with (E / E_ref)^this"},
      &PredictionConfig::yield_stress_exponent},
 }};
@@ -62,7 +62,8 @@ PredictionTarget read_target(const ConfigTable& g, const std::string& base) {
 }  // namespace
 
 PredictionConfig read_prediction_config(const ConfigTable& root, const std::string& base,
-                                        const std::string& model_override) {
+                                        const std::string& model_override,
+                                        const std::optional<std::string>& band_samples_option) {
   const ConfigTable t = root.table("prediction");
   PredictionConfig c;
   if (model_override.empty() && !t.has(kModel.key))
@@ -75,6 +76,8 @@ PredictionConfig read_prediction_config(const ConfigTable& root, const std::stri
   PowerLawConfig law = read_power_law_config(t.table("power_law"), base);
   c.law = law.law, c.power_law_data = std::move(law.data), c.data_densities = law.data_densities;
   t.read(kPrediction, c);
+  if (band_samples_option)
+    c.band_samples = int(option_integer(kBandSamples, *band_samples_option, "--band-samples"));
   if (!t.has(kReferenceDensity.key)) c.reference_density = calibration_density(c.model_file);
   if (!(c.reference_density > 0.0))
     t.fail(kReferenceDensity.key, "not given, and the calibrated model's curve has no density_kg_m3 header");
@@ -87,14 +90,18 @@ PredictionConfig read_prediction_config(const ConfigTable& root, const std::stri
   }
   if (c.targets.empty()) t.fail("target", "no [[prediction.target]] tables: nothing to predict");
   if (c.band_samples > 0) {
+    // Named as the user gave the count: the option, or the config's key.
+    const auto refuse = [&](const std::string& message) {
+      if (band_samples_option) throw std::invalid_argument("--band-samples " + *band_samples_option + ": " + message);
+      t.fail(kBandSamples.key, message);
+    };
     const std::string path = (fs::path(c.model_file).parent_path() / "posterior.csv").string();
     if (!fs::exists(path))
-      t.fail("band_samples", fmt::format("'{}' does not exist: the bands sample the calibration's posterior (calibrate "
-                                         "with posterior_runs > 0, or band_samples = 0)", path));
+      refuse(fmt::format("'{}' does not exist: the bands sample the calibration's posterior (calibrate with "
+                         "posterior_runs > 0, or band_samples = 0)", path));
     c.posterior = read_posterior_samples(path);
     if (c.posterior->values.size() < std::size_t(c.band_samples))
-      t.fail("band_samples", fmt::format("{} asked for, but '{}' holds {} samples", c.band_samples, path,
-                                         c.posterior->values.size()));
+      refuse(fmt::format("{} asked for, but '{}' holds {} samples", c.band_samples, path, c.posterior->values.size()));
   }
   return c;
 }
@@ -110,19 +117,27 @@ std::string describe_prediction_keys() {
          "\n[[prediction.target]] (one table per target)\n" + key_table(target);
 }
 
-PredictionJob read_prediction_job(const std::string& path, const ExperimentOverrides& overrides) {
-  return read_prediction_job(ConfigTable::load(path), path, folder_of(path), overrides);
+namespace {
+PredictionJob read_job(ConfigTable root_table, const std::string& path, const std::string& base_dir,
+                       const ExperimentOverrides& overrides, const std::optional<std::string>& band_samples_option) {
+  PredictionJob job{read_experiment_config(std::move(root_table), path, base_dir, {"", overrides.output}), {}, {}};
+  const ConfigTable& root = job.config.root;
+  job.compression = read_compression_spec(root);
+  job.prediction = read_prediction_config(root, job.config.base_dir, overrides.model_file, band_samples_option);
+  root.finish();
+  job.config.model = with_model_file(job.config.model, job.prediction.model_file);
+  return job;
+}
+}  // namespace
+
+PredictionJob read_prediction_job(const std::string& path, const ExperimentOverrides& overrides,
+                                  const std::optional<std::string>& band_samples_option) {
+  return read_job(ConfigTable::load(path), path, folder_of(path), overrides, band_samples_option);
 }
 
 PredictionJob read_prediction_job(ConfigTable root_table, const std::string& path, const std::string& base_dir,
                                   const ExperimentOverrides& overrides) {
-  PredictionJob job{read_experiment_config(std::move(root_table), path, base_dir, {"", overrides.output}), {}, {}};
-  const ConfigTable& root = job.config.root;
-  job.compression = read_compression_spec(root);
-  job.prediction = read_prediction_config(root, job.config.base_dir, overrides.model_file);
-  root.finish();
-  job.config.model = with_model_file(job.config.model, job.prediction.model_file);
-  return job;
+  return read_job(std::move(root_table), path, base_dir, overrides, {});
 }
 
 std::vector<std::string> extrapolated_densities(const PredictionConfig& c) {

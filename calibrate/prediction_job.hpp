@@ -25,9 +25,11 @@ struct PredictionConfig {
   std::optional<PosteriorSamples> posterior;
 };
 
-// [prediction] of root; model_override (from --model) wins over its `model`.
+// [prediction] of root; model_override (from --model) wins over its `model`, and band_samples_option (the text of
+// --band-samples, checked against the key's range) over its `band_samples`.
 PredictionConfig read_prediction_config(const ConfigTable& root, const std::string& base_dir,
-                                        const std::string& model_override);
+                                        const std::string& model_override,
+                                        const std::optional<std::string>& band_samples_option = {});
 
 struct PredictionJob {
   ExperimentConfig config;  // its model is the calibrated one
@@ -38,7 +40,8 @@ struct PredictionJob {
 // The keys of [prediction], [prediction.power_law] and [[prediction.target]], as Markdown (for --help).
 std::string describe_prediction_keys();
 
-PredictionJob read_prediction_job(const std::string& path, const ExperimentOverrides& overrides = {});
+PredictionJob read_prediction_job(const std::string& path, const ExperimentOverrides& overrides = {},
+                                  const std::optional<std::string>& band_samples_option = {});
 // The same for a document already in memory (read_experiment_config); `path` names it.
 PredictionJob read_prediction_job(ConfigTable root, const std::string& path, const std::string& base_dir,
                                   const ExperimentOverrides& overrides = {});

@@ -300,6 +300,14 @@ predict_with falling.toml '[prediction]' 'reference_density_kg_m3 = 66.3' '[pred
 expect 1 "falling.toml: \[prediction.power_law\] b .*outside the valid range \[0.1, 20\]" \
   "an Eq. 1 exponent that lets the modulus fall with the density" -- \
   "$aerobpm" predict falling.toml --model model_ok.toml -o pred
+predict_with bands.toml '[prediction]' 'reference_density_kg_m3 = 66.3' 'band_samples = 2' '[[prediction.target]]' \
+  'name = "a"' 'density_kg_m3 = 50'
+expect 1 "bands.toml: \[prediction\] band_samples .*posterior.csv' does not exist" \
+  "prediction bands of a model without a posterior" -- "$aerobpm" predict bands.toml --model model_ok.toml -o pred
+expect 1 "--band-samples 3: .*posterior.csv' does not exist" "--band-samples for a model without a posterior" -- \
+  "$aerobpm" predict bands.toml --model model_ok.toml --band-samples 3 -o pred
+expect 1 "--band-samples: '2.5' is not an integer in the valid range \[0, 10000\] of band_samples" \
+  "--band-samples 2.5" -- "$aerobpm" predict bands.toml --model model_ok.toml --band-samples 2.5 -o pred
 
 # --- study
 study_with() {  # study_with NAME [EXTRA TOML...]: a study of the 5 g/L compression with extra lines
