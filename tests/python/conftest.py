@@ -16,6 +16,23 @@ CG300 = SOURCE / "configs" / "specimens" / "cg_300.toml"
 COMPRESS_SMALL = SOURCE / "tests" / "data" / "compress_small.toml"
 
 
+def write_small_calibration(path, target, calibration, youngs_mpa=100.0):
+    """Writes a calibration of the cg_300 specimen (seed 1) to 5 % strain at 8 m/s against the curve `target`: the
+    [calibration] keys after measured_curve, and any tables after them, as the text `calibration`. Returns path."""
+    path.write_text(f"""[specimen]
+config = "{CG300}"
+seeds = [1]
+[model]
+bond_youngs_modulus_MPa = {youngs_mpa}
+[compression]
+max_strain = 0.05
+punch_speed_mm_s = 8000.0
+[calibration]
+measured_curve = "{target}"
+{calibration}""")
+    return path
+
+
 def executable():
     path = os.environ.get("AEROBPM_EXECUTABLE")
     if not path:

@@ -7,7 +7,7 @@ import h5py
 import pytest
 
 import aerobpm
-from conftest import CG300, COMPRESS_SMALL, run_cli
+from conftest import CG300, COMPRESS_SMALL, run_cli, write_small_calibration
 from test_specimens import same_bits
 
 NAMES = ["yield_strain", "softening_ratio"]
@@ -18,17 +18,7 @@ def calibration(tmp_path_factory):
     work = tmp_path_factory.mktemp("cost")
     run_cli("compress", COMPRESS_SMALL, "-o", work / "target")  # the target curve: the paper's law, E_b 100 MPa
     config = work / "calibration.toml"
-    config.write_text(f"""[specimen]
-config = "{CG300}"
-seeds = [1]
-[model]
-bond_youngs_modulus_MPa = 80.0
-[compression]
-max_strain = 0.05
-punch_speed_mm_s = 8000.0
-[calibration]
-measured_curve = "{work}/target/compression.csv"
-fit = {NAMES}
+    write_small_calibration(config, work / "target" / "compression.csv", f"""fit = {NAMES}
 fit_modulus = false
 global_points = 0
 starts = 1
@@ -41,7 +31,7 @@ max_consistency_rounds = 0
 [calibration.bounds]
 yield_strain = [0.005, 0.2]
 softening_ratio = [-3.0, -0.01]
-""")
+""", youngs_mpa=80.0)
     run_cli("calibrate", config, "-o", work / "fit")
     with open(work / "fit" / "log.csv") as f:
         rows = [r for r in csv.DictReader(line for line in f if not line.startswith("#")) if r["stage"] == "simplex"]

@@ -4,7 +4,7 @@ import shutil
 import tomllib
 
 import aerobpm
-from conftest import CG300, COMPRESS_SMALL, run_cli
+from conftest import COMPRESS_SMALL, run_cli, write_small_calibration
 
 
 def test_joint_curve_in_python_equals_the_files(tmp_path):
@@ -13,17 +13,7 @@ def test_joint_curve_in_python_equals_the_files(tmp_path):
     run_cli("compress", COMPRESS_SMALL, "-o", tmp_path / "target")
     shutil.copy(tmp_path / "target" / "compression.csv", tmp_path / "again.csv")
     config = tmp_path / "joint.toml"
-    config.write_text(f"""[specimen]
-config = "{CG300}"
-seeds = [1]
-[model]
-bond_youngs_modulus_MPa = 100.0
-[compression]
-max_strain = 0.05
-punch_speed_mm_s = 8000.0
-[calibration]
-measured_curve = "{tmp_path}/target/compression.csv"
-fit = ["yield_strain"]
+    write_small_calibration(config, tmp_path / "target" / "compression.csv", f"""fit = ["yield_strain"]
 fit_modulus = false
 global_points = 0
 starts = 1

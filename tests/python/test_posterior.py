@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import aerobpm
-from conftest import CG300, COMPRESS_SMALL, run_cli
+from conftest import CG300, COMPRESS_SMALL, SOURCE, run_cli, write_small_calibration
 
 NAMES = ["yield_strain", "softening_ratio"]
 
@@ -17,17 +17,7 @@ def fit(tmp_path_factory):
     tmp_path = tmp_path_factory.mktemp("posterior")
     run_cli("compress", COMPRESS_SMALL, "-o", tmp_path / "target")
     config = tmp_path / "calibration.toml"
-    config.write_text(f"""[specimen]
-config = "{CG300}"
-seeds = [1]
-[model]
-bond_youngs_modulus_MPa = 100.0
-[compression]
-max_strain = 0.05
-punch_speed_mm_s = 8000.0
-[calibration]
-measured_curve = "{tmp_path}/target/compression.csv"
-fit = {NAMES}
+    write_small_calibration(config, tmp_path / "target" / "compression.csv", f"""fit = {NAMES}
 fit_modulus = false
 global_points = 0
 starts = 1
@@ -115,8 +105,6 @@ def test_main_report_gives_the_posterior(fit, tmp_path):
     import shutil
     import subprocess
     import sys
-
-    from conftest import SOURCE
 
     fit_dir, _ = fit
     shutil.copytree(fit_dir / "cli", tmp_path / "calibration")
