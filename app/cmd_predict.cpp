@@ -43,7 +43,8 @@ void add_predict_command(CLI::App& app) {
   cmd->footer(
       experiment_keys_help(describe_prediction_keys() + "\n[compression]\n" + describe(compression_params())));
   cmd->callback([opt] {
-    const PredictionJobResult r = run_prediction_job(read_prediction_job(opt->config, opt->overrides, opt->band_samples), Ranks::world());
+    const PredictionJobResult r =
+        run_prediction_job(read_prediction_job(opt->config, opt->overrides, opt->band_samples), Ranks::world());
     spdlog::info("wrote {} and {}", r.figure, r.report);
   });
 }
