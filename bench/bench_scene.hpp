@@ -1,7 +1,7 @@
 #pragma once
-// The benchmark scene shared by bench_kernel, bench_effects and bench_memory: the compression cylinder coarse-grained to about
-// n particles, squeezed by 2 % so that contacts exist, then moving on at the speed of the experiment. Uses only
-// the Simulation API, so that bench/compare_kernels.sh can build it against older kernels too.
+// The benchmark scene shared by bench_kernel, bench_effects and bench_memory: the compression cylinder
+// coarse-grained to about n particles, squeezed by 2 % so that contacts exist, then moving on at the speed of the
+// experiment. Uses only the Simulation API, so that bench/compare_kernels.sh can build it against older kernels too.
 #include <omp.h>
 
 #include <algorithm>
