@@ -16,6 +16,8 @@ target_link_libraries(aerobpm_search PUBLIC aerobpm_flags PRIVATE NLopt::nlopt P
 add_library(aerobpm_calibrate
   assessment.cpp
   calibration.cpp
+  space_mapping.cpp
+  space_mapping_config.cpp
   cost.cpp
   evaluation_log.cpp
   fidelity_study.cpp

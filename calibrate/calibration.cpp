@@ -16,6 +16,7 @@
 #include "calibrate/nlopt_call.hpp"
 #include "calibrate/objective.hpp"
 #include "calibrate/posterior_stage.hpp"
+#include "calibrate/space_mapping.hpp"
 
 namespace aerobpm {
 
@@ -444,9 +445,11 @@ std::vector<std::vector<double>> simplex_candidates(const std::vector<double>& x
   return points;
 }
 
-CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& spec, EvaluationLog& log,
+CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& configured, EvaluationLog& log,
                             const Ranks& ranks) {
   const auto t0 = Clock::now();
+  // With a coarse model the configured search runs on it (space_mapping.hpp), and this model only refines.
+  const CalibrationSpec spec = p.coarse ? refinement_spec(configured, *p.coarse) : configured;
   CalibrationResult out;
   out.model = p.model;
   measure_curve(p, spec, out);
@@ -461,8 +464,9 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
   std::vector<double> x(n);
   for (std::size_t k = 0; k < n; ++k) x[k] = parameter(out.model.bond_law, obj.fit()[k]);
   out.names = obj.names();
-  out.start = x;
   out.method = spec.method;
+  if (p.coarse) x = space_mapped_start(p, configured, obj, x, out.modulus_window, ranks, out);
+  out.start = x;
   prefetch_first_batch(obj, spec, x);
   if (spec.noise_samples > 0) measure_start_noise(obj, spec, x, out);
   const int per_start = obj.max_evaluations();

@@ -15,6 +15,8 @@
 //           verdict per parameter against the cost's noise and the replicate level (assessment.hpp), and the
 //           posterior of the parameters given the measured curve's spread (posterior_stage.hpp).
 // Every evaluation is logged as it finishes (evaluation_log.hpp); a restarted calibration replays the log.
+#include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -110,12 +112,27 @@ struct CalibrationSpec {
   std::size_t cost_grid = 2001;
 };
 
+struct CoarseModel;  // space_mapping.hpp
+
 struct CalibrationProblem {
   MeasuredCurve measured;
   std::vector<Specimen> specimens;  // generated once, reused by every evaluation
   ModelSpec model;                  // the starting point: law parameters x0 and the first E_b
   CompressionSpec compression;
   std::vector<JointCurve> joint;    // fitted together with `measured` (joint_curves.hpp), their specimens made
+  // With a coarse model, step 2 searches on it by output space mapping, and this problem's model only refines
+  // (space_mapping.hpp).
+  std::shared_ptr<const CoarseModel> coarse;
+};
+
+// One step of output space mapping (space_mapping.hpp): the coarse calibration k and the fine curve at its optimum.
+struct MappingStep {
+  std::vector<double> x;  // the coarse optimum x_k
+  double coarse_cost = 0.0, coarse_seconds = 0.0;  // against its (corrected) target
+  int coarse_evaluations = 0;
+  double moved = std::numeric_limits<double>::quiet_NaN();  // the largest relative move of a parameter from x_{k-1}
+  double fine_cost = std::numeric_limits<double>::quiet_NaN();  // the fine model's at x_k (NaN: converged before it)
+  double fine_seconds = 0.0;
 };
 
 // One simplex of the global phase: where it started and where it ended.
@@ -167,6 +184,8 @@ struct CalibrationResult {
   double interval_threshold = 0.0;
   std::string interval_threshold_source;  // which of the three, in words (the report's explanation)
   std::optional<PosteriorResult> posterior;  // with assess_uncertainty and posterior_runs
+  std::vector<MappingStep> mapping;  // with a coarse model (CalibrationProblem::coarse), in order
+  bool mapping_converged = false;    // the last step moved less than its tolerance
   Curve fitted_curve;               // mean simulated curve at the optimum
   std::vector<CompressionRun> fitted_runs;
   std::vector<Curve> fitted_joint;  // each joint curve's at the optimum (CalibrationProblem::joint)

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "calibrate/joint_curves.hpp"
+#include "calibrate/space_mapping_config.hpp"
 #include "experiments/specimen_source.hpp"
 
 namespace aerobpm {
@@ -221,7 +222,7 @@ std::string describe_calibration_keys() {
   rows.push_back(key_row(kBounds, "the declared ranges"));
   rows.push_back(key_row(kMethod, std::string(method_name(defaults.method))));
   rows.push_back(key_row(kModulusWindow, fmt::format("[{}, {}]", defaults.window.from, defaults.window.to)));
-  return "[calibration]\n" + key_table(rows) + describe_joint_keys();
+  return "[calibration]\n" + key_table(rows) + describe_joint_keys() + describe_space_mapping_keys();
 }
 
 std::string describe_joint_keys() {

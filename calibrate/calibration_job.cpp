@@ -35,6 +35,22 @@ void check_evaluation_budget(const ConfigTable& t, const CalibrationSpec& spec) 
                        "at least {} (or 0 for the default of 200 per parameter)",
                        spec.max_evaluations, n, n + 1, minimum));
 }
+
+// The coarse model of space mapping: its specimens made, its punch speed checked on them.
+std::shared_ptr<const CoarseModel> coarse_model(const CalibrationJob& job, const CalibrationProblem& fine) {
+  const ConfigTable& root = job.config.root;
+  auto coarse = std::make_shared<CoarseModel>();
+  coarse->spec = job.space_mapping->spec;
+  coarse->specimens = make_specimens_logged(job.space_mapping->specimens);
+  coarse->compression = fine.compression;
+  coarse->compression.punch_speed = coarse->spec.punch_speed;
+  check_punch_speed(root, coarse->specimens, fine.model, coarse->compression,
+                    root.table("calibration").table("space_mapping").where("punch_speed_mm_s"));
+  coarse->log_folder = (std::filesystem::path(job.config.output.directory) / "space_mapping").string();
+  coarse->fingerprint = calibration_fingerprint(job);
+  coarse->columns = log_columns(fine.model.bond_law);
+  return coarse;
+}
 }  // namespace
 
 void check_covers_curve(const ConfigTable& root, const CompressionSpec& c, const MeasuredCurve& m) {
@@ -57,7 +73,7 @@ CalibrationJob read_calibration_job(const std::string& path, const CalibrationOv
 CalibrationJob read_calibration_job(ConfigTable root_table, const std::string& path, const std::string& base_dir,
                                     const CalibrationOverrides& o) {
   CalibrationJob job{read_experiment_config(std::move(root_table), path, base_dir, {o.start_model, o.output}),
-                     {}, {}, {}, {}, {}, o.restart};
+                     {}, {}, {}, {}, {}, {}, o.restart, {}};
   const ConfigTable& root = job.config.root;
   job.compression = read_compression_spec(root);
   job.calibration = read_calibration_config(root, job.config.model.bond_law, job.config.base_dir);
@@ -73,6 +89,7 @@ CalibrationJob read_calibration_job(ConfigTable root_table, const std::string& p
   check_covers_curve(root, job.compression, job.measured);
   job.joint = read_joint_curves(root.table("calibration"), job.config.base_dir, job.measured, job.compression,
                                 job.calibration.spec.cost_grid);
+  job.space_mapping = read_space_mapping(root.table("calibration"), job.config.base_dir);
   root.finish();
   if (!o.start_model.empty()) job.start_model_text = file_text(o.start_model);
   for (const std::string& f : job.config.specimens.files) job.inputs.push_back({"specimen", f, sha256_file(f)});
@@ -111,7 +128,7 @@ CalibrationJobResult run_calibration_job(const CalibrationJob& job, const Ranks&
     lock.emplace(c.output.directory, "aerobpm calibrate " + c.path);
     if (job.restart) std::filesystem::remove(log_path);
   });
-  CalibrationProblem problem{job.measured, {}, c.model, job.compression, {}};
+  CalibrationProblem problem{job.measured, {}, c.model, job.compression, {}, {}};
   const CalibrationSpec& spec = job.calibration.spec;
   const std::vector<std::string> columns = log_columns(problem.model.bond_law);
   EvaluationLog log(log_path, calibration_fingerprint(job), columns, job.inputs, ranks);
@@ -125,6 +142,7 @@ CalibrationJobResult run_calibration_job(const CalibrationJob& job, const Ranks&
   make_joint_specimens(joint, c.root.table("calibration"), problem.model);
   for (JointCurve& j : joint.curves) j.compression.unstable_retries = spec.unstable_retries;
   problem.joint = std::move(joint.curves);
+  if (job.space_mapping) problem.coarse = coarse_model(job, problem);
   for (const JointCurve& j : problem.joint)
     spdlog::info("jointly with {} ({}, {:.4g} kg/m^3: moduli x {:.4g}; weight {}, its distance x {:.4g})",
                  j.measured.path, j.experiment == CurveExperiment::bending ? "bending" : "compression", j.density,

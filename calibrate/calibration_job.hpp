@@ -7,6 +7,7 @@
 #include "calibrate/calibration.hpp"
 #include "calibrate/calibration_config.hpp"
 #include "calibrate/report.hpp"
+#include "calibrate/space_mapping_config.hpp"
 #include "experiments/experiment_config.hpp"
 
 namespace aerobpm {
@@ -24,6 +25,7 @@ struct CalibrationJob {
   CompressionSpec compression;
   MeasuredCurve measured;
   JointCurves joint;             // fitted together with `measured`; their specimens are made by the run
+  std::optional<SpaceMappingConfig> space_mapping;  // a coarse model that searches (space_mapping.hpp)
   std::string start_model_text;  // the --start file, verbatim (part of the fingerprint)
   bool restart = false;
   // The files the costs depend on, with the SHA-256 of their bytes (the specimen files, the measured curve): the

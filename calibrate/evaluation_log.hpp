@@ -17,11 +17,12 @@ namespace aerobpm {
 
 // The stages of a calibration, as logged. Three hold a modulus (Pa) in `cost`: step 1's elastic runs, the check
 // of the fitted law, and the window run of each law whose E_b is tied to it (at the reference E_b). The others hold an Eq. 3 cost: the global phase's space-filling design, the simplex, and the
-// noise and design points around the start and the optimum, the runs that check the local model's valleys, and the
-// posterior's runs.
+// noise and design points around the start and the optimum, the runs that check the local model's valleys, the
+// posterior's runs, and the fine model's runs of space mapping (space_mapping.hpp).
 inline constexpr std::array<std::string_view, 3> kModulusStages = {"modulus", "modulus_check", "modulus_law"};
-inline constexpr std::array<std::string_view, 6> kCurveStages = {"global", "simplex", "noise", "uncertainty", "valley",
-                                                                 "posterior"};
+inline constexpr std::string_view kMappingStage = "mapping";
+inline constexpr std::array<std::string_view, 7> kCurveStages = {"global", "simplex", "noise",    "uncertainty",
+                                                                 "valley", "posterior", kMappingStage};
 // One holds the Eq. 3 distance between two simulated curves: the optimum's and one of its noise realisations'
 // (the replicate level, objective.hpp). It is no cost of the measured curve, so no cost is looked up there.
 inline constexpr std::string_view kReplicateStage = "replicate";

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "calibrate/assessment.hpp"
@@ -242,6 +243,33 @@ std::string starts_markdown(const CalibrationResult& r) {
   }
   return md + "\n";
 }
+// Output space mapping: its steps, as a table of fitted.toml and of the report.
+std::string mapping_toml(const CalibrationResult& r) {
+  if (r.mapping.empty()) return "";
+  const MappingStep& last = r.mapping.back();
+  return fmt::format("\n[fit.space_mapping]\nsteps = {}\nconverged = {}\nlast_move = {:.6g}\n", r.mapping.size(),
+                     r.mapping_converged, std::isnan(last.moved) ? 0.0 : last.moved);
+}
+
+std::string mapping_markdown(const CalibrationResult& r) {
+  if (r.mapping.empty()) return "";
+  std::string md = fmt::format(
+      "## Space mapping\n\nThe search ran on the coarse model, each calibration after the first against the measured "
+      "curve corrected by the fine model's curve at the last optimum (measured - (fine - coarse)); the fine model "
+      "then refined from the mapped point with the lowest fine cost. {}\n\n| step | coarse optimum | coarse cost "
+      "(MPa) | evaluations | s | largest move | fine cost (MPa) | s |\n|---|---|---|---|---|---|---|---|\n",
+      r.mapping_converged ? "**Converged**: the last step moved every parameter by less than its tolerance."
+                          : "**Not converged** within its steps: the refinement starts from the best mapped point.");
+  for (std::size_t k = 0; k < r.mapping.size(); ++k) {
+    const MappingStep& m = r.mapping[k];
+    md += fmt::format("| {} | {} | {:.5g} | {} | {:.0f} | {} | {} | {:.0f} |\n", k, params_text(r.names, m.x),
+                      m.coarse_cost * 1e-6, m.coarse_evaluations, m.coarse_seconds,
+                      std::isnan(m.moved) ? "" : fmt::format("{:.3g} %", 100 * m.moved),
+                      std::isnan(m.fine_cost) ? "(converged)" : fmt::format("{:.5g}", m.fine_cost * 1e-6), m.fine_seconds);
+  }
+  return md + "\n";
+}
+
 // A joint curve's columns in its file: as the measured curve's (stress against strain, or force against displacement).
 CurveColumns joint_columns(const JointCurve& j) {
   if (j.measured.quantity == CurveQuantity::stress_strain) return {};
@@ -322,6 +350,7 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
       p.measured.path, r.best_cost.total() * 1e-6, r.start_cost.total() * 1e-6, r.best_cost.total() / r.measured_area,
       r.measured_modulus * 1e-6, r.simulated_modulus * 1e-6, method_name(r.method), r.evaluations, r.stop_reason);
   fitted += step1_and_starts_toml(r);
+  fitted += mapping_toml(r);
   fitted += uncertainty_toml(r);
   fitted += posterior_toml(r);
   fitted += joint_toml(r, p, kReportGrid);
@@ -366,6 +395,7 @@ CalibrationOutputs write_calibration_outputs(const std::string& dir, const Calib
       r.start_cost.total() * 1e-6, r.best_cost.total() * 1e-6, r.start_cost.total() / r.measured_area,
       r.best_cost.total() / r.measured_area, r.best_cost.load * 1e-6, r.best_cost.unload * 1e-6, r.evaluations,
       r.replayed, r.stop_reason, r.wall_seconds);
+  md += mapping_markdown(r);
   md += starts_markdown(r);
   if (r.optimum_noise)
     md += fmt::format("## What the curve determines\n\nA quadratic model of the cost fitted to a design of +-{:.3g} % "

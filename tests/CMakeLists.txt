@@ -65,6 +65,7 @@ aerobpm_test_program(calibrate_tests
   calibrate/test_valley_check.cpp
   calibrate/test_recovery.cpp
   calibrate/test_recovery_sweep.cpp
+  calibrate/test_space_mapping.cpp
 )
 target_compile_definitions(calibrate_tests PRIVATE AEROBPM_EXECUTABLE="$<TARGET_FILE:aerobpm>")
 target_link_libraries(calibrate_tests PRIVATE NLopt::nlopt)  # the first simplex, as NLopt makes it
