@@ -465,7 +465,8 @@ CalibrationResult calibrate(const CalibrationProblem& p, const CalibrationSpec& 
   for (std::size_t k = 0; k < n; ++k) x[k] = parameter(out.model.bond_law, obj.fit()[k]);
   out.names = obj.names();
   out.method = spec.method;
-  if (p.coarse) x = space_mapped_start(p, configured, obj, x, out.modulus_window, ranks, out);
+  if (p.coarse)
+    x = space_mapped_start(p, configured, obj, x, out.modulus_window, out.measured_modulus, ranks, out);
   out.start = x;
   prefetch_first_batch(obj, spec, x);
   if (spec.noise_samples > 0) measure_start_noise(obj, spec, x, out);

@@ -112,7 +112,8 @@ struct CalibrationSpec {
   std::size_t cost_grid = 2001;
 };
 
-struct CoarseModel;  // space_mapping.hpp
+struct CoarseModel;     // space_mapping.hpp
+struct CurveCorrection;
 
 struct CalibrationProblem {
   MeasuredCurve measured;
@@ -123,15 +124,18 @@ struct CalibrationProblem {
   // With a coarse model, step 2 searches on it by output space mapping, and this problem's model only refines
   // (space_mapping.hpp).
   std::shared_ptr<const CoarseModel> coarse;
+  // With a correction, each simulated curve is corrected before its cost (space mapping's coarse calibrations).
+  std::shared_ptr<const CurveCorrection> correction;
 };
 
-// One step of output space mapping (space_mapping.hpp): the coarse calibration k and the fine curve at its optimum.
+// One step of output space mapping (space_mapping.hpp): the coarse calibration k and the fine curves at its optimum.
 struct MappingStep {
   std::vector<double> x;  // the coarse optimum x_k
   double coarse_cost = 0.0, coarse_seconds = 0.0;  // against its (corrected) target
   int coarse_evaluations = 0;
   double moved = std::numeric_limits<double>::quiet_NaN();  // the largest relative move of a parameter from x_{k-1}
   double fine_cost = std::numeric_limits<double>::quiet_NaN();  // the fine model's at x_k (NaN: converged before it)
+  int fine_runs = 0;  // x_k and its moved points (the correction's slopes)
   double fine_seconds = 0.0;
 };
 

@@ -128,7 +128,7 @@ CalibrationJobResult run_calibration_job(const CalibrationJob& job, const Ranks&
     lock.emplace(c.output.directory, "aerobpm calibrate " + c.path);
     if (job.restart) std::filesystem::remove(log_path);
   });
-  CalibrationProblem problem{job.measured, {}, c.model, job.compression, {}, {}};
+  CalibrationProblem problem{job.measured, {}, c.model, job.compression, {}, {}, {}};
   const CalibrationSpec& spec = job.calibration.spec;
   const std::vector<std::string> columns = log_columns(problem.model.bond_law);
   EvaluationLog log(log_path, calibration_fingerprint(job), columns, job.inputs, ranks);

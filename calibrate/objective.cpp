@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "calibrate/modulus.hpp"
+#include "calibrate/space_mapping.hpp"
 #include "experiments/progress.hpp"
 
 namespace aerobpm {
@@ -78,8 +79,11 @@ std::vector<std::vector<Curve>> Objective::joint_curves(const std::vector<ModelS
   return out;
 }
 
-CostTerms Objective::cost_of(const Curve& curve, const std::vector<Curve>& joint) const {
-  CostTerms t = curve_distance(problem_->measured.curve, curve, spec_->cost_grid);
+CostTerms Objective::cost_of(const Curve& curve, const std::vector<Curve>& joint, const ModelSpec& m) const {
+  CostTerms t = problem_->correction
+                    ? curve_distance(problem_->measured.curve, problem_->correction->apply(curve, fitted_values(m)),
+                                     spec_->cost_grid)
+                    : curve_distance(problem_->measured.curve, curve, spec_->cost_grid);
   const CostTerms j = joint_distance(problem_->joint, joint, spec_->cost_grid);
   t.load += j.load, t.unload += j.unload;
   return t;
@@ -233,7 +237,7 @@ void Objective::prefetch(const std::vector<std::vector<double>>& xs) {
   }
   const double per_point = seconds_since(t0) / double(models.size());
   for (std::size_t j = 0; j < models.size(); ++j) {
-    const CostTerms terms = cost_of(runs[j].mean, joint[j]);
+    const CostTerms terms = cost_of(runs[j].mean, joint[j], models[j]);
     ahead_[keys[j]] = {terms, std::move(runs[j]), std::move(joint[j]), per_point};
   }
   spdlog::info("{} evaluation(s) computed ahead, {} run(s) over {} rank(s), {:.1f} s", models.size(),
@@ -276,7 +280,7 @@ Objective::Cost Objective::cost_at(const std::vector<double>& x, const std::stri
                                            "failed: {}", stage, index, params_text(x), m.bond_youngs * 1e-6,
                                            e.what()));
     }
-    c.terms = cost_of(c.run.mean, c.joint);
+    c.terms = cost_of(c.run.mean, c.joint, m);
     secs = seconds_since(t0);
   }
   log_->append({stage, index, key, c.terms.total(), c.terms.load, c.terms.unload, secs});
@@ -304,7 +308,7 @@ std::vector<PointCurves> Objective::curves_at(const std::vector<std::vector<doub
   for (std::size_t j = 0; j < xs.size(); ++j) {
     const std::vector<double> key = log_key(models[j]);
     if (!logged(key)) {
-      const CostTerms t = cost_of(runs[j].mean, joint[j]);
+      const CostTerms t = cost_of(runs[j].mean, joint[j], models[j]);
       log_->append({stage, first_index + int(j), key, t.total(), t.load, t.unload, per_point});
     }
     PointCurves c = {std::move(runs[j].mean)};

@@ -136,8 +136,9 @@ class Objective {
   std::vector<double> fitted_values(const ModelSpec& m) const;
   // The joint curves of each model (one batch over the ranks per joint curve): per model, one curve per joint curve.
   std::vector<std::vector<Curve>> joint_curves(const std::vector<ModelSpec>& models) const;
-  // The Eq. 3 cost of a point's curves: the measured curve's distance plus the joint curves' (joint_distance).
-  CostTerms cost_of(const Curve& curve, const std::vector<Curve>& joint) const;
+  // The Eq. 3 cost of the curves of model m: the measured curve's distance (from the problem's correction of the
+  // curve, when it has one) plus the joint curves' (joint_distance).
+  CostTerms cost_of(const Curve& curve, const std::vector<Curve>& joint, const ModelSpec& m) const;
   void prefetch_windows(const std::vector<std::vector<double>>& xs);
 
   struct Tie {

@@ -7,7 +7,9 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <optional>
 
+#include "calibrate/cost.hpp"
 #include "calibrate/objective.hpp"
 
 namespace aerobpm {
@@ -16,10 +18,23 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+// A branch's values at the grid's nodes (ascending strain), by the cost's rules (cost.hpp).
+void append_nodes(std::vector<double>& out, const CurveBranch& b, bool unloading, double end, std::size_t points) {
+  for (std::size_t j = 0; j < points; ++j)
+    out.push_back(branch_value(b, end * double(j) / double(points - 1), unloading));
+}
+
+// Both branches' node values: loading, then unloading.
+std::vector<double> nodes(const Curve& c, double end, std::size_t points) {
+  std::vector<double> v;
+  append_nodes(v, c.load, false, end, points);
+  append_nodes(v, c.unload, true, end, points);
+  return v;
+}
+
 // A coarse calibration's search: the configured one for the first (from the user's start), one local search from
-// the last point for the others (their targets differ by a correction, not by where the optimum is); no
-// assessment, and the fine calibration's modulus window taken whole (the corrected curve need not be linear
-// where the measured one is).
+// the last point for the others (their corrections move the optimum a little, not across the box); no assessment,
+// and the fine calibration's modulus window taken whole.
 CalibrationSpec coarse_spec(const CalibrationSpec& spec, const ModulusWindow& window, int k) {
   CalibrationSpec s = spec;
   s.assess_uncertainty = false;
@@ -30,50 +45,71 @@ CalibrationSpec coarse_spec(const CalibrationSpec& spec, const ModulusWindow& wi
   return s;
 }
 
-// Every number of a curve, shortest round-trip form: a coarse log's fingerprint holds its target's.
-std::string curve_text(const Curve& c) {
-  std::string text;
-  for (const CurveBranch* b : {&c.load, &c.unload})
-    for (std::size_t i = 0; i < b->size(); ++i) text += fmt::format("{} {}\n", b->strain[i], b->stress[i]);
+// Every number of a correction, shortest round-trip form: a coarse log's fingerprint holds its correction's.
+std::string correction_text(const CurveCorrection& c) {
+  std::string text = fmt::format("{} {}\n", c.points, c.end);
+  for (double x : c.x0) text += fmt::format("{} ", x);
+  for (double v : c.offset) text += fmt::format("{} ", v);
+  for (const auto& s : c.slopes)
+    for (double v : s) text += fmt::format("{} ", v);
   return text;
+}
+
+std::string log_path(const CoarseModel& coarse, const std::string& name) {
+  return (std::filesystem::path(coarse.log_folder) / name).string();
 }
 
 struct CoarseFit {
   std::vector<double> x;
-  Curve curve;  // the coarse model's at x
-  double cost = 0.0, seconds = 0.0;
+  double cost = 0.0, seconds = 0.0, bond_youngs = 0.0;
   int evaluations = 0;
 };
 
-CoarseFit calibrate_coarse(const CalibrationProblem& fine, const CalibrationSpec& spec, MeasuredCurve target,
-                           const std::vector<double>& from, const std::vector<std::size_t>& fit, int k,
-                           const Ranks& ranks) {
+CoarseFit calibrate_coarse(const CalibrationProblem& fine, const CalibrationSpec& spec,
+                           std::shared_ptr<const CurveCorrection> correction, const std::vector<double>& from,
+                           const std::vector<std::size_t>& fit, int k, const Ranks& ranks) {
   const auto t0 = Clock::now();
   const CoarseModel& coarse = *fine.coarse;
-  CalibrationProblem p{std::move(target), coarse.specimens, fine.model, coarse.compression, {}, {}};
+  CalibrationProblem p{fine.measured, coarse.specimens, fine.model, coarse.compression, {}, {}, correction};
   for (std::size_t j = 0; j < fit.size(); ++j) set_parameter(p.model.bond_law, fit[j], from[j]);
-  const std::string path = (std::filesystem::path(coarse.log_folder) / fmt::format("coarse_{}.csv", k)).string();
   ranks.on_root([&] { std::filesystem::create_directories(coarse.log_folder); });
-  EvaluationLog log(path, fingerprint(coarse.fingerprint + curve_text(p.measured.curve)), coarse.columns, {}, ranks);
-  spdlog::info("space mapping {}: the coarse model ({} specimen(s), punch {} mm/s) against {}", k,
+  EvaluationLog log(log_path(coarse, fmt::format("coarse_{}.csv", k)),
+                    fingerprint(coarse.fingerprint + (correction ? correction_text(*correction) : "")), coarse.columns,
+                    {}, ranks);
+  spdlog::info("space mapping {}: the coarse model ({} specimen(s), punch {} mm/s) against the measured curve{}", k,
                coarse.specimens.size(), coarse.compression.punch_speed * 1e3,
-               k == 0 ? "the measured curve" : "the measured curve corrected by the fine one");
-  CalibrationResult r = calibrate(p, spec, log, ranks);
-  return {std::move(r.fitted), std::move(r.fitted_curve), r.best_cost.total(), seconds_since(t0), r.evaluations};
+               correction ? ", corrected towards the fine model" : "");
+  const CalibrationResult r = calibrate(p, spec, log, ranks);
+  return {r.fitted, r.best_cost.total(), seconds_since(t0), r.model.bond_youngs, r.evaluations};
 }
 
-// The fine curve at x and its cost; a point the log holds is run again for its curve (the log keeps costs only).
-Curve fine_curve(Objective& fine, const std::vector<double>& x, int index, double& cost) {
-  Objective::Cost c = fine.cost_at(x, std::string(kMappingStage), index);
-  cost = c.terms.total();
-  if (c.ran) return std::move(c.run.mean);
-  return std::move(fine.curves_at({x}, std::string(kMappingStage), index).front().front());
+// x and x moved in each coordinate by its step (towards the inside of the box when the step would leave it).
+std::vector<std::vector<double>> moved_points(const std::vector<double>& x, const CoarseModel& coarse,
+                                              const CalibrationSpec& spec, std::vector<double>& steps) {
+  std::vector<std::vector<double>> points = {x};
+  steps.assign(x.size(), 0.0);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    double h = coarse.spec.jacobian_step * std::abs(x[i]);
+    if (!spec.upper.empty() && x[i] + h > spec.upper[i]) h = -h;
+    steps[i] = h;
+    std::vector<double> v = x;
+    v[i] += h;
+    points.push_back(std::move(v));
+  }
+  return points;
 }
 
 double largest_relative_move(const std::vector<double>& from, const std::vector<double>& to) {
   double m = 0.0;
   for (std::size_t k = 0; k < from.size(); ++k) m = std::max(m, std::abs(to[k] - from[k]) / std::abs(from[k]));
   return m;
+}
+
+double largest_strain(const Curve& c) {
+  double end = 0.0;
+  for (const CurveBranch* b : {&c.load, &c.unload})
+    for (double e : b->strain) end = std::max(end, e);
+  return end;
 }
 }  // namespace
 
@@ -85,57 +121,96 @@ CalibrationSpec refinement_spec(const CalibrationSpec& spec, const CoarseModel& 
   return s;
 }
 
-MeasuredCurve corrected_target(const MeasuredCurve& m, const Curve& fine, const Curve& coarse,
-                               std::size_t grid_points) {
-  MeasuredCurve t = m;
-  double end = 0.0;
-  for (const CurveBranch* b : {&m.curve.load, &m.curve.unload})
-    for (double e : b->strain) end = std::max(end, e);
-  const auto corrected = [&](bool unloading) {
-    const auto branch = [unloading](const Curve& c) -> const CurveBranch& { return unloading ? c.unload : c.load; };
-    CurveBranch b;
-    for (std::size_t i = 0; i < grid_points; ++i) {
-      // Unloading branches run in the order of travel: from the largest strain down.
-      const std::size_t node = unloading ? grid_points - 1 - i : i;
-      const double e = end * double(node) / double(grid_points - 1);
-      b.strain.push_back(e);
-      b.stress.push_back(branch_value(branch(m.curve), e, unloading) -
-                         (branch_value(branch(fine), e, unloading) - branch_value(branch(coarse), e, unloading)));
-    }
-    return b;
-  };
-  t.curve.load = corrected(false);
-  if (!m.curve.unload.empty()) t.curve.unload = corrected(true);
-  t.path = m.path + " (corrected by the fine model)";
-  return t;
+Curve CurveCorrection::apply(const Curve& c, const std::vector<double>& x) const {
+  std::vector<double> v = nodes(c, end, points);
+  for (std::size_t j = 0; j < v.size(); ++j) {
+    v[j] += offset[j];
+    for (std::size_t i = 0; i < slopes.size(); ++i) v[j] += slopes[i][j] * (x[i] - x0[i]);
+  }
+  Curve out;
+  for (std::size_t j = 0; j < points; ++j) {
+    const double e = end * double(j) / double(points - 1);
+    out.load.strain.push_back(e), out.load.stress.push_back(v[j]);
+    // Unloading branches run in the order of travel: from the largest strain down.
+    const std::size_t back = points - 1 - j;
+    out.unload.strain.push_back(end * double(back) / double(points - 1));
+    out.unload.stress.push_back(v[points + back]);
+  }
+  if (c.unload.empty()) out.unload = {};
+  return out;
+}
+
+CurveCorrection first_order_correction(const std::vector<double>& x0, const std::vector<double>& steps,
+                                       const Curve& fine, const Curve& coarse, const std::vector<Curve>& fine_moved,
+                                       const std::vector<Curve>& coarse_moved, double end, std::size_t points) {
+  CurveCorrection c;
+  c.x0 = x0, c.points = points, c.end = end;
+  const std::vector<double> f = nodes(fine, end, points), g = nodes(coarse, end, points);
+  for (std::size_t j = 0; j < f.size(); ++j) c.offset.push_back(f[j] - g[j]);
+  for (std::size_t i = 0; i < x0.size(); ++i) {
+    const std::vector<double> fi = nodes(fine_moved[i], end, points), gi = nodes(coarse_moved[i], end, points);
+    std::vector<double> s(f.size());
+    for (std::size_t j = 0; j < f.size(); ++j) s[j] = ((fi[j] - f[j]) - (gi[j] - g[j])) / steps[i];
+    c.slopes.push_back(std::move(s));
+  }
+  return c;
 }
 
 std::vector<double> space_mapped_start(const CalibrationProblem& fine_problem, const CalibrationSpec& spec,
                                        Objective& fine, const std::vector<double>& x0, const ModulusWindow& window,
-                                       const Ranks& ranks, CalibrationResult& out) {
+                                       double measured_modulus, const Ranks& ranks, CalibrationResult& out) {
   const CoarseModel& coarse = *fine_problem.coarse;
+  const double end = largest_strain(fine_problem.measured.curve);
   std::vector<double> from = x0, best;
   double best_cost = std::numeric_limits<double>::infinity();
-  MeasuredCurve target = fine_problem.measured;
+  std::shared_ptr<const CurveCorrection> correction;
+  // The coarse curves of the slopes, from one evaluator whose E_b is tied as the coarse calibrations tie theirs.
+  std::optional<CalibrationProblem> coarse_problem;
+  std::optional<EvaluationLog> coarse_log;
+  std::optional<Objective> coarse_eval;
+  const CalibrationSpec points_spec = coarse_spec(spec, window, 1);
+  int fine_index = 0, coarse_index = 0;
   for (int k = 0; k < coarse.spec.max_iterations; ++k) {
-    CoarseFit c = calibrate_coarse(fine_problem, coarse_spec(spec, window, k), target, from, fine.fit(), k, ranks);
+    const CoarseFit c = calibrate_coarse(fine_problem, coarse_spec(spec, window, k), correction, from, fine.fit(), k,
+                                         ranks);
     MappingStep step;
     step.x = c.x, step.coarse_cost = c.cost, step.coarse_evaluations = c.evaluations, step.coarse_seconds = c.seconds;
     if (k > 0) step.moved = largest_relative_move(from, c.x);
-    if (k > 0 && step.moved < coarse.spec.xtol_rel) {  // x_k is x_{k-1}, whose fine cost is known
+    if (k > 0 && step.moved < coarse.spec.xtol_rel) {  // x_k is x_{k-1} to within the tolerance
       out.mapping.push_back(step);
       out.mapping_converged = true;
       spdlog::info("space mapping {}:{} moved by {:.3g} % at most: converged", k, fine.params_text(c.x),
                    100.0 * step.moved);
       break;
     }
+    if (!coarse_eval) {
+      coarse_problem.emplace(CalibrationProblem{fine_problem.measured, coarse.specimens, fine_problem.model,
+                                                coarse.compression, {}, {}, {}});
+      for (std::size_t j = 0; j < c.x.size(); ++j) set_parameter(coarse_problem->model.bond_law, fine.fit()[j], c.x[j]);
+      coarse_problem->model.bond_youngs = c.bond_youngs;
+      coarse_log.emplace(log_path(coarse, "coarse_points.csv"), fingerprint(coarse.fingerprint + " points"),
+                         coarse.columns, std::vector<LogInput>{}, ranks);
+      coarse_eval.emplace(*coarse_problem, points_spec, *coarse_log, ranks, coarse_problem->model);
+      if (fine.tied()) coarse_eval->tie_modulus(measured_modulus, window);
+    }
     const auto t0 = Clock::now();
-    const Curve f = fine_curve(fine, c.x, k + 1, step.fine_cost);
+    std::vector<double> steps;
+    const std::vector<std::vector<double>> points = moved_points(c.x, coarse, spec, steps);
+    std::vector<PointCurves> f = fine.curves_at(points, std::string(kMappingStage), fine_index + 1);
+    fine_index += int(points.size());
+    step.fine_cost = fine.cost_at(c.x, std::string(kMappingStage), fine_index).terms.total();  // logged just now
+    step.fine_runs = int(points.size());
     step.fine_seconds = seconds_since(t0);
+    std::vector<PointCurves> g = coarse_eval->curves_at(points, std::string(kMappingStage), coarse_index + 1);
+    coarse_index += int(points.size());
+    std::vector<Curve> fine_moved, coarse_moved;
+    for (std::size_t i = 1; i < points.size(); ++i)
+      fine_moved.push_back(std::move(f[i].front())), coarse_moved.push_back(std::move(g[i].front()));
+    correction = std::make_shared<const CurveCorrection>(first_order_correction(
+        c.x, steps, f[0].front(), g[0].front(), fine_moved, coarse_moved, end, spec.cost_grid));
     spdlog::info("space mapping {}:{} coarse cost {:.5g} MPa ({} evaluations), fine cost {:.5g} MPa", k,
                  fine.params_text(c.x), c.cost * 1e-6, c.evaluations, step.fine_cost * 1e-6);
     if (step.fine_cost < best_cost) best = c.x, best_cost = step.fine_cost;
-    target = corrected_target(fine_problem.measured, f, c.curve, spec.cost_grid);
     from = c.x;
     out.mapping.push_back(std::move(step));
   }

@@ -1,15 +1,19 @@
 #pragma once
-// Output space mapping (docs/fidelity.md, "A calibration at the material's fidelity"): the search of step 2 runs on
-// a coarse model (fewer, smaller specimens at a faster punch), corrected by the fine model's curve, and the fine
-// model (the calibration's own specimens and punch speed) only refines at the end.
+// Output space mapping with a first-order correction (docs/fidelity.md, "A calibration at the material's
+// fidelity"): the search of step 2 runs on a coarse model (fewer, smaller specimens at a faster punch) whose curve
+// is corrected towards the fine model's (the calibration's own specimens and punch speed); the fine model only
+// corrects, refines at the end and is assessed.
 //   x_0: the coarse model calibrated against the measured curve M, from the configured start, by the configured
 //        search (the global phase and the starts).
-//   k = 0, 1, ...: the fine curve F(x_k) and the coarse curve C(x_k) give the discrepancy d_k = F(x_k) - C(x_k) on
-//        the measured curve's strains; the coarse model calibrated against M - d_k from x_k (one local search)
-//        gives x_{k+1}; until every fitted parameter moves by less than xtol_rel, or max_iterations.
-// At a fixed point the corrected coarse curve is the fine one, but the coarse model's slopes, not the fine one's,
-// set where its optimum lies; so the fine calibration then refines from the best fine point by a short local
-// search, and its assessment (intervals, verdicts, posterior) is the fine model's own.
+//   k = 0, 1, ...: the fine curve F and the coarse curve C at x_k and at x_k moved by jacobian_step in each fitted
+//        parameter (one batch of n + 1 fine runs) give the correction
+//          F(x) ~ C(x) + d_k + sum_i s_i (x_i - x_k,i),   d_k = F(x_k) - C(x_k),  s_i = dF/dx_i - dC/dx_i,
+//        on the cost's grid; the coarse model calibrated against M through it from x_k (one local search) gives
+//        x_{k+1}; until no fitted parameter moves by more than xtol_rel, or max_iterations.
+// With the slopes, the corrected coarse model has the fine model's value and slopes at x_k, so a point where the
+// mapping stops moving is where the fine cost stops falling to first order (without them, the coarse model's slopes
+// would set where its optimum lies). The fine model then refines from the mapped point with the lowest fine cost
+// by a short local search, and its assessment (intervals, verdicts, posterior) is its own.
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,8 +24,9 @@ namespace aerobpm {
 
 struct MappingSpec {
   double punch_speed = 2.0;         // m/s, the coarse model's
-  int max_iterations = 6;           // coarse calibrations, each but the last followed by a fine evaluation
+  int max_iterations = 6;           // coarse calibrations, each but the last followed by n + 1 fine runs
   double xtol_rel = 0.02;           // converged when no parameter moves by more (relative)
+  double jacobian_step = 0.05;      // the slopes' finite differences: each parameter x (1 + this)
   int refine_evaluations = 20;      // the fine model's local search after the mapping: its budget ...
   double refine_step = 0.02;        // ... and its first simplex (each coordinate x (1 + refine_step))
 };
@@ -38,19 +43,29 @@ struct CoarseModel {
 // The fine calibration's spec after the mapping: the configured assessment, a local search from one start.
 CalibrationSpec refinement_spec(const CalibrationSpec& spec, const CoarseModel& coarse);
 
-// The mapping from the user's start x0 (the fine problem's start law); fine.coarse must be set. `fine` evaluates
-// the fine model (its evaluations are logged as kMappingStage, so that the refinement's search finds them); each
-// step lands in out.mapping. Returns the mapped point with the lowest fine cost.
+// The mapping from the user's start x0 (the fine problem's start law); fine_problem.coarse must be set. `fine`
+// evaluates the fine model (its runs are logged as kMappingStage, so that the refinement's search finds x_k); the
+// coarse model is tied to measured_modulus in `window` as the fine one is. Each step lands in out.mapping. Returns
+// the mapped point with the lowest fine cost.
 class Objective;
 std::vector<double> space_mapped_start(const CalibrationProblem& fine_problem, const CalibrationSpec& spec,
                                        Objective& fine, const std::vector<double>& x0, const ModulusWindow& window,
-                                       const Ranks& ranks, CalibrationResult& out);
+                                       double measured_modulus, const Ranks& ranks, CalibrationResult& out);
 
-// M - (F - C), branch by branch, on the cost's grid of `grid_points` from 0 to M's largest strain (the nodes of
-// its trapezoidal rule, so that the cost of the coarse curve against it is the corrected one exactly there;
-// below M's residual strain its unloading branch is -(F - C), where M is 0): the target of a coarse calibration
-// corrected by the discrepancy of the fine curve F and the coarse curve C.
-MeasuredCurve corrected_target(const MeasuredCurve& measured, const Curve& fine, const Curve& coarse,
-                               std::size_t grid_points);
+// A first-order correction of curves on the cost's grid (`points` nodes from 0 to `end`): a curve C at x becomes
+// C + offset + sum_i slopes[i] (x_i - x0_i), node by node, both branches.
+struct CurveCorrection {
+  std::vector<double> x0;
+  std::size_t points = 2001;
+  double end = 0.0;
+  std::vector<double> offset;               // loading nodes, then unloading nodes (ascending strain)
+  std::vector<std::vector<double>> slopes;  // per fitted parameter, per unit of it
+  Curve apply(const Curve& c, const std::vector<double>& x) const;
+};
+
+// The correction around x0 from the fine and coarse curves at x0 and at x0 moved in coordinate i by steps[i].
+CurveCorrection first_order_correction(const std::vector<double>& x0, const std::vector<double>& steps,
+                                       const Curve& fine, const Curve& coarse, const std::vector<Curve>& fine_moved,
+                                       const std::vector<Curve>& coarse_moved, double end, std::size_t points);
 
 }  // namespace aerobpm
