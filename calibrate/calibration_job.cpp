@@ -46,7 +46,7 @@ std::shared_ptr<const CoarseModel> coarse_model(const CalibrationJob& job, const
   coarse->compression.punch_speed = coarse->spec.punch_speed;
   check_punch_speed(root, coarse->specimens, fine.model, coarse->compression,
                     root.table("calibration").table("space_mapping").where("punch_speed_mm_s"));
-  coarse->log_folder = (std::filesystem::path(job.config.output.directory) / "space_mapping").string();
+  coarse->log_folder = (std::filesystem::path(job.config.output.directory) / kSpaceMappingFolder).string();
   coarse->fingerprint = calibration_fingerprint(job);
   coarse->columns = log_columns(fine.model.bond_law);
   return coarse;
@@ -102,6 +102,12 @@ CalibrationJob read_calibration_job(ConfigTable root_table, const std::string& p
       job.inputs.push_back({"joint_specimen_config", j.source.config_path, sha256_file(j.source.config_path)});
     for (const std::string& f : j.source.files) job.inputs.push_back({"joint_specimen", f, sha256_file(f)});
   }
+  if (job.space_mapping) {  // the coarse model's specimens: its costs depend on them
+    const SpecimenSource& s = job.space_mapping->specimens;
+    if (!s.config_path.empty())
+      job.inputs.push_back({"coarse_specimen_config", s.config_path, sha256_file(s.config_path)});
+    for (const std::string& f : s.files) job.inputs.push_back({"coarse_specimen", f, sha256_file(f)});
+  }
   return job;
 }
 
@@ -111,6 +117,9 @@ std::string calibration_fingerprint(const CalibrationJob& job) {
   // the evaluations with fewer restarts are the first ones of those with more).
   TomlDocument config = TomlDocument::parse(job.config.root.text(), job.config.path);
   for (const char* key : {"max_evaluations", "xtol_rel", "ftol_rel", "restarts"}) config.erase("calibration", key);
+  // Space mapping's steps are those of a run with fewer, and its refinement is a search with a budget.
+  for (const char* key : {"max_iterations", "xtol_rel", "refine_evaluations"})
+    config.erase("calibration.space_mapping", key);
   config.erase("compression", "max_steps");  // only whether a run may start, not what it computes
   config.erase_if_empty("compression");
   std::string inputs;
@@ -126,7 +135,10 @@ CalibrationJobResult run_calibration_job(const CalibrationJob& job, const Ranks&
   const std::string log_path = job.log_path();
   ranks.on_root([&] {
     lock.emplace(c.output.directory, "aerobpm calibrate " + c.path);
-    if (job.restart) std::filesystem::remove(log_path);
+    if (job.restart) {
+      std::filesystem::remove(log_path);
+      std::filesystem::remove_all(std::filesystem::path(c.output.directory) / kSpaceMappingFolder);
+    }
   });
   CalibrationProblem problem{job.measured, {}, c.model, job.compression, {}, {}, {}};
   const CalibrationSpec& spec = job.calibration.spec;

@@ -247,25 +247,29 @@ std::string starts_markdown(const CalibrationResult& r) {
 std::string mapping_toml(const CalibrationResult& r) {
   if (r.mapping.empty()) return "";
   const MappingStep& last = r.mapping.back();
-  return fmt::format("\n[fit.space_mapping]\nsteps = {}\nconverged = {}\nlast_move = {:.6g}\n", r.mapping.size(),
-                     r.mapping_converged, std::isnan(last.moved) ? 0.0 : last.moved);
+  std::string s = fmt::format("\n[fit.space_mapping]\nsteps = {}\nconverged = {}\n", r.mapping.size(),
+                              r.mapping_converged);
+  if (!std::isnan(last.moved)) s += fmt::format("last_move = {:.6g}\n", last.moved);
+  return s;
 }
 
 std::string mapping_markdown(const CalibrationResult& r) {
   if (r.mapping.empty()) return "";
   std::string md = fmt::format(
-      "## Space mapping\n\nThe search ran on the coarse model, each calibration after the first against the measured "
-      "curve corrected by the fine model's curve at the last optimum (measured - (fine - coarse)); the fine model "
-      "then refined from the mapped point with the lowest fine cost. {}\n\n| step | coarse optimum | coarse cost "
-      "(MPa) | evaluations | s | largest move | fine cost (MPa) | s |\n|---|---|---|---|---|---|---|---|\n",
+      "## Space mapping\n\nThe search ran on the coarse model, each calibration after the first with its curves "
+      "corrected towards the fine model's to first order around the last optimum (the offset and the slopes of fine "
+      "minus coarse, from the fine runs at that optimum and at it moved in each parameter); the fine model then "
+      "refined from the mapped point with the lowest fine cost. {}\n\n| step | coarse optimum | coarse cost (MPa) | "
+      "evaluations | s | largest move | fine cost (MPa) | fine runs | s |\n|---|---|---|---|---|---|---|---|---|\n",
       r.mapping_converged ? "**Converged**: the last step moved every parameter by less than its tolerance."
                           : "**Not converged** within its steps: the refinement starts from the best mapped point.");
   for (std::size_t k = 0; k < r.mapping.size(); ++k) {
     const MappingStep& m = r.mapping[k];
-    md += fmt::format("| {} | {} | {:.5g} | {} | {:.0f} | {} | {} | {:.0f} |\n", k, params_text(r.names, m.x),
+    md += fmt::format("| {} | {} | {:.5g} | {} | {:.0f} | {} | {} | {} | {:.0f} |\n", k, params_text(r.names, m.x),
                       m.coarse_cost * 1e-6, m.coarse_evaluations, m.coarse_seconds,
                       std::isnan(m.moved) ? "" : fmt::format("{:.3g} %", 100 * m.moved),
-                      std::isnan(m.fine_cost) ? "(converged)" : fmt::format("{:.5g}", m.fine_cost * 1e-6), m.fine_seconds);
+                      std::isnan(m.fine_cost) ? "(converged)" : fmt::format("{:.5g}", m.fine_cost * 1e-6), m.fine_runs,
+                      m.fine_seconds);
   }
   return md + "\n";
 }

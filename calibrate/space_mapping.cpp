@@ -6,8 +6,9 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
-#include <optional>
+#include <stdexcept>
 
 #include "calibrate/cost.hpp"
 #include "calibrate/objective.hpp"
@@ -41,7 +42,9 @@ CalibrationSpec coarse_spec(const CalibrationSpec& spec, const ModulusWindow& wi
   s.posterior_runs = 0;
   s.window = window;
   s.linearity_tolerance = 0.0;
+  s.max_consistency_rounds = 0;  // every coarse calibration keeps step 1's E_b (or its tie), as its points do
   if (k > 0) s.global_points = 0, s.starts = 1, s.loading_first = false, s.restarts = 0;
+  if (k > 0) s.method = SearchMethod::nelder_mead;
   return s;
 }
 
@@ -55,13 +58,27 @@ std::string correction_text(const CurveCorrection& c) {
   return text;
 }
 
-std::string log_path(const CoarseModel& coarse, const std::string& name) {
-  return (std::filesystem::path(coarse.log_folder) / name).string();
+// A coarse log, opened on every rank; the root replaces a file of another fingerprint (an earlier run's correction:
+// derived data, which the fine log's own fingerprint already tied to this calibration).
+EvaluationLog coarse_log(const CoarseModel& coarse, const std::string& name, const std::string& extra,
+                         const Ranks& ranks) {
+  const std::string path = (std::filesystem::path(coarse.log_folder) / name).string();
+  const std::string fp = fingerprint(coarse.fingerprint + extra);
+  ranks.on_root([&] {
+    std::ifstream in(path);
+    std::string first;
+    if (in && std::getline(in, first) && first.find(fp) == std::string::npos) {
+      in.close();
+      std::filesystem::remove(path);
+    }
+  });
+  return EvaluationLog(path, fp, coarse.columns, {}, ranks);
 }
 
 struct CoarseFit {
   std::vector<double> x;
-  double cost = 0.0, seconds = 0.0, bond_youngs = 0.0;
+  double cost = 0.0, seconds = 0.0;
+  double reference_youngs = 0.0;  // step 1's E_b: the reference of every coarse calibration's ties
   int evaluations = 0;
 };
 
@@ -72,25 +89,32 @@ CoarseFit calibrate_coarse(const CalibrationProblem& fine, const CalibrationSpec
   const CoarseModel& coarse = *fine.coarse;
   CalibrationProblem p{fine.measured, coarse.specimens, fine.model, coarse.compression, {}, {}, correction};
   for (std::size_t j = 0; j < fit.size(); ++j) set_parameter(p.model.bond_law, fit[j], from[j]);
-  ranks.on_root([&] { std::filesystem::create_directories(coarse.log_folder); });
-  EvaluationLog log(log_path(coarse, fmt::format("coarse_{}.csv", k)),
-                    fingerprint(coarse.fingerprint + (correction ? correction_text(*correction) : "")), coarse.columns,
-                    {}, ranks);
+  EvaluationLog log =
+      coarse_log(coarse, fmt::format("coarse_{}.csv", k), correction ? correction_text(*correction) : "", ranks);
   spdlog::info("space mapping {}: the coarse model ({} specimen(s), punch {} mm/s) against the measured curve{}", k,
                coarse.specimens.size(), coarse.compression.punch_speed * 1e3,
                correction ? ", corrected towards the fine model" : "");
   const CalibrationResult r = calibrate(p, spec, log, ranks);
-  return {r.fitted, r.best_cost.total(), seconds_since(t0), r.model.bond_youngs, r.evaluations};
+  if (r.fitted.size() != fit.size() || !std::isfinite(r.best_cost.total()))
+    throw std::runtime_error(fmt::format("calibrate: space mapping's coarse calibration {} found no finite cost "
+                                         "(its log: {})", k, log.path()));
+  return {r.fitted, r.best_cost.total(), seconds_since(t0), r.elastic_bond_youngs, r.evaluations};
 }
 
-// x and x moved in each coordinate by its step (towards the inside of the box when the step would leave it).
+// x and x moved in each coordinate by its step: jacobian_step x |x_i| (or x the box's side where x_i is near 0),
+// up, or down where the box has no room above; at most half the room on the side with more.
 std::vector<std::vector<double>> moved_points(const std::vector<double>& x, const CoarseModel& coarse,
                                               const CalibrationSpec& spec, std::vector<double>& steps) {
   std::vector<std::vector<double>> points = {x};
   steps.assign(x.size(), 0.0);
   for (std::size_t i = 0; i < x.size(); ++i) {
-    double h = coarse.spec.jacobian_step * std::abs(x[i]);
-    if (!spec.upper.empty() && x[i] + h > spec.upper[i]) h = -h;
+    const double lo = spec.lower.empty() ? -HUGE_VAL : spec.lower[i], hi = spec.upper.empty() ? HUGE_VAL : spec.upper[i];
+    const double side = std::isfinite(hi - lo) ? hi - lo : 1.0;
+    double h = coarse.spec.jacobian_step * std::max(std::abs(x[i]), 1e-3 * side);
+    if (x[i] + h > hi) h = x[i] - h >= lo ? -h : (hi - x[i] > x[i] - lo ? 0.5 * (hi - x[i]) : -0.5 * (x[i] - lo));
+    if (!(h != 0.0))
+      throw std::runtime_error(fmt::format("calibrate: space mapping cannot move parameter {} from {} inside its "
+                                           "bounds [{}, {}]", i + 1, x[i], lo, hi));
     steps[i] = h;
     std::vector<double> v = x;
     v[i] += h;
@@ -99,9 +123,14 @@ std::vector<std::vector<double>> moved_points(const std::vector<double>& x, cons
   return points;
 }
 
-double largest_relative_move(const std::vector<double>& from, const std::vector<double>& to) {
+// Relative to |from|, or to 1e-3 of the box's side where from is near 0.
+double largest_relative_move(const std::vector<double>& from, const std::vector<double>& to,
+                             const CalibrationSpec& spec) {
   double m = 0.0;
-  for (std::size_t k = 0; k < from.size(); ++k) m = std::max(m, std::abs(to[k] - from[k]) / std::abs(from[k]));
+  for (std::size_t k = 0; k < from.size(); ++k) {
+    const double side = spec.lower.empty() || spec.upper.empty() ? 1.0 : spec.upper[k] - spec.lower[k];
+    m = std::max(m, std::abs(to[k] - from[k]) / std::max(std::abs(from[k]), 1e-3 * side));
+  }
   return m;
 }
 
@@ -118,10 +147,13 @@ CalibrationSpec refinement_spec(const CalibrationSpec& spec, const CoarseModel& 
   s.global_points = 0, s.starts = 1, s.loading_first = false, s.restarts = 0;
   s.max_evaluations = coarse.spec.refine_evaluations;
   s.initial_step = coarse.spec.refine_step;
+  s.method = SearchMethod::nelder_mead;
   return s;
 }
 
 Curve CurveCorrection::apply(const Curve& c, const std::vector<double>& x) const {
+  if (x.size() != x0.size())
+    throw std::logic_error(fmt::format("CurveCorrection: {} parameters for a correction of {}", x.size(), x0.size()));
   std::vector<double> v = nodes(c, end, points);
   for (std::size_t j = 0; j < v.size(); ++j) {
     v[j] += offset[j];
@@ -136,15 +168,16 @@ Curve CurveCorrection::apply(const Curve& c, const std::vector<double>& x) const
     out.unload.strain.push_back(end * double(back) / double(points - 1));
     out.unload.stress.push_back(v[points + back]);
   }
-  if (c.unload.empty()) out.unload = {};
+  if (!unloading) out.unload = {};
   return out;
 }
 
 CurveCorrection first_order_correction(const std::vector<double>& x0, const std::vector<double>& steps,
                                        const Curve& fine, const Curve& coarse, const std::vector<Curve>& fine_moved,
-                                       const std::vector<Curve>& coarse_moved, double end, std::size_t points) {
+                                       const std::vector<Curve>& coarse_moved, double end, std::size_t points,
+                                       bool unloading) {
   CurveCorrection c;
-  c.x0 = x0, c.points = points, c.end = end;
+  c.x0 = x0, c.points = points, c.end = end, c.unloading = unloading;
   const std::vector<double> f = nodes(fine, end, points), g = nodes(coarse, end, points);
   for (std::size_t j = 0; j < f.size(); ++j) c.offset.push_back(f[j] - g[j]);
   for (std::size_t i = 0; i < x0.size(); ++i) {
@@ -161,21 +194,17 @@ std::vector<double> space_mapped_start(const CalibrationProblem& fine_problem, c
                                        double measured_modulus, const Ranks& ranks, CalibrationResult& out) {
   const CoarseModel& coarse = *fine_problem.coarse;
   const double end = largest_strain(fine_problem.measured.curve);
+  const CalibrationSpec points_spec = coarse_spec(spec, window, 1);
   std::vector<double> from = x0, best;
   double best_cost = std::numeric_limits<double>::infinity();
   std::shared_ptr<const CurveCorrection> correction;
-  // The coarse curves of the slopes, from one evaluator whose E_b is tied as the coarse calibrations tie theirs.
-  std::optional<CalibrationProblem> coarse_problem;
-  std::optional<EvaluationLog> coarse_log;
-  std::optional<Objective> coarse_eval;
-  const CalibrationSpec points_spec = coarse_spec(spec, window, 1);
-  int fine_index = 0, coarse_index = 0;
+  int fine_index = 0;
   for (int k = 0; k < coarse.spec.max_iterations; ++k) {
     const CoarseFit c = calibrate_coarse(fine_problem, coarse_spec(spec, window, k), correction, from, fine.fit(), k,
                                          ranks);
     MappingStep step;
     step.x = c.x, step.coarse_cost = c.cost, step.coarse_evaluations = c.evaluations, step.coarse_seconds = c.seconds;
-    if (k > 0) step.moved = largest_relative_move(from, c.x);
+    if (k > 0) step.moved = largest_relative_move(from, c.x, spec);
     if (k > 0 && step.moved < coarse.spec.xtol_rel) {  // x_k is x_{k-1} to within the tolerance
       out.mapping.push_back(step);
       out.mapping_converged = true;
@@ -183,36 +212,42 @@ std::vector<double> space_mapped_start(const CalibrationProblem& fine_problem, c
                    100.0 * step.moved);
       break;
     }
-    if (!coarse_eval) {
-      coarse_problem.emplace(CalibrationProblem{fine_problem.measured, coarse.specimens, fine_problem.model,
-                                                coarse.compression, {}, {}, {}});
-      for (std::size_t j = 0; j < c.x.size(); ++j) set_parameter(coarse_problem->model.bond_law, fine.fit()[j], c.x[j]);
-      coarse_problem->model.bond_youngs = c.bond_youngs;
-      coarse_log.emplace(log_path(coarse, "coarse_points.csv"), fingerprint(coarse.fingerprint + " points"),
-                         coarse.columns, std::vector<LogInput>{}, ranks);
-      coarse_eval.emplace(*coarse_problem, points_spec, *coarse_log, ranks, coarse_problem->model);
-      if (fine.tied()) coarse_eval->tie_modulus(measured_modulus, window);
-    }
+    // The last step's point is only a candidate for the refinement's start: its cost, not its slopes.
+    const bool last = k + 1 == coarse.spec.max_iterations;
     const auto t0 = Clock::now();
     std::vector<double> steps;
-    const std::vector<std::vector<double>> points = moved_points(c.x, coarse, spec, steps);
+    const std::vector<std::vector<double>> points =
+        last ? std::vector<std::vector<double>>{c.x} : moved_points(c.x, coarse, spec, steps);
     std::vector<PointCurves> f = fine.curves_at(points, std::string(kMappingStage), fine_index + 1);
     fine_index += int(points.size());
     step.fine_cost = fine.cost_at(c.x, std::string(kMappingStage), fine_index).terms.total();  // logged just now
     step.fine_runs = int(points.size());
     step.fine_seconds = seconds_since(t0);
-    std::vector<PointCurves> g = coarse_eval->curves_at(points, std::string(kMappingStage), coarse_index + 1);
-    coarse_index += int(points.size());
+    spdlog::info("space mapping {}:{} coarse cost {:.5g} MPa ({} evaluations), fine cost {:.5g} MPa", k,
+                 fine.params_text(c.x), c.cost * 1e-6, c.evaluations, step.fine_cost * 1e-6);
+    if (!std::isfinite(step.fine_cost))
+      throw std::runtime_error(fmt::format("calibrate: space mapping's fine cost at{} is not finite",
+                                           fine.params_text(c.x)));
+    if (best.empty() || step.fine_cost < best_cost) best = c.x, best_cost = step.fine_cost;
+    out.mapping.push_back(step);
+    if (last) break;
+    // The coarse curves of the slopes, tied as the next coarse calibration ties them: its start law x_k at step 1's
+    // E_b (every coarse calibration's step 1 is the same: the same curve, window and specimens).
+    CalibrationProblem points_problem{fine_problem.measured, coarse.specimens, fine_problem.model,
+                                      coarse.compression, {}, {}, {}};
+    for (std::size_t j = 0; j < c.x.size(); ++j) set_parameter(points_problem.model.bond_law, fine.fit()[j], c.x[j]);
+    points_problem.model.bond_youngs = c.reference_youngs;
+    EvaluationLog points_log = coarse_log(coarse, fmt::format("coarse_points_{}.csv", k), fine.params_text(c.x), ranks);
+    Objective points_eval(points_problem, points_spec, points_log, ranks, points_problem.model);
+    if (fine.tied()) points_eval.tie_modulus(measured_modulus, window);
+    std::vector<PointCurves> g = points_eval.curves_at(points, std::string(kMappingStage), 1);
     std::vector<Curve> fine_moved, coarse_moved;
     for (std::size_t i = 1; i < points.size(); ++i)
       fine_moved.push_back(std::move(f[i].front())), coarse_moved.push_back(std::move(g[i].front()));
-    correction = std::make_shared<const CurveCorrection>(first_order_correction(
-        c.x, steps, f[0].front(), g[0].front(), fine_moved, coarse_moved, end, spec.cost_grid));
-    spdlog::info("space mapping {}:{} coarse cost {:.5g} MPa ({} evaluations), fine cost {:.5g} MPa", k,
-                 fine.params_text(c.x), c.cost * 1e-6, c.evaluations, step.fine_cost * 1e-6);
-    if (step.fine_cost < best_cost) best = c.x, best_cost = step.fine_cost;
+    correction = std::make_shared<const CurveCorrection>(
+        first_order_correction(c.x, steps, f[0].front(), g[0].front(), fine_moved, coarse_moved, end, spec.cost_grid,
+                               !fine_problem.measured.curve.unload.empty()));
     from = c.x;
-    out.mapping.push_back(std::move(step));
   }
   return best;
 }

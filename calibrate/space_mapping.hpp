@@ -22,9 +22,12 @@
 
 namespace aerobpm {
 
+// The folder in a calibration's output that holds the coarse model's logs (`--restart` removes it with log.csv).
+inline constexpr const char* kSpaceMappingFolder = "space_mapping";
+
 struct MappingSpec {
   double punch_speed = 2.0;         // m/s, the coarse model's
-  int max_iterations = 6;           // coarse calibrations, each but the last followed by n + 1 fine runs
+  int max_iterations = 6;           // coarse calibrations; each but the last followed by n + 1 fine runs
   double xtol_rel = 0.02;           // converged when no parameter moves by more (relative)
   double jacobian_step = 0.05;      // the slopes' finite differences: each parameter x (1 + this)
   int refine_evaluations = 20;      // the fine model's local search after the mapping: its budget ...
@@ -35,12 +38,16 @@ struct CoarseModel {
   MappingSpec spec;
   std::vector<Specimen> specimens;
   CompressionSpec compression;      // the fine model's, at spec.punch_speed
-  std::string log_folder;           // one evaluation log per coarse calibration: coarse_<k>.csv
+  // One evaluation log per coarse calibration, coarse_<k>.csv, and per correction's coarse points,
+  // coarse_points_<k>.csv; each holds the fine calibration's fingerprint and, from k = 1, its correction's, so a log
+  // of an earlier correction is derived data of another run and is replaced.
+  std::string log_folder;
   std::string fingerprint;          // of the fine calibration; each coarse log adds its target's
   std::vector<std::string> columns;  // the logs' parameter columns (log_columns)
 };
 
-// The fine calibration's spec after the mapping: the configured assessment, a local search from one start.
+// The fine calibration's spec after the mapping: the configured assessment, a local search from one start
+// (Nelder-Mead: a population method's first generation would spread over the box).
 CalibrationSpec refinement_spec(const CalibrationSpec& spec, const CoarseModel& coarse);
 
 // The mapping from the user's start x0 (the fine problem's start law); fine_problem.coarse must be set. `fine`
@@ -58,6 +65,7 @@ struct CurveCorrection {
   std::vector<double> x0;
   std::size_t points = 2001;
   double end = 0.0;
+  bool unloading = true;                    // the measured curve has an unloading branch
   std::vector<double> offset;               // loading nodes, then unloading nodes (ascending strain)
   std::vector<std::vector<double>> slopes;  // per fitted parameter, per unit of it
   Curve apply(const Curve& c, const std::vector<double>& x) const;
@@ -66,6 +74,7 @@ struct CurveCorrection {
 // The correction around x0 from the fine and coarse curves at x0 and at x0 moved in coordinate i by steps[i].
 CurveCorrection first_order_correction(const std::vector<double>& x0, const std::vector<double>& steps,
                                        const Curve& fine, const Curve& coarse, const std::vector<Curve>& fine_moved,
-                                       const std::vector<Curve>& coarse_moved, double end, std::size_t points);
+                                       const std::vector<Curve>& coarse_moved, double end, std::size_t points,
+                                       bool unloading = true);
 
 }  // namespace aerobpm

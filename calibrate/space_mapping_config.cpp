@@ -5,12 +5,14 @@
 namespace aerobpm {
 
 namespace {
-constexpr std::array<Field<MappingSpec>, 5> kMapping{{
+constexpr std::array<Field<MappingSpec>, 6> kMapping{{
     {{"punch_speed_mm_s", units::mm_per_s, 1e-6, 1e6, "the coarse model's punch speed"}, &MappingSpec::punch_speed},
-    {{"max_iterations", 1.0, 1, 50, "coarse calibrations, each but the last followed by a fine evaluation"},
+    {{"max_iterations", 1.0, 1, 50, "coarse calibrations; each but the last followed by n + 1 fine runs"},
      &MappingSpec::max_iterations},
     {{"xtol_rel", 1.0, 0.0, 1.0, "converged when no fitted parameter moves by more than this (relative)"},
      &MappingSpec::xtol_rel},
+    {{"jacobian_step", 1.0, 1e-4, 0.5, "the correction's slopes: each parameter moved by this (relative)"},
+     &MappingSpec::jacobian_step},
     {{"refine_evaluations", 1.0, 5, 1e6, "the fine model's local search after the mapping: its budget"},
      &MappingSpec::refine_evaluations},
     {{"refine_step", 1.0, 1e-6, 10.0, "its first simplex: each coordinate x (1 + refine_step)"},
@@ -23,8 +25,8 @@ std::optional<SpaceMappingConfig> read_space_mapping(const ConfigTable& calibrat
   if (!calibration.has("space_mapping")) return std::nullopt;
   const ConfigTable t = calibration.table("space_mapping");
   if (calibration.has("curve"))
-    t.fail(kSpecimen.key, "space mapping corrects the measured curve alone: it does not combine with "
-                          "[[calibration.curve]] (run the joint calibration directly)");
+    calibration.fail("curve", "[calibration.space_mapping] corrects the measured curve alone: it does not combine "
+                              "with [[calibration.curve]] (run the joint calibration directly)");
   if (!t.has(kSpecimen.key))
     t.fail(kSpecimen.key, "the coarse model needs its specimens: give [calibration.space_mapping.specimen] with "
                           "config and seeds (or files), as an experiment's [specimen]");

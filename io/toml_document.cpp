@@ -55,7 +55,13 @@ void TomlDocument::set(std::string_view t, std::string_view key, const std::vect
 }
 
 void TomlDocument::erase(std::string_view t, std::string_view key) {
-  if (toml::table* tab = t.empty() ? root_.get() : root_->get_as<toml::table>(t)) tab->erase(key);
+  toml::table* tab = root_.get();
+  while (tab && !t.empty()) {  // a dotted name is a table inside a table
+    const std::size_t dot = t.find('.');
+    tab = tab->get_as<toml::table>(t.substr(0, dot));
+    t = dot == std::string_view::npos ? std::string_view{} : t.substr(dot + 1);
+  }
+  if (tab) tab->erase(key);
 }
 void TomlDocument::erase_table(std::string_view t) { root_->erase(t); }
 void TomlDocument::erase_if_empty(std::string_view t) {

@@ -30,7 +30,7 @@ class TomlDocument {
   void set(std::string_view table, std::string_view key, bool value);
   void set(std::string_view table, std::string_view key, const std::string& value);
   void set(std::string_view table, std::string_view key, const std::vector<long>& values);
-  void erase(std::string_view table, std::string_view key);  // no-op when absent
+  void erase(std::string_view table, std::string_view key);  // no-op when absent; "a.b": table b inside a
   void erase_table(std::string_view table);
   void erase_if_empty(std::string_view table);  // a top-level table that holds no key
   std::string text() const;

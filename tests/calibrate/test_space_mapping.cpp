@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "calibrate/calibration_job.hpp"
 #include "calibrate/cost.hpp"
@@ -58,6 +59,11 @@ TEST_CASE("space mapping: the corrected coarse curve is the fine one at the poin
   CHECK(curve_distance(m.curve, fine, grid).load > 0.0);
   // Below the coarse curve's residual strain the corrected unloading branch is the fine one (0 in the coarse).
   CHECK(branch_value(c.apply(coarse, x0).unload, 0.23, true) == Approx(branch_value(fine.unload, 0.23, true)));
+  CHECK_THROWS_AS(c.apply(coarse, {x0[0]}), std::logic_error);
+  // Without an unloading branch to compare with, the corrected curve has none (it would add its area to the cost).
+  const CurveCorrection loading = first_order_correction(x0, steps, fine, coarse, fine_moved, coarse_moved, end, grid,
+                                                         false);
+  CHECK(loading.apply(coarse, x0).unload.empty());
   // Halfway along a step, halfway between the two slopes' ends (the correction is linear in x).
   const Curve half = c.apply(coarse, {x0[0] + 0.5 * steps[0], x0[1]});
   const double e = 0.31;
@@ -110,7 +116,8 @@ TEST_CASE("space mapping: with the fine model the coarse one, the first step's f
   int mapped = 0, runs = 0;
   for (const Evaluation& e : rows) mapped += e.stage == kMappingStage;
   for (const MappingStep& m : r.mapping) {
-    CHECK(m.fine_runs == (std::isnan(m.fine_cost) ? 0 : 4));
+    const bool last = &m == &r.mapping.back();
+    CHECK(m.fine_runs == (std::isnan(m.fine_cost) ? 0 : last && !r.mapping_converged ? 1 : 4));
     runs += m.fine_runs;
   }
   CHECK(mapped <= runs);
@@ -162,6 +169,17 @@ TEST_CASE("space mapping: its table is refused with joint curves and without spe
   const CalibrationJob ok = read_calibration_job(write("ok.toml", "[calibration.space_mapping]\n" + specimen));
   REQUIRE(ok.space_mapping);
   CHECK(ok.space_mapping->spec.punch_speed == MappingSpec{}.punch_speed);
+  // The coarse specimens' config is an input of the log; the mapping's stop criteria and budget are not part of
+  // the fingerprint (a stopped run continues with more), its correction's step is.
+  bool coarse_input = false;
+  for (const LogInput& in : ok.inputs) coarse_input |= in.role == "coarse_specimen_config";
+  CHECK(coarse_input);
+  const std::string fp = calibration_fingerprint(ok);
+  CHECK(calibration_fingerprint(read_calibration_job(write(
+            "more.toml", "[calibration.space_mapping]\nmax_iterations = 9\nxtol_rel = 0.01\nrefine_evaluations = 40\n" +
+                             specimen))) == fp);
+  CHECK(calibration_fingerprint(read_calibration_job(
+            write("step.toml", "[calibration.space_mapping]\njacobian_step = 0.1\n" + specimen))) != fp);
   CHECK_THROWS_WITH(read_calibration_job(write("none.toml", "[calibration.space_mapping]\nmax_iterations = 3\n")),
                     Catch::Contains("none.toml") && Catch::Contains("[calibration.space_mapping]") &&
                         Catch::Contains("specimen"));

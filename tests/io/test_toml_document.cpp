@@ -7,7 +7,8 @@
 using namespace aerobpm;
 
 TEST_CASE("a TOML document keeps what is not edited and reads back with the edits", "[toml]") {
-  TomlDocument doc = TomlDocument::parse("top = 1\n[a]\nx = 2.5\ny = \"keep\"\n[gone]\nz = 1\n", "doc.toml");
+  TomlDocument doc = TomlDocument::parse("top = 1\n[a]\nx = 2.5\ny = \"keep\"\n[a.inner]\nu = 1\nv = 2\n[gone]\nz = 1\n",
+                                         "doc.toml");
   doc.set("a", "x", 0.1 + 0.2);  // not a short decimal: must read back bit for bit
   doc.set("a", "n", 7L);
   doc.set("b", "flag", true);  // a new table
@@ -15,12 +16,16 @@ TEST_CASE("a TOML document keeps what is not edited and reads back with the edit
   doc.set("", "name", std::string("it's \"quoted\""));
   doc.erase("a", "y");
   doc.erase("a", "absent");
+  doc.erase("a.inner", "u");  // a table inside a table
+  doc.erase("a.absent", "u");
   doc.erase_table("gone");
   const ConfigTable t = ConfigTable::parse(doc.text(), "edited");
   CHECK(t.integer("top") == 1);
   CHECK(t.table("a").number("x") == 0.1 + 0.2);
   CHECK(t.table("a").integer("n") == 7);
   CHECK(!t.table("a").has("y"));
+  CHECK(!t.table("a").table("inner").has("u"));
+  CHECK(t.table("a").table("inner").integer("v") == 2);
   CHECK(t.table("b").boolean("flag", false));
   CHECK(t.table("b").numbers("list") == std::vector<double>{1, 2, 3});
   CHECK(t.string("name") == "it's \"quoted\"");
