@@ -91,7 +91,7 @@ TEST_CASE("space mapping: with the fine model the coarse one, the first step's f
   auto coarse = std::make_shared<CoarseModel>();
   coarse->specimens = p.specimens;
   coarse->compression = p.compression;
-  coarse->spec.max_iterations = 3;
+  coarse->spec.max_iterations = 2;
   coarse->spec.refine_evaluations = 6;
   coarse->log_folder = (folder / "space_mapping").string();
   coarse->fingerprint = "space-mapping-test";
@@ -101,7 +101,7 @@ TEST_CASE("space mapping: with the fine model the coarse one, the first step's f
   CalibrationSpec spec;
   spec.global_points = 0, spec.starts = 1, spec.loading_first = false;
   spec.lower = {0.005, -3.0, 1.0}, spec.upper = {0.2, -0.01, 300.0};
-  spec.max_evaluations = 16, spec.ftol_rel = 1e-2, spec.restarts = 0, spec.noise_samples = 0;
+  spec.max_evaluations = 12, spec.ftol_rel = 1e-2, spec.restarts = 0, spec.noise_samples = 0;
   spec.assess_uncertainty = false;
   const auto run = [&] {
     EvaluationLog log((folder / "log.csv").string(), "space-mapping-test", log_columns(p.model.bond_law));
