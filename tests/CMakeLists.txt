@@ -162,6 +162,19 @@ if(AEROBPM_MPI)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/parallel/slurm_test.sh $<TARGET_FILE:aerobpm> ${PROJECT_SOURCE_DIR})
   set_tests_properties("slurm: a calibration submitted with sbatch over 2 ranks (srun --mpi=pmix, mpirun) is bitwise the one without Slurm"
                        PROPERTIES LABELS slow TIMEOUT 1800 RUN_SERIAL TRUE)
+  # Sanitized: Open MPI leaves its MPI_Init allocations to the exit, and its components are unloaded before
+  # LeakSanitizer reads their stacks (named only by the slow unwinder, through Debian's libraries without frame
+  # pointers). Leaks through Open MPI's libraries are suppressed; every other leak, address and undefined behaviour
+  # is still reported.
+  if(AEROBPM_SANITIZE)
+    set_tests_properties("ranks: a compression of 3 specimens and a bending of 3 beams over 1, 2 and 3 ranks are bitwise those without mpirun"
+                         "ranks: profile, study, calibrate (its posterior too) and predict with bands over 1, 2 and 3 ranks are bitwise those without mpirun"
+                         "ranks: a failing item is named with its rank, the finished round kept; spare ranks exit cleanly"
+                         "ranks: a killed rank ends the job, its log intact, resumed over other ranks like an uninterrupted run"
+                         "slurm: a calibration submitted with sbatch over 2 ranks (srun --mpi=pmix, mpirun) is bitwise the one without Slurm"
+                         PROPERTIES ENVIRONMENT
+                         "ASAN_OPTIONS=fast_unwind_on_malloc=0;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/parallel/lsan_openmpi.supp")
+  endif()
 endif()
 
 # The Python module's tests (tests/python, pytest under the interpreter the module is built for), one CTest
