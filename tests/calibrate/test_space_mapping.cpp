@@ -34,6 +34,18 @@ Curve curve(double a, double b, double r, int points) {
   }
   return c;
 }
+
+// A coarse model of the aerogel law with its logs in folder/space_mapping.
+std::shared_ptr<CoarseModel> coarse_model(std::vector<Specimen> specimens, const CompressionSpec& compression,
+                                          const std::filesystem::path& folder, const std::string& fingerprint) {
+  auto coarse = std::make_shared<CoarseModel>();
+  coarse->specimens = std::move(specimens);
+  coarse->compression = compression;
+  coarse->log_folder = (folder / kSpaceMappingFolder).string();
+  coarse->fingerprint = fingerprint;
+  coarse->columns = log_columns(AerogelLaw{});
+  return coarse;
+}
 }  // namespace
 
 TEST_CASE("space mapping: the corrected coarse curve is the fine one at the point of the correction and at each "
@@ -88,14 +100,9 @@ TEST_CASE("space mapping: with the fine model the coarse one, the first step's f
   p.model.bond_law = AerogelLaw{0.035, -0.3, 30.0};
   const auto folder = std::filesystem::temp_directory_path() / ("aerobpm_space_mapping_" + std::to_string(::getpid()));
   std::filesystem::remove_all(folder);
-  auto coarse = std::make_shared<CoarseModel>();
-  coarse->specimens = p.specimens;
-  coarse->compression = p.compression;
+  auto coarse = coarse_model(p.specimens, p.compression, folder, "space-mapping-test");
   coarse->spec.max_iterations = 2;
   coarse->spec.refine_evaluations = 6;
-  coarse->log_folder = (folder / "space_mapping").string();
-  coarse->fingerprint = "space-mapping-test";
-  coarse->columns = log_columns(p.model.bond_law);
   p.coarse = coarse;
 
   CalibrationSpec spec;
@@ -216,15 +223,10 @@ TEST_CASE("space mapping: a known point of the fine model recovered through a co
   p.model.bond_law = AerogelLaw{0.025, -0.5, 15.0};
   const auto folder = std::filesystem::temp_directory_path() / ("aerobpm_space_mapping_known_" + std::to_string(::getpid()));
   std::filesystem::remove_all(folder);
-  auto coarse = std::make_shared<CoarseModel>();
-  coarse->specimens = {specimen(3)};
-  coarse->compression = p.compression;
+  auto coarse = coarse_model({specimen(3)}, p.compression, folder, "space-mapping-known");
   coarse->compression.punch_speed = 4.0;
   coarse->spec.refine_evaluations = 100;
   coarse->spec.refine_step = 0.05;
-  coarse->log_folder = (folder / "space_mapping").string();
-  coarse->fingerprint = "space-mapping-known";
-  coarse->columns = log_columns(p.model.bond_law);
   p.coarse = coarse;
 
   CalibrationSpec spec;
